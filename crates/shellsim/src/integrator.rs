@@ -105,7 +105,9 @@ impl StepRule {
 struct PassStats {
     maxima: StepMaxima,
     reflections: u64,
-    disordered: bool,
+    /// First and last offset i in the block with r̃_i < r̃_{i−1} (offset 0 compares with the
+    /// shell below the block), or `None` if the block continues the order.
+    disorder: Option<(usize, usize)>,
 }
 
 /// The shells in structure-of-arrays form, sorted by radius, with synchronised velocities.
@@ -121,10 +123,13 @@ pub(crate) struct ShellArrays {
     pub id: Vec<u32>,
     /// Per-block maxima of the step criteria.
     block_max: Vec<StepMaxima>,
-    /// Per-block "order broken after the last drift" flags.
-    block_disordered: Vec<bool>,
+    /// Scratch: rank ranges [first, last] of the last drift's descents r̃_i < r̃_{i−1}, ascending;
+    /// between them the radii were pairwise ordered.
+    disorder: Vec<(usize, usize)>,
     /// Scratch: merged rank ranges [lo, hi] that moved in the last re-sort.
     moved: Vec<(usize, usize)>,
+    /// Scratch: blocks whose maxima the re-sort invalidated.
+    stale: Vec<bool>,
 }
 
 /// Counters of the events of a run.
@@ -152,8 +157,9 @@ impl ShellArrays {
             accel,
             id: (0..n as u32).collect(),
             block_max: vec![StepMaxima::default(); blocks],
-            block_disordered: vec![false; blocks],
+            disorder: Vec::new(),
             moved: Vec::new(),
+            stale: vec![false; blocks],
         };
         for b in 0..blocks {
             arrays.reduce_block(b, dynamics);
@@ -177,20 +183,19 @@ impl ShellArrays {
     fn reduce_block(&mut self, b: usize, dynamics: &Dynamics) {
         let lo = b * BLOCK;
         let hi = (lo + BLOCK).min(self.len());
-        let mut m = StepMaxima::default();
-        let mut rank = lo as f64 + 1.0;
-        for ((&r, &v), &g) in self.radius[lo..hi]
-            .iter()
-            .zip(&self.velocity[lo..hi])
-            .zip(&self.accel[lo..hi])
-        {
+        let radius = &self.radius[lo..hi];
+        let mut density = [0.0f64; BLOCK];
+        let density = &mut density[..radius.len()];
+        for ((q, &r), count) in density.iter_mut().zip(radius).zip(lo as i32 + 1..) {
             let inv = 1.0 / r;
-            m.density = m.density.max(dynamics.grav * rank * inv * inv * inv);
-            m.speed = m.speed.max(v.abs());
-            m.accel = m.accel.max(g.abs());
-            rank += 1.0;
+            *q = dynamics.grav * f64::from(count) * inv * inv * inv;
         }
-        self.block_max[b] = m;
+        self.block_max[b] = StepMaxima {
+            density: lane_max(density, |q| q),
+            speed: lane_max(&self.velocity[lo..hi], f64::abs),
+            accel: lane_max(&self.accel[lo..hi], f64::abs),
+            approach: 0.0,
+        };
     }
 
     /// One KDK step of length `dt` for all shells; returns the maxima for the next step.
@@ -206,7 +211,7 @@ impl ShellArrays {
         let half = 0.5 * dt;
         let n = self.len();
         let mut total = StepMaxima::default();
-        let mut any_disorder = false;
+        self.disorder.clear();
         let mut prev = f64::NEG_INFINITY;
         let blocks = self.block_max.len();
         for b in 0..blocks {
@@ -224,12 +229,13 @@ impl ShellArrays {
             );
             prev = self.radius[hi - 1];
             self.block_max[b] = stats.maxima;
-            self.block_disordered[b] = stats.disordered;
-            any_disorder |= stats.disordered;
+            if let Some((first, last)) = stats.disorder {
+                self.disorder.push((lo + first, lo + last));
+            }
             events.reflections += stats.reflections;
             total = total.merge(stats.maxima);
         }
-        if any_disorder {
+        if !self.disorder.is_empty() {
             self.restore_order(half, dynamics, events);
             total = self.maxima();
         }
@@ -310,76 +316,86 @@ impl ShellArrays {
         }
     }
 
-    /// Insertion sort over the disordered range, then the rank-dependent fix-ups.
+    /// Insertion sort over the disordered ranges, then the rank-dependent fix-ups.
     ///
-    /// Moving the shell at `i` down to `j` shifts the shells in [j, i] by one rank, so only
-    /// those get their acceleration (and the closing half kick, which used the stale rank)
-    /// redone; the ranges are merged as they come and their blocks re-reduced.
+    /// Each descent range of the drift is sorted in; past its end only the shells that are
+    /// still below the sorted prefix move, and the first one in place ends the run up to the
+    /// next range (the radii there were pairwise ordered). Moving the shell at `i` down to `j`
+    /// shifts the shells in [j, i] by one rank, so only those get their acceleration (and the
+    /// closing half kick, which used the stale rank) redone; the ranges are merged as they
+    /// come and their blocks re-reduced.
     fn restore_order(&mut self, half: f64, dynamics: &Dynamics, events: &mut EventCounts) {
         let n = self.len();
-        let first_block = self.block_disordered.iter().position(|&d| d);
-        let last_block = self.block_disordered.iter().rposition(|&d| d);
-        let (Some(fb), Some(lb)) = (first_block, last_block) else {
-            return;
-        };
-        let start = (fb * BLOCK).max(1);
-        let flagged_end = ((lb + 1) * BLOCK).min(n);
-        self.moved.clear();
-        let mut i = start;
-        while i < n {
-            if self.radius[i] >= self.radius[i - 1] {
-                if i >= flagged_end {
-                    // Past the flagged blocks the tail was pairwise ordered; the first element in
-                    // place there is ≥ everything before it, so the rest is ordered.
-                    break;
-                }
-                i += 1;
-                continue;
+        let ShellArrays {
+            radius,
+            velocity,
+            accel,
+            id,
+            disorder,
+            moved,
+            ..
+        } = self;
+        moved.clear();
+        let mut crossings = 0u64;
+        let mut sink = |i: usize| -> bool {
+            let r = radius[i];
+            if r >= radius[i - 1] {
+                return false;
             }
-            let (r, v, g, id) = (self.radius[i], self.velocity[i], self.accel[i], self.id[i]);
+            let (v, g, s) = (velocity[i], accel[i], id[i]);
             let mut j = i;
-            while j > 0 && self.radius[j - 1] > r {
-                self.radius[j] = self.radius[j - 1];
-                self.velocity[j] = self.velocity[j - 1];
-                self.accel[j] = self.accel[j - 1];
-                self.id[j] = self.id[j - 1];
+            while j > 0 && radius[j - 1] > r {
+                radius[j] = radius[j - 1];
+                velocity[j] = velocity[j - 1];
+                accel[j] = accel[j - 1];
+                id[j] = id[j - 1];
                 j -= 1;
             }
-            self.radius[j] = r;
-            self.velocity[j] = v;
-            self.accel[j] = g;
-            self.id[j] = id;
-            events.crossings += (i - j) as u64;
+            radius[j] = r;
+            velocity[j] = v;
+            accel[j] = g;
+            id[j] = s;
+            crossings += (i - j) as u64;
             let (mut lo, mut hi) = (j, i);
-            while let Some(&(plo, phi)) = self.moved.last() {
+            while let Some(&(plo, phi)) = moved.last() {
                 if phi + 1 < lo {
                     break;
                 }
                 lo = lo.min(plo);
                 hi = hi.max(phi);
-                self.moved.pop();
+                moved.pop();
             }
-            self.moved.push((lo, hi));
-            i += 1;
+            moved.push((lo, hi));
+            true
+        };
+        let mut next = 1;
+        for &(first, last) in disorder.iter() {
+            while next < first && sink(next) {
+                next += 1;
+            }
+            for i in first.max(next)..=last {
+                sink(i);
+            }
+            next = next.max(last + 1);
         }
-        for b in &mut self.block_disordered {
-            *b = false;
+        while next < n && sink(next) {
+            next += 1;
         }
-        // Reuse the disorder flags to mark the blocks to re-reduce.
-        for &(lo, hi) in &self.moved {
+        events.crossings += crossings;
+        for &(lo, hi) in moved.iter() {
             for k in lo..=hi {
-                let g_new = dynamics.acceleration(k, self.radius[k]);
-                self.velocity[k] += (g_new - self.accel[k]) * half;
-                self.accel[k] = g_new;
+                let g_new = dynamics.acceleration(k, radius[k]);
+                velocity[k] += (g_new - accel[k]) * half;
+                accel[k] = g_new;
             }
             for b in lo / BLOCK..=hi / BLOCK {
-                self.block_disordered[b] = true;
+                self.stale[b] = true;
             }
         }
-        for b in 0..self.block_disordered.len() {
-            if self.block_disordered[b] {
+        for b in 0..self.stale.len() {
+            if self.stale[b] {
                 self.reduce_block(b, dynamics);
-                self.block_disordered[b] = false;
+                self.stale[b] = false;
             }
         }
     }
@@ -390,7 +406,8 @@ impl ShellArrays {
 /// `prev` is the new radius of the shell just below the block (−∞ for the first block).
 /// Phase 1 is an element-wise loop the compiler vectorises (its only loop-carried value is the
 /// reflection count); phase 2 reduces the block, still in L1, to the maxima of the step
-/// criteria and checks the radius order, again with vectorisable reductions.
+/// criteria, [`LANES`] shells at a time with one maximum per lane, and phase 3 checks the
+/// radius order; both are vectorisable too.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn kdk_block(
@@ -405,8 +422,7 @@ fn kdk_block(
 ) -> PassStats {
     let two_rin = 2.0 * d.inner_radius;
     let rin = d.inner_radius;
-    let grav = d.grav;
-    let lam = d.lambda;
+    let (grav, lam) = (d.grav, d.lambda);
     let mut density = [0.0f64; BLOCK];
     let density = &mut density[..radius.len()];
     let mut reflections = 0u64;
@@ -433,40 +449,36 @@ fn kdk_block(
         *r = x;
         *q = gg * inv;
     }
-    let mut stats = reduce_block(radius, velocity, accel, density, prev);
-    stats.reflections = reflections;
-    stats
-}
-
-/// Maxima of the step criteria over a block and whether its radii (after `prev`) are ordered.
-#[inline(always)]
-fn reduce_block(
-    radius: &[f64],
-    velocity: &[f64],
-    accel: &[f64],
-    density: &[f64],
-    prev: f64,
-) -> PassStats {
-    let density = lane_max(density, |q| q);
-    let speed = lane_max(velocity, f64::abs);
-    let accel = lane_max(accel, f64::abs);
-    let inner = radius
-        .iter()
-        .zip(&radius[1..])
-        .fold(0u64, |n, (&a, &b)| n + u64::from(b < a));
     PassStats {
         maxima: StepMaxima {
-            density,
-            speed,
-            accel,
+            density: lane_max(density, |q| q),
+            speed: lane_max(velocity, f64::abs),
+            accel: lane_max(accel, f64::abs),
             approach: 0.0,
         },
-        reflections: 0,
-        disordered: inner > 0 || radius.first().is_some_and(|&r| r < prev),
+        reflections,
+        disorder: descents(radius, prev),
     }
 }
 
-/// Lanes of the reductions: four independent maxima the compiler keeps in vector registers.
+/// The first and last offset i with r̃_i < r̃_{i−1} (r̃_{−1} = `prev`), if any.
+#[inline(always)]
+fn descents(radius: &[f64], prev: f64) -> Option<(usize, usize)> {
+    let inner = radius
+        .iter()
+        .zip(&radius[1..])
+        .fold(0u32, |n, (&a, &b)| n + u32::from(b < a));
+    let edge = radius.first().is_some_and(|&r| r < prev);
+    if inner == 0 && !edge {
+        return None;
+    }
+    let descent = |i: &usize| radius[*i] < if *i == 0 { prev } else { radius[*i - 1] };
+    let first = (0..radius.len()).find(descent)?;
+    let last = (0..radius.len()).rfind(descent)?;
+    Some((first, last))
+}
+
+/// Lanes of the reductions: four independent maxima the compiler keeps in one vector register.
 const LANES: usize = 4;
 
 /// max over `values` of `f(value)` (all ≥ 0), by per-lane compare-and-select.
