@@ -27,6 +27,7 @@
 //! step there and switches to block steps only where Σ τ_min/τ_i / N < [`TO_BLOCK`].
 
 use crate::integrator::{Dynamics, EventCounts, StepRule};
+use crate::order::{self, Descents};
 use crate::run::{Outcome, View};
 use crate::system::{ShellSystem, code_energies};
 
@@ -34,7 +35,7 @@ use crate::system::{ShellSystem, code_energies};
 const TICK_BITS: u32 = 40;
 /// Number of levels 0..=TICK_BITS.
 const LEVELS: usize = TICK_BITS as usize + 1;
-/// Ranks per block of the drift's order check: a re-sort starts at the first broken block.
+/// Ranks per chunk of the drift's order check (see [`Descents::scan`]).
 const SORT_BLOCK: usize = 256;
 /// A base step spans at least 2^MIN_DEPTH finest steps, so that its O(N) set-up (all own
 /// steps, levels, opening kicks) is spread over many events even when all shells need
@@ -81,8 +82,8 @@ pub(crate) struct BlockSystem {
     own: Vec<f64>,
     /// Step of each level in the current base step, Δ·2^{−k} (exact).
     step: [f64; LEVELS],
-    /// Per-block (of [`SORT_BLOCK`] ranks) "order broken by the last drift" flags.
-    disordered: Vec<bool>,
+    /// Scratch: where the last drift broke the radius order (scanned per [`SORT_BLOCK`] ranks).
+    descents: Descents,
     dynamics: Dynamics,
     rule: StepRule,
     time: f64,
@@ -114,7 +115,7 @@ impl BlockSystem {
             moves: Vec::new(),
             own: vec![0.0; n],
             step: [0.0; LEVELS],
-            disordered: vec![false; n.div_ceil(SORT_BLOCK)],
+            descents: Descents::default(),
             dynamics: s.dynamics,
             rule: s.rule,
             time: s.time,
@@ -314,59 +315,22 @@ impl BlockSystem {
         }
     }
 
-    /// Restores the radius order of the ranks below `hi`: the order check is reduced per
-    /// block so that the insertion sort starts at the first broken block.
+    /// Restores the radius order of the ranks below `hi`, keeping the id → rank map; each
+    /// adjacent exchange is a crossing.
     fn restore_order(&mut self, hi: usize) {
-        let mut first = None;
-        for (b, chunk) in self.radius[..hi].chunks(SORT_BLOCK).enumerate() {
-            let lo = b * SORT_BLOCK;
-            let edge = lo > 0 && chunk[0] < self.radius[lo - 1];
-            let inner = chunk
-                .iter()
-                .zip(&chunk[1..])
-                .fold(0u32, |c, (&a, &b)| c + u32::from(b < a));
-            self.disordered[b] = edge || inner > 0;
-            if first.is_none() && self.disordered[b] {
-                first = Some(b);
-            }
+        self.descents.clear();
+        self.descents.scan_all(&self.radius[..hi], SORT_BLOCK);
+        if self.descents.is_empty() {
+            return;
         }
-        if let Some(b) = first {
-            let last = self.disordered[..hi.div_ceil(SORT_BLOCK)]
-                .iter()
-                .rposition(|&d| d)
-                .unwrap_or(b);
-            self.sort(b, last, hi);
-        }
-    }
-
-    /// Insertion sort by radius of the ranks below `n`, from block `first_block` on, keeping
-    /// the id → rank map; each adjacent swap is a crossing. Past the last flagged block the
-    /// first element in place ends it (the tail was pairwise ordered).
-    fn sort(&mut self, first_block: usize, last_block: usize, n: usize) {
-        let flagged_end = ((last_block + 1) * SORT_BLOCK).min(n);
-        for i in (first_block * SORT_BLOCK).max(1)..n {
-            let r = self.radius[i];
-            if r >= self.radius[i - 1] {
-                if i >= flagged_end {
-                    break;
-                }
-                continue;
+        let (velocity, id, rank_of) = (&mut self.velocity, &mut self.id, &mut self.rank_of);
+        self.counts.crossings += order::restore(&mut self.radius[..hi], &self.descents, |j, i| {
+            order::lift(velocity, j, i);
+            order::lift(id, j, i);
+            for (k, &s) in id.iter().enumerate().take(i + 1).skip(j) {
+                rank_of[s as usize] = k as u32;
             }
-            let (v, id) = (self.velocity[i], self.id[i]);
-            let mut j = i;
-            while j > 0 && self.radius[j - 1] > r {
-                self.radius[j] = self.radius[j - 1];
-                self.velocity[j] = self.velocity[j - 1];
-                self.id[j] = self.id[j - 1];
-                self.rank_of[self.id[j] as usize] = j as u32;
-                j -= 1;
-            }
-            self.radius[j] = r;
-            self.velocity[j] = v;
-            self.id[j] = id;
-            self.rank_of[id as usize] = j as u32;
-            self.counts.crossings += (i - j) as u64;
-        }
+        });
     }
 
     /// Closing (and, unless `closing`, opening) half kicks of the shells due at tick `now`.

@@ -15,9 +15,10 @@
 //! the new acceleration, the closing kick and the maxima that set the next step. With
 //! thick-shell softening a separate, unfused step is taken instead (`step_softened`).
 
+use crate::order::{self, Descents};
 use crate::soften;
 
-/// Shells per block of the step-size maxima: a re-sorted range only re-reduces its blocks.
+/// Shells per block of the fused pass: its descents are scanned while it is still in L1.
 const BLOCK: usize = 128;
 
 /// The constants of the equations of motion in code units.
@@ -41,6 +42,14 @@ impl Dynamics {
     pub(crate) fn acceleration(&self, rank: usize, r: f64) -> f64 {
         let inv = 1.0 / r;
         self.lambda * r - self.grav * (rank as f64 + 1.0) * inv * inv
+    }
+
+    /// K m̃/r̃³ for the shell with `count` = rank + 1 shells at or inside it, at radius `r`:
+    /// the inverse square of its dynamical time up to π/2.
+    #[inline(always)]
+    pub(crate) fn density(&self, count: i32, r: f64) -> f64 {
+        let inv = 1.0 / r;
+        self.grav * f64::from(count) * inv * inv * inv
     }
 }
 
@@ -105,9 +114,6 @@ impl StepRule {
 struct PassStats {
     maxima: StepMaxima,
     reflections: u64,
-    /// First and last offset i in the block with r̃_i < r̃_{i−1} (offset 0 compares with the
-    /// shell below the block), or `None` if the block continues the order.
-    disorder: Option<(usize, usize)>,
 }
 
 /// The shells in structure-of-arrays form, sorted by radius, with synchronised velocities.
@@ -121,15 +127,10 @@ pub(crate) struct ShellArrays {
     pub accel: Vec<f64>,
     /// The initial index (0 = innermost at the start) of the shell at each rank.
     pub id: Vec<u32>,
-    /// Per-block maxima of the step criteria.
-    block_max: Vec<StepMaxima>,
-    /// Scratch: rank ranges [first, last] of the last drift's descents r̃_i < r̃_{i−1}, ascending;
-    /// between them the radii were pairwise ordered.
-    disorder: Vec<(usize, usize)>,
+    /// Scratch: where the last drift broke the radius order.
+    descents: Descents,
     /// Scratch: merged rank ranges [lo, hi] that moved in the last re-sort.
     moved: Vec<(usize, usize)>,
-    /// Scratch: blocks whose maxima the re-sort invalidated.
-    stale: Vec<bool>,
 }
 
 /// Counters of the events of a run.
@@ -150,21 +151,14 @@ impl ShellArrays {
             .enumerate()
             .map(|(k, &r)| dynamics.acceleration(k, r))
             .collect();
-        let blocks = n.div_ceil(BLOCK);
-        let mut arrays = ShellArrays {
+        ShellArrays {
             radius,
             velocity,
             accel,
             id: (0..n as u32).collect(),
-            block_max: vec![StepMaxima::default(); blocks],
-            disorder: Vec::new(),
+            descents: Descents::default(),
             moved: Vec::new(),
-            stale: vec![false; blocks],
-        };
-        for b in 0..blocks {
-            arrays.reduce_block(b, dynamics);
         }
-        arrays
     }
 
     /// Number of shells.
@@ -172,30 +166,15 @@ impl ShellArrays {
         self.radius.len()
     }
 
-    /// Maxima of the step criteria over all shells.
-    pub(crate) fn maxima(&self) -> StepMaxima {
-        self.block_max
-            .iter()
-            .fold(StepMaxima::default(), |a, &b| a.merge(b))
-    }
-
-    /// Recomputes the maxima of block `b` from the stored state.
-    fn reduce_block(&mut self, b: usize, dynamics: &Dynamics) {
-        let lo = b * BLOCK;
-        let hi = (lo + BLOCK).min(self.len());
-        let radius = &self.radius[lo..hi];
-        let mut density = [0.0f64; BLOCK];
-        let density = &mut density[..radius.len()];
-        for ((q, &r), count) in density.iter_mut().zip(radius).zip(lo as i32 + 1..) {
-            let inv = 1.0 / r;
-            *q = dynamics.grav * f64::from(count) * inv * inv * inv;
-        }
-        self.block_max[b] = StepMaxima {
-            density: lane_max(density, |q| q),
-            speed: lane_max(&self.velocity[lo..hi], f64::abs),
-            accel: lane_max(&self.accel[lo..hi], f64::abs),
+    /// Maxima of the step criteria over all shells, from the stored state.
+    pub(crate) fn maxima(&self, dynamics: &Dynamics) -> StepMaxima {
+        let counts = 1..=self.len() as i32;
+        StepMaxima {
+            density: max_abs(counts.zip(&self.radius).map(|(k, &r)| dynamics.density(k, r))),
+            speed: max_abs(self.velocity.iter().copied()),
+            accel: max_abs(self.accel.iter().copied()),
             approach: 0.0,
-        };
+        }
     }
 
     /// One KDK step of length `dt` for all shells; returns the maxima for the next step.
@@ -211,33 +190,26 @@ impl ShellArrays {
         let half = 0.5 * dt;
         let n = self.len();
         let mut total = StepMaxima::default();
-        self.disorder.clear();
+        self.descents.clear();
         let mut prev = f64::NEG_INFINITY;
-        let blocks = self.block_max.len();
-        for b in 0..blocks {
-            let lo = b * BLOCK;
+        for lo in (0..n).step_by(BLOCK) {
             let hi = (lo + BLOCK).min(n);
             let stats = kdk_block(
                 &mut self.radius[lo..hi],
                 &mut self.velocity[lo..hi],
                 &mut self.accel[lo..hi],
                 lo,
-                prev,
                 dt,
                 half,
                 dynamics,
             );
+            self.descents.scan(&self.radius[lo..hi], lo, prev);
             prev = self.radius[hi - 1];
-            self.block_max[b] = stats.maxima;
-            if let Some((first, last)) = stats.disorder {
-                self.disorder.push((lo + first, lo + last));
-            }
             events.reflections += stats.reflections;
             total = total.merge(stats.maxima);
         }
-        if !self.disorder.is_empty() {
-            self.restore_order(half, dynamics, events);
-            total = self.maxima();
+        if !self.descents.is_empty() {
+            total = total.merge(self.restore_order(half, dynamics, events));
         }
         total
     }
@@ -248,7 +220,7 @@ impl ShellArrays {
         let m = soften::accelerations(&self.radius, &self.velocity, &mut self.accel, dynamics);
         StepMaxima {
             density: m.density,
-            speed: lane_max(&self.velocity, f64::abs),
+            speed: max_abs(self.velocity.iter().copied()),
             accel: m.accel,
             approach: m.approach,
         }
@@ -257,8 +229,8 @@ impl ShellArrays {
     /// One KDK step of length `dt` with thick-shell softening; returns the next maxima.
     ///
     /// Kept apart from the fused thin-shell pass: the softened force needs the new radius
-    /// order of the neighbours, so the passes are kick + drift, a full insertion sort
-    /// (O(N + crossings)), the softened force and the closing kick.
+    /// order of the neighbours, so the passes are kick + drift, the insertion sort, the
+    /// softened force and the closing kick.
     pub(crate) fn step_softened(
         &mut self,
         dt: f64,
@@ -284,24 +256,13 @@ impl ShellArrays {
                 *v = vh;
             }
         }
-        for i in 1..self.len() {
-            let r = self.radius[i];
-            if r >= self.radius[i - 1] {
-                continue;
-            }
-            let (v, id) = (self.velocity[i], self.id[i]);
-            let mut j = i;
-            while j > 0 && self.radius[j - 1] > r {
-                self.radius[j] = self.radius[j - 1];
-                self.velocity[j] = self.velocity[j - 1];
-                self.id[j] = self.id[j - 1];
-                j -= 1;
-            }
-            self.radius[j] = r;
-            self.velocity[j] = v;
-            self.id[j] = id;
-            events.crossings += (i - j) as u64;
-        }
+        self.descents.clear();
+        self.descents.scan_all(&self.radius, BLOCK);
+        let (velocity, id) = (&mut self.velocity, &mut self.id);
+        events.crossings += order::restore(&mut self.radius, &self.descents, |j, i| {
+            order::lift(velocity, j, i);
+            order::lift(id, j, i);
+        });
         let m = soften::accelerations(&self.radius, &self.velocity, &mut self.accel, dynamics);
         let mut speed = 0.0f64;
         for (v, &g) in self.velocity.iter_mut().zip(&self.accel) {
@@ -316,46 +277,33 @@ impl ShellArrays {
         }
     }
 
-    /// Insertion sort over the disordered ranges, then the rank-dependent fix-ups.
+    /// Insertion sort over the drift's descents, then the rank-dependent fix-ups.
     ///
-    /// Each descent range of the drift is sorted in; past its end only the shells that are
-    /// still below the sorted prefix move, and the first one in place ends the run up to the
-    /// next range (the radii there were pairwise ordered). Moving the shell at `i` down to `j`
-    /// shifts the shells in [j, i] by one rank, so only those get their acceleration (and the
-    /// closing half kick, which used the stale rank) redone; the ranges are merged as they
-    /// come and their blocks re-reduced.
-    fn restore_order(&mut self, half: f64, dynamics: &Dynamics, events: &mut EventCounts) {
-        let n = self.len();
+    /// Moving the shell at `i` down to `j` shifts the shells in [j, i] by one rank, so only
+    /// those get their acceleration (and the closing half kick, which used the stale rank)
+    /// redone; the ranges are merged as they come. Returns the maxima of the step criteria
+    /// over the redone shells: the step rule takes the larger of a re-ranked shell's values
+    /// before and after, which never gives a longer step than the exact rule and spares a
+    /// pass over all shells after every re-sort.
+    fn restore_order(
+        &mut self,
+        half: f64,
+        dynamics: &Dynamics,
+        events: &mut EventCounts,
+    ) -> StepMaxima {
         let ShellArrays {
             radius,
             velocity,
             accel,
             id,
-            disorder,
+            descents,
             moved,
-            ..
         } = self;
         moved.clear();
-        let mut crossings = 0u64;
-        let mut sink = |i: usize| -> bool {
-            let r = radius[i];
-            if r >= radius[i - 1] {
-                return false;
-            }
-            let (v, g, s) = (velocity[i], accel[i], id[i]);
-            let mut j = i;
-            while j > 0 && radius[j - 1] > r {
-                radius[j] = radius[j - 1];
-                velocity[j] = velocity[j - 1];
-                accel[j] = accel[j - 1];
-                id[j] = id[j - 1];
-                j -= 1;
-            }
-            radius[j] = r;
-            velocity[j] = v;
-            accel[j] = g;
-            id[j] = s;
-            crossings += (i - j) as u64;
+        let crossings = order::restore(radius, descents, |j, i| {
+            order::lift(velocity, j, i);
+            order::lift(accel, j, i);
+            order::lift(id, j, i);
             let (mut lo, mut hi) = (j, i);
             while let Some(&(plo, phi)) = moved.last() {
                 if phi + 1 < lo {
@@ -366,56 +314,38 @@ impl ShellArrays {
                 moved.pop();
             }
             moved.push((lo, hi));
-            true
-        };
-        let mut next = 1;
-        for &(first, last) in disorder.iter() {
-            while next < first && sink(next) {
-                next += 1;
-            }
-            for i in first.max(next)..=last {
-                sink(i);
-            }
-            next = next.max(last + 1);
-        }
-        while next < n && sink(next) {
-            next += 1;
-        }
+        });
         events.crossings += crossings;
+        let mut redone = StepMaxima::default();
         for &(lo, hi) in moved.iter() {
             for k in lo..=hi {
-                let g_new = dynamics.acceleration(k, radius[k]);
+                let r = radius[k];
+                let g_new = dynamics.acceleration(k, r);
                 velocity[k] += (g_new - accel[k]) * half;
                 accel[k] = g_new;
-            }
-            for b in lo / BLOCK..=hi / BLOCK {
-                self.stale[b] = true;
-            }
-        }
-        for b in 0..self.stale.len() {
-            if self.stale[b] {
-                self.reduce_block(b, dynamics);
-                self.stale[b] = false;
+                redone = redone.merge(StepMaxima {
+                    density: dynamics.density(k as i32 + 1, r),
+                    speed: velocity[k].abs(),
+                    accel: g_new.abs(),
+                    approach: 0.0,
+                });
             }
         }
+        redone
     }
 }
 
 /// The fused KDK pass over one block of at most [`BLOCK`] ranks starting at `rank0`.
 ///
-/// `prev` is the new radius of the shell just below the block (−∞ for the first block).
-/// Phase 1 is an element-wise loop the compiler vectorises (its only loop-carried value is the
-/// reflection count); phase 2 reduces the block, still in L1, to the maxima of the step
-/// criteria, [`LANES`] shells at a time with one maximum per lane, and phase 3 checks the
-/// radius order; both are vectorisable too.
-#[allow(clippy::too_many_arguments)]
+/// One element-wise loop the compiler vectorises: its loop-carried values are the reflection
+/// count and the maxima of the step criteria, all integer reductions. The caller then scans
+/// the block, still in L1, for descents of the radius order.
 #[inline(always)]
 fn kdk_block(
     radius: &mut [f64],
     velocity: &mut [f64],
     accel: &mut [f64],
     rank0: usize,
-    prev: f64,
     dt: f64,
     half: f64,
     d: &Dynamics,
@@ -423,16 +353,16 @@ fn kdk_block(
     let two_rin = 2.0 * d.inner_radius;
     let rin = d.inner_radius;
     let (grav, lam) = (d.grav, d.lambda);
-    let mut density = [0.0f64; BLOCK];
-    let density = &mut density[..radius.len()];
+    // Maxima of non-negative floats as the maxima of their bit patterns, as in `max_abs`
+    // (a NaN would win and propagate).
+    let (mut density, mut speed, mut acc) = (0u64, 0u64, 0u64);
     let mut reflections = 0u64;
     // Ranks as i32 (N < 2³¹ is checked at construction): i32 → f64 converts in vector lanes.
     let first = rank0 as i32 + 1;
-    for ((((r, v), g), q), count) in radius
+    for (((r, v), g), count) in radius
         .iter_mut()
         .zip(velocity.iter_mut())
         .zip(accel.iter_mut())
-        .zip(density.iter_mut())
         .zip(first..)
     {
         let vh = *v + *g * half;
@@ -444,57 +374,28 @@ fn kdk_block(
         let inv = 1.0 / x;
         let gg = grav * f64::from(count) * inv * inv;
         let gn = lam * x - gg;
-        *v = vh + gn * half;
+        let vn = vh + gn * half;
+        *v = vn;
         *g = gn;
         *r = x;
-        *q = gg * inv;
+        density = density.max((gg * inv).to_bits());
+        speed = speed.max(vn.abs().to_bits());
+        acc = acc.max(gn.abs().to_bits());
     }
     PassStats {
         maxima: StepMaxima {
-            density: lane_max(density, |q| q),
-            speed: lane_max(velocity, f64::abs),
-            accel: lane_max(accel, f64::abs),
+            density: f64::from_bits(density),
+            speed: f64::from_bits(speed),
+            accel: f64::from_bits(acc),
             approach: 0.0,
         },
         reflections,
-        disorder: descents(radius, prev),
     }
 }
 
-/// The first and last offset i with r̃_i < r̃_{i−1} (r̃_{−1} = `prev`), if any.
+/// max |x| over `values` (0 when empty), as the maximum of the bit patterns of |x|, which
+/// order like the values: an integer reduction the compiler vectorises.
 #[inline(always)]
-fn descents(radius: &[f64], prev: f64) -> Option<(usize, usize)> {
-    let inner = radius
-        .iter()
-        .zip(&radius[1..])
-        .fold(0u32, |n, (&a, &b)| n + u32::from(b < a));
-    let edge = radius.first().is_some_and(|&r| r < prev);
-    if inner == 0 && !edge {
-        return None;
-    }
-    let descent = |i: &usize| radius[*i] < if *i == 0 { prev } else { radius[*i - 1] };
-    let first = (0..radius.len()).find(descent)?;
-    let last = (0..radius.len()).rfind(descent)?;
-    Some((first, last))
-}
-
-/// Lanes of the reductions: four independent maxima the compiler keeps in one vector register.
-const LANES: usize = 4;
-
-/// max over `values` of `f(value)` (all ≥ 0), by per-lane compare-and-select.
-#[inline(always)]
-fn lane_max(values: &[f64], f: impl Fn(f64) -> f64) -> f64 {
-    let mut lanes = [0.0f64; LANES];
-    let (chunks, tail) = values.as_chunks::<LANES>();
-    for c in chunks {
-        for l in 0..LANES {
-            let x = f(c[l]);
-            lanes[l] = if x > lanes[l] { x } else { lanes[l] };
-        }
-    }
-    for &v in tail {
-        let x = f(v);
-        lanes[0] = if x > lanes[0] { x } else { lanes[0] };
-    }
-    lanes.iter().fold(0.0f64, |m, &x| m.max(x))
+fn max_abs(values: impl Iterator<Item = f64>) -> f64 {
+    f64::from_bits(values.fold(0u64, |m, x| m.max(x.abs().to_bits())))
 }

@@ -28,6 +28,7 @@ mod config;
 mod error;
 mod initial;
 mod integrator;
+mod order;
 mod run;
 mod soften;
 mod stepper;

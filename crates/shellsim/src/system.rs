@@ -53,7 +53,7 @@ impl ShellSystem {
         let maxima = if dynamics.softening > 0.0 {
             arrays.soft_forces(&dynamics)
         } else {
-            arrays.maxima()
+            arrays.maxima(&dynamics)
         };
         ShellSystem {
             arrays,

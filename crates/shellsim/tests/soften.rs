@@ -27,46 +27,56 @@ fn rel(a: f64, b: f64) -> f64 {
 #[test]
 fn vanishing_width_reproduces_the_thin_shell_steps() {
     // w = 10⁻¹⁴ ≪ every shell spacing, and n_cross = 10⁻³⁰ so that the crossing step never
-    // binds: the softened path (separate passes, force after the sort) must give the
-    // thin-shell steps up to rounding. 3000 steps from t₀ (36 crossings, 7 bounces): the
-    // radii agree to 6e-15 (seen). Rounding differences grow exponentially through the
-    // crossings (2e-11 after 10⁴ steps: the shell system is chaotic), so whole runs are
-    // compared by their energy error instead (next test).
+    // binds: from the same state, the softened path (separate passes, force after the sort)
+    // must take the thin-shell step up to rounding. Checked one step at a time from each of
+    // the first 3000 states of a thin run from t₀ (36 crossings, 7 bounces), because the two
+    // paths choose later steps from differently reduced maxima (the thin path keeps the
+    // larger of a re-ranked shell's values before and after its re-sort), and rounding
+    // differences grow exponentially through the crossings (the shell system is chaotic).
     const THIN_LIMIT: f64 = 1e-12;
     const STEPS: u64 = 3000;
     let cosmo = Cosmology::with_densities(0.27, 0.73).expect("ΛCDM (0.27, 0.73)");
     let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
     let profile = PowerLaw::new(1.0, 3.0).expect("profile");
-    let make = |softening, crossing_steps| {
-        let config = ShellConfig {
-            start: StartRule::Paper,
-            softening,
-            crossing_steps,
-            ..ShellConfig::with_resolution(300, 1e-3)
-        };
-        let mut s = ShellIntegrator::new(&cosmo, &profile, seed, &config).expect("start");
-        s.advance(STEPS);
-        s
+    let config = |softening, crossing_steps| ShellConfig {
+        start: StartRule::Paper,
+        softening,
+        crossing_steps,
+        ..ShellConfig::with_resolution(300, 1e-3)
     };
-    let (thin, soft) = (make(0.0, 16.0), make(1e-14, 1e-30));
+    let (thin_config, soft_config) = (config(0.0, 16.0), config(1e-14, 1e-30));
+    let mut thin = ShellIntegrator::new(&cosmo, &profile, seed, &thin_config).expect("start");
+    let mut worst = 0.0f64;
+    for _ in 0..STEPS {
+        let state = shellsim::StartState {
+            time: thin.time(),
+            ..thin.start()
+        };
+        let from = |config: &ShellConfig| {
+            let radius = thin.radius().to_vec();
+            ShellIntegrator::from_state(&cosmo, state, radius, thin.velocity(), config)
+                .expect("same state")
+        };
+        let (mut fresh, mut soft) = (from(&thin_config), from(&soft_config));
+        fresh.step();
+        soft.step();
+        assert_eq!(soft.crossings(), fresh.crossings());
+        assert_eq!(soft.reflections(), fresh.reflections());
+        assert!(rel(soft.time(), fresh.time()) < THIN_LIMIT);
+        for (a, b) in soft.radius().iter().zip(fresh.radius()) {
+            worst = worst.max(rel(*a, *b));
+        }
+        let (a, b) = (soft.energies().total(), fresh.energies().total());
+        assert!(rel(a, b) < THIN_LIMIT, "{a} vs {b}");
+        thin.step();
+    }
     assert!(
         thin.crossings() > 0 && thin.reflections() > 0,
         "{} {}",
         thin.crossings(),
         thin.reflections()
     );
-    assert_eq!(soft.crossings(), thin.crossings());
-    assert_eq!(soft.reflections(), thin.reflections());
-    assert!(rel(soft.time(), thin.time()) < THIN_LIMIT);
-    let worst = soft
-        .radius()
-        .iter()
-        .zip(thin.radius())
-        .map(|(a, b)| rel(*a, *b))
-        .fold(0.0f64, f64::max);
     assert!(worst < THIN_LIMIT, "{worst:e}");
-    let (a, b) = (soft.energies().total(), thin.energies().total());
-    assert!(rel(a, b) < THIN_LIMIT, "{a} vs {b}");
 }
 
 #[test]
