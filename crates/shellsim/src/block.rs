@@ -27,7 +27,7 @@
 //! step there and switches to block steps only where Σ τ_min/τ_i / N < [`TO_BLOCK`].
 
 use crate::integrator::{Dynamics, EventCounts, StepRule};
-use crate::order::{self, Descents};
+use crate::order::{self, Descents, Payload};
 use crate::run::{Outcome, View};
 use crate::system::{ShellSystem, code_energies};
 
@@ -84,6 +84,9 @@ pub(crate) struct BlockSystem {
     step: [f64; LEVELS],
     /// Scratch: where the last drift broke the radius order (scanned per [`SORT_BLOCK`] ranks).
     descents: Descents,
+    /// Scratch: the rank ranges the last re-sort changed (not needed here: the due shells
+    /// take their rank at their kick).
+    reranked: Vec<(usize, usize)>,
     dynamics: Dynamics,
     rule: StepRule,
     time: f64,
@@ -116,6 +119,7 @@ impl BlockSystem {
             own: vec![0.0; n],
             step: [0.0; LEVELS],
             descents: Descents::default(),
+            reranked: Vec::new(),
             dynamics: s.dynamics,
             rule: s.rule,
             time: s.time,
@@ -323,14 +327,18 @@ impl BlockSystem {
         if self.descents.is_empty() {
             return;
         }
-        let (velocity, id, rank_of) = (&mut self.velocity, &mut self.id, &mut self.rank_of);
-        self.counts.crossings += order::restore(&mut self.radius[..hi], &self.descents, |j, i| {
-            order::lift(velocity, j, i);
-            order::lift(id, j, i);
-            for (k, &s) in id.iter().enumerate().take(i + 1).skip(j) {
-                rank_of[s as usize] = k as u32;
-            }
-        });
+        let mut payload = Ranked {
+            velocity: &mut self.velocity,
+            id: &mut self.id,
+            rank_of: &mut self.rank_of,
+        };
+        self.reranked.clear();
+        self.counts.crossings += order::restore(
+            &mut self.radius[..hi],
+            &self.descents,
+            &mut payload,
+            &mut self.reranked,
+        );
     }
 
     /// Closing (and, unless `closing`, opening) half kicks of the shells due at tick `now`.
@@ -587,5 +595,31 @@ impl BlockRun {
         o.crossings += self.done.crossings;
         o.reflections += self.done.reflections;
         o
+    }
+}
+
+/// The arrays that follow the radii in the block scheme, with the id → rank map.
+struct Ranked<'a> {
+    velocity: &'a mut [f64],
+    id: &'a mut [u32],
+    rank_of: &'a mut [u32],
+}
+
+impl Payload for Ranked<'_> {
+    #[inline(always)]
+    fn exchange(&mut self, i: usize, swap: bool) {
+        order::exchange(self.velocity, i, swap);
+        order::exchange(self.id, i, swap);
+        self.rank_of[self.id[i - 1] as usize] = (i - 1) as u32;
+        self.rank_of[self.id[i] as usize] = i as u32;
+    }
+
+    #[inline(always)]
+    fn lift(&mut self, j: usize, i: usize) {
+        order::lift(self.velocity, j, i);
+        order::lift(self.id, j, i);
+        for (k, &s) in self.id.iter().enumerate().take(i + 1).skip(j) {
+            self.rank_of[s as usize] = k as u32;
+        }
     }
 }

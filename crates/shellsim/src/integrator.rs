@@ -129,7 +129,7 @@ pub(crate) struct ShellArrays {
     pub id: Vec<u32>,
     /// Scratch: where the last drift broke the radius order.
     descents: Descents,
-    /// Scratch: merged rank ranges [lo, hi] that moved in the last re-sort.
+    /// Scratch: rank ranges [lo, hi] re-ranked by the last re-sort.
     moved: Vec<(usize, usize)>,
 }
 
@@ -170,7 +170,11 @@ impl ShellArrays {
     pub(crate) fn maxima(&self, dynamics: &Dynamics) -> StepMaxima {
         let counts = 1..=self.len() as i32;
         StepMaxima {
-            density: max_abs(counts.zip(&self.radius).map(|(k, &r)| dynamics.density(k, r))),
+            density: max_abs(
+                counts
+                    .zip(&self.radius)
+                    .map(|(k, &r)| dynamics.density(k, r)),
+            ),
             speed: max_abs(self.velocity.iter().copied()),
             accel: max_abs(self.accel.iter().copied()),
             approach: 0.0,
@@ -258,11 +262,14 @@ impl ShellArrays {
         }
         self.descents.clear();
         self.descents.scan_all(&self.radius, BLOCK);
-        let (velocity, id) = (&mut self.velocity, &mut self.id);
-        events.crossings += order::restore(&mut self.radius, &self.descents, |j, i| {
-            order::lift(velocity, j, i);
-            order::lift(id, j, i);
-        });
+        let mut payload = (&mut self.velocity[..], &mut self.id[..]);
+        self.moved.clear();
+        events.crossings += order::restore(
+            &mut self.radius,
+            &self.descents,
+            &mut payload,
+            &mut self.moved,
+        );
         let m = soften::accelerations(&self.radius, &self.velocity, &mut self.accel, dynamics);
         let mut speed = 0.0f64;
         for (v, &g) in self.velocity.iter_mut().zip(&self.accel) {
@@ -279,12 +286,12 @@ impl ShellArrays {
 
     /// Insertion sort over the drift's descents, then the rank-dependent fix-ups.
     ///
-    /// Moving the shell at `i` down to `j` shifts the shells in [j, i] by one rank, so only
-    /// those get their acceleration (and the closing half kick, which used the stale rank)
-    /// redone; the ranges are merged as they come. Returns the maxima of the step criteria
-    /// over the redone shells: the step rule takes the larger of a re-ranked shell's values
-    /// before and after, which never gives a longer step than the exact rule and spares a
-    /// pass over all shells after every re-sort.
+    /// Only the shells in the re-ranked ranges get their acceleration (and the closing half
+    /// kick, which used the stale rank) redone; for a shell there whose rank did not change
+    /// the redo changes nothing, bit for bit. Returns the maxima of the step criteria over
+    /// the redone shells: the step rule takes the larger of a re-ranked shell's values before
+    /// and after, which never gives a longer step than the exact rule and spares a pass over
+    /// all shells after every re-sort.
     fn restore_order(
         &mut self,
         half: f64,
@@ -300,21 +307,8 @@ impl ShellArrays {
             moved,
         } = self;
         moved.clear();
-        let crossings = order::restore(radius, descents, |j, i| {
-            order::lift(velocity, j, i);
-            order::lift(accel, j, i);
-            order::lift(id, j, i);
-            let (mut lo, mut hi) = (j, i);
-            while let Some(&(plo, phi)) = moved.last() {
-                if phi + 1 < lo {
-                    break;
-                }
-                lo = lo.min(plo);
-                hi = hi.max(phi);
-                moved.pop();
-            }
-            moved.push((lo, hi));
-        });
+        let mut payload = (&mut velocity[..], &mut accel[..], &mut id[..]);
+        let crossings = order::restore(radius, descents, &mut payload, moved);
         events.crossings += crossings;
         let mut redone = StepMaxima::default();
         for &(lo, hi) in moved.iter() {

@@ -9,7 +9,8 @@
 /// Scratch ranges of descents, filled by [`Descents::scan`] and consumed by [`restore`].
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Descents {
-    ranges: Vec<(usize, usize)>,
+    /// (first, last, descents within the chunk), ascending.
+    ranges: Vec<(usize, usize, u32)>,
 }
 
 impl Descents {
@@ -43,7 +44,8 @@ impl Descents {
             (0..radius.len()).find(descent),
             (0..radius.len()).rfind(descent),
         ) {
-            self.ranges.push((lo + first, lo + last));
+            self.ranges
+                .push((lo + first, lo + last, inner + u32::from(edge)));
         }
     }
 
@@ -57,6 +59,52 @@ impl Descents {
     }
 }
 
+/// The arrays that move with the radii, shell by shell.
+pub(crate) trait Payload {
+    /// Exchanges ranks i − 1 and i if `exchange` (without a branch).
+    fn exchange(&mut self, i: usize, exchange: bool);
+    /// Moves rank i down to rank `j < i`, shifting ranks j..i up by one.
+    fn lift(&mut self, j: usize, i: usize);
+}
+
+/// Velocities and ids of the softened step.
+impl Payload for (&mut [f64], &mut [u32]) {
+    #[inline(always)]
+    fn exchange(&mut self, i: usize, swap: bool) {
+        exchange(self.0, i, swap);
+        exchange(self.1, i, swap);
+    }
+    #[inline(always)]
+    fn lift(&mut self, j: usize, i: usize) {
+        lift(self.0, j, i);
+        lift(self.1, j, i);
+    }
+}
+
+/// Velocities, accelerations and ids of the fused thin-shell step.
+impl Payload for (&mut [f64], &mut [f64], &mut [u32]) {
+    #[inline(always)]
+    fn exchange(&mut self, i: usize, swap: bool) {
+        exchange(self.0, i, swap);
+        exchange(self.1, i, swap);
+        exchange(self.2, i, swap);
+    }
+    #[inline(always)]
+    fn lift(&mut self, j: usize, i: usize) {
+        lift(self.0, j, i);
+        lift(self.1, j, i);
+        lift(self.2, j, i);
+    }
+}
+
+/// Exchanges `a[i − 1]` and `a[i]` if `exchange`, by selects rather than a branch.
+#[inline(always)]
+pub(crate) fn exchange<T: Copy>(a: &mut [T], i: usize, exchange: bool) {
+    let (x, y) = (a[i - 1], a[i]);
+    a[i - 1] = if exchange { y } else { x };
+    a[i] = if exchange { x } else { y };
+}
+
 /// Moves `a[i]` down to rank `j ≤ i`, shifting `a[j..i]` up by one.
 #[inline(always)]
 pub(crate) fn lift<T: Copy>(a: &mut [T], j: usize, i: usize) {
@@ -67,46 +115,77 @@ pub(crate) fn lift<T: Copy>(a: &mut [T], j: usize, i: usize) {
     a[j] = x;
 }
 
-/// Sorts `radius` ascending by insertion over the recorded descents; returns the number of
-/// adjacent exchanges (crossings).
+/// Sorts `radius` ascending by insertion over the recorded descents, moving `payload`
+/// alike; returns the number of adjacent exchanges (crossings) and pushes onto `reranked`
+/// ascending, disjoint rank ranges [lo, hi] outside which no shell changed rank.
 ///
-/// After the shell at rank i has moved down to rank j (radius already moved), `moved(j, i)`
-/// lets the caller move its parallel arrays alike ([`lift`]) and note the re-ranked range.
+/// Where shells cross densely (N ≳ 10⁵) about every other shell of a descent range is out
+/// of place, so there the common case, a shell one rank too high, is exchanged by selects:
+/// no branch to mispredict. Only a shell that must sink further takes the insertion loop.
+/// In a sparse range the shells in place are skipped by a branch that is well predicted.
 #[inline(always)]
 pub(crate) fn restore(
     radius: &mut [f64],
     descents: &Descents,
-    mut moved: impl FnMut(usize, usize),
+    payload: &mut impl Payload,
+    reranked: &mut Vec<(usize, usize)>,
 ) -> u64 {
     let n = radius.len();
     let mut crossings = 0u64;
-    // Sinks the shell at i (≥ 1) below the larger radii of the sorted prefix; false if it is
-    // already in place.
-    let mut sink = |i: usize| -> bool {
-        let r = radius[i];
-        if r >= radius[i - 1] {
-            return false;
+    // Puts the shell at i (≥ 1) in place in the sorted prefix below it; returns the lowest
+    // rank it passed (i if it was in place).
+    let mut settle = |radius: &mut [f64], i: usize| -> usize {
+        let (below, r) = (radius[i - 1], radius[i]);
+        let out = r < below;
+        radius[i - 1] = if out { r } else { below };
+        radius[i] = if out { below } else { r };
+        payload.exchange(i, out);
+        crossings += u64::from(out);
+        if !(out && i >= 2 && radius[i - 2] > r) {
+            return i - usize::from(out);
         }
-        let mut j = i - 1;
+        let mut j = i - 2;
         while j > 0 && radius[j - 1] > r {
             j -= 1;
         }
-        lift(radius, j, i);
-        moved(j, i);
-        crossings += (i - j) as u64;
-        true
+        lift(radius, j, i - 1);
+        payload.lift(j, i - 1);
+        crossings += (i - 1 - j) as u64;
+        j
+    };
+    let mut push = |mut lo: usize, mut hi: usize| {
+        if lo >= hi {
+            return;
+        }
+        while let Some(&(plo, phi)) = reranked.last() {
+            if phi + 1 < lo {
+                break;
+            }
+            (lo, hi) = (lo.min(plo), hi.max(phi));
+            reranked.pop();
+        }
+        reranked.push((lo, hi));
     };
     let mut next = 1;
-    for &(first, last) in &descents.ranges {
-        while next < first && sink(next) {
+    for &(first, last, count) in &descents.ranges {
+        while next < first && radius[next] < radius[next - 1] {
+            let j = settle(radius, next);
+            push(j, next);
             next += 1;
         }
+        // A sparse range skips the shells in place by a (well predicted) branch instead.
+        let dense = 4 * count as usize > last - first;
         for i in first.max(next)..=last {
-            sink(i);
+            if dense || radius[i] < radius[i - 1] {
+                let j = settle(radius, i);
+                push(j, i);
+            }
         }
         next = next.max(last + 1);
     }
-    while next < n && sink(next) {
+    while next < n && radius[next] < radius[next - 1] {
+        let j = settle(radius, next);
+        push(j, next);
         next += 1;
     }
     crossings
@@ -116,6 +195,18 @@ pub(crate) fn restore(
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    /// Initial positions, to follow each radius through the sort.
+    struct Ids(Vec<usize>);
+
+    impl Payload for Ids {
+        fn exchange(&mut self, i: usize, exchange: bool) {
+            super::exchange(&mut self.0, i, exchange);
+        }
+        fn lift(&mut self, j: usize, i: usize) {
+            super::lift(&mut self.0, j, i);
+        }
+    }
 
     proptest! {
         /// Small random drifts of a sorted array: the restored order equals a full sort, the
@@ -127,7 +218,7 @@ mod tests {
             chunk in 1usize..70,
         ) {
             let mut radius: Vec<f64> = kicks.iter().enumerate().map(|(i, k)| i as f64 + k).collect();
-            let mut payload: Vec<usize> = (0..radius.len()).collect();
+            let mut payload = Ids((0..radius.len()).collect());
             let inversions = (0..radius.len())
                 .flat_map(|i| (i + 1..radius.len()).map(move |j| (i, j)))
                 .filter(|&(i, j)| radius[j] < radius[i])
@@ -138,10 +229,16 @@ mod tests {
             let mut descents = Descents::default();
             descents.scan_all(&radius, chunk);
             let before = radius.clone();
-            let crossings = restore(&mut radius, &descents, |j, i| lift(&mut payload, j, i));
+            let mut reranked = Vec::new();
+            let crossings = restore(&mut radius, &descents, &mut payload, &mut reranked);
             prop_assert_eq!(crossings, inversions);
-            for (k, &p) in payload.iter().enumerate() {
+            for (k, &p) in payload.0.iter().enumerate() {
                 prop_assert_eq!(radius[k], before[p]);
+                let inside = reranked.iter().any(|&(lo, hi)| lo <= k && k <= hi);
+                prop_assert!(inside || p == k, "rank {} changed outside {:?}", k, reranked);
+            }
+            for w in reranked.windows(2) {
+                prop_assert!(w[0].1 + 1 < w[1].0, "{:?}", reranked);
             }
             let got: Vec<f64> = radius.clone();
             let want: Vec<f64> = expected.iter().map(|e| e.0).collect();
