@@ -224,7 +224,7 @@ mod tests {
                 .filter(|&(i, j)| radius[j] < radius[i])
                 .count() as u64;
             let mut expected: Vec<(f64, usize)> =
-                radius.iter().copied().zip(payload.iter().copied()).collect();
+                radius.iter().copied().zip(payload.0.iter().copied()).collect();
             expected.sort_by(|a, b| a.0.total_cmp(&b.0));
             let mut descents = Descents::default();
             descents.scan_all(&radius, chunk);
