@@ -235,20 +235,23 @@ impl BlockSystem {
         // due, or when the inner ones might reach them.
         let coarse = (self.finest_level() as u8).saturating_sub(SPLIT_GAP);
         let mut split = self.split_for(coarse, 0);
+        let mut finest = self.finest_level();
         let mut outer_speed = self.outer_speed(split);
         let mut outer_tick: u64 = 0;
         let mut now: u64 = 0;
         while now < full {
-            let finest = self.finest_level();
-            let next = now + (1u64 << (TICK_BITS - finest));
+            // The next end of a finest step (a level that just emptied may leave `now` off
+            // the grid of the new finest level).
+            let stride = 1u64 << (TICK_BITS - finest);
+            let next = (now / stride + 1) * stride;
             let due = (TICK_BITS - next.trailing_zeros().min(TICK_BITS)) as u8;
             self.drift(0, split, (next - now) as f64 * tick);
             let mut outer_moved = due <= coarse;
-            if !outer_moved && split < n {
+            if !outer_moved {
                 self.restore_order(split);
                 // The outer shells moved at most outer_speed × elapsed since they were drifted.
                 let reach = outer_speed * (next - outer_tick) as f64 * tick;
-                outer_moved = self.radius[split - 1] >= self.radius[split] - reach;
+                outer_moved = split < n && self.radius[split - 1] >= self.radius[split] - reach;
             }
             if outer_moved && split < n {
                 self.drift(split, n, (next - outer_tick) as f64 * tick);
@@ -259,7 +262,10 @@ impl BlockSystem {
             }
             now = next;
             self.events += 1;
-            self.kick_due(due, now, now == full);
+            let below = if outer_moved { n } else { split };
+            if self.kick_due(due, finest, below, now, now == full) {
+                finest = self.finest_level();
+            }
             if outer_moved {
                 split = self.split_for(coarse, split);
                 outer_speed = self.outer_speed(split);
@@ -281,11 +287,16 @@ impl BlockSystem {
     }
 
     /// The split rank: every shell at or above it has level ≤ `coarse` (at least `from`).
+    ///
+    /// Found from the member lists of the finer levels, which hold the few shells that need
+    /// short steps, rather than by a walk down from the outermost rank.
     fn split_for(&self, coarse: u8, from: usize) -> usize {
         let n = self.radius.len();
-        let top = (from..n)
-            .rev()
-            .find(|&k| self.level[self.id[k] as usize] > coarse);
+        let top = self.members[coarse as usize + 1..]
+            .iter()
+            .flatten()
+            .map(|&id| self.rank_of[id as usize] as usize)
+            .max();
         top.map_or(from, |k| k + 1).max(from.min(n)).max(1)
     }
 
@@ -345,11 +356,15 @@ impl BlockSystem {
     ///
     /// Few due shells are found through the level lists; when many are due the ranks are
     /// walked in order instead (sequential memory access).
-    fn kick_due(&mut self, due: u8, now: u64, closing: bool) {
+    ///
+    /// All due shells are below rank `below`; the finest level is `finest`.
+    /// Returns whether any shell changed level.
+    fn kick_due(&mut self, due: u8, finest: u32, below: usize, now: u64, closing: bool) -> bool {
         self.moves.clear();
-        let count: usize = self.members[due as usize..].iter().map(Vec::len).sum();
-        if count * 8 > self.radius.len() {
-            for k in 0..self.radius.len() {
+        let levels = due as usize..=finest as usize;
+        let count: usize = self.members[levels.clone()].iter().map(Vec::len).sum();
+        if count * 8 > below {
+            for k in 0..below {
                 let id = self.id[k];
                 let lv = self.level[id as usize];
                 if lv >= due {
@@ -357,7 +372,7 @@ impl BlockSystem {
                 }
             }
         } else {
-            for lv in due as usize..LEVELS {
+            for lv in levels {
                 for m in 0..self.members[lv].len() {
                     let id = self.members[lv][m];
                     let k = self.rank_of[id as usize] as usize;
@@ -369,6 +384,7 @@ impl BlockSystem {
             let (id, new) = self.moves[m];
             self.relevel(id, new);
         }
+        !self.moves.is_empty()
     }
 
     /// The closing half kick of shell `id` (rank `k`, level `lv`) and, unless `closing`, its
