@@ -87,6 +87,8 @@ pub(crate) struct BlockSystem {
     /// Scratch: the rank ranges the last re-sort changed (not needed here: the due shells
     /// take their rank at their kick).
     reranked: Vec<(usize, usize)>,
+    /// Levels between the finest and the lazily drifted ones ([`SPLIT_GAP`]).
+    split_gap: u8,
     dynamics: Dynamics,
     rule: StepRule,
     time: f64,
@@ -120,6 +122,7 @@ impl BlockSystem {
             step: [0.0; LEVELS],
             descents: Descents::default(),
             reranked: Vec::new(),
+            split_gap: SPLIT_GAP,
             dynamics: s.dynamics,
             rule: s.rule,
             time: s.time,
@@ -233,7 +236,7 @@ impl BlockSystem {
         let n = self.radius.len();
         // Shells of level ≤ coarse are drifted lazily: only at events where one of them is
         // due, or when the inner ones might reach them.
-        let coarse = (self.finest_level() as u8).saturating_sub(SPLIT_GAP);
+        let coarse = (self.finest_level() as u8).saturating_sub(self.split_gap);
         let mut split = self.split_for(coarse, 0);
         let mut finest = self.finest_level();
         let mut outer_speed = self.outer_speed(split);
@@ -636,6 +639,47 @@ impl Payload for Ranked<'_> {
         order::lift(self.id, j, i);
         for (k, &s) in self.id.iter().enumerate().take(i + 1).skip(j) {
             self.rank_of[s as usize] = k as u32;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{ShellConfig, ShellIntegrator, StartRule};
+    use cosmo::Cosmology;
+    use profiles::PowerLaw;
+
+    /// |ΔE/E| of block steps only, central ratio 3 from t₀ (N = 10³, c = 10⁻³), with lazy
+    /// drifts below `split_gap` levels under the finest.
+    fn crossing_energy_error(split_gap: u8) -> f64 {
+        let cosmo = Cosmology::with_densities(0.27, 0.73).expect("ΛCDM");
+        let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
+        let profile = PowerLaw::new(1.0, 3.0).expect("profile");
+        let config = ShellConfig {
+            start: StartRule::Paper,
+            ..ShellConfig::with_resolution(1000, 1e-3)
+        };
+        let integrator = ShellIntegrator::new(&cosmo, &profile, seed, &config).expect("start");
+        let mut system = BlockSystem::from_system(integrator.into_system());
+        system.split_gap = split_gap;
+        let start = system.view().energies.total();
+        while !system.finished() {
+            system.block_step();
+        }
+        (system.view().energies.total() - start).abs() / start.abs()
+    }
+
+    #[test]
+    fn lazy_drifts_keep_the_energy_of_eager_ones() {
+        // The global step conserves energy to 4.3e-5 on this run (c² law, issue 5 note); block
+        // steps gave 8.9e-5 with the default gap of 3 levels and 6.9e-5 with 7, where nearly
+        // all shells are on the finer levels and drifted eagerly. A sort skipped when no
+        // shell was lazy (fixed) gave 5e-2 there, so 3e-4 (7× the global run) separates them.
+        const BOUND: f64 = 3e-4;
+        for gap in [SPLIT_GAP, 7] {
+            let error = crossing_energy_error(gap);
+            assert!(error < BOUND, "gap {gap}: |dE/E| = {error:e}");
         }
     }
 }
