@@ -41,8 +41,6 @@ const SORT_BLOCK: usize = 256;
 /// steps, levels, opening kicks) is spread over many events even when all shells need
 /// about the same step.
 const MIN_DEPTH: u32 = 6;
-/// Shells at least 2^SPLIT_GAP times coarser than the finest level are drifted lazily.
-const SPLIT_GAP: u8 = 3;
 
 /// Σ_i τ_min/τ_i / N for the shells of a global-step system: the kicks that block steps
 /// would take per shell-step of the global step (1 when all shells need the same step).
@@ -62,33 +60,27 @@ pub(crate) fn global_step_work(s: &ShellSystem) -> f64 {
 /// A shell system advanced with block time steps.
 #[derive(Debug, Clone)]
 pub(crate) struct BlockSystem {
-    /// r̃ by rank, all drifted to the last event.
+    /// r̃ by rank: the inner ranks drifted to the last event, the outer ones to the last
+    /// event that drifted them.
     radius: Vec<f64>,
     /// u by rank: half-kicked for the shell's current step (synchronised between base steps).
     velocity: Vec<f64>,
     /// Initial index of the shell at each rank.
     id: Vec<u32>,
-    /// Rank of each shell id.
-    rank_of: Vec<u32>,
-    /// Level of each shell id.
+    /// Level of the shell at each rank.
     level: Vec<u8>,
-    /// Ids of the shells at each level.
-    members: Vec<Vec<u32>>,
-    /// Position of each id in its level's member list.
-    slot: Vec<u32>,
-    /// Scratch: (id, new level) of the due shells whose level changes at this event.
-    moves: Vec<(u32, u8)>,
     /// Scratch: own steps of all shells at a base-step start.
     own: Vec<f64>,
     /// Step of each level in the current base step, Δ·2^{−k} (exact).
     step: [f64; LEVELS],
     /// Scratch: where the last drift broke the radius order (scanned per [`SORT_BLOCK`] ranks).
     descents: Descents,
-    /// Scratch: the rank ranges the last re-sort changed (not needed here: the due shells
-    /// take their rank at their kick).
+    /// Scratch: the rank ranges the last re-sort changed (not needed here: every kick takes
+    /// the rank of its shell at that event).
     reranked: Vec<(usize, usize)>,
-    /// Levels between the finest and the lazily drifted ones ([`SPLIT_GAP`]).
-    split_gap: u8,
+    /// Levels between the finest and the lazily drifted ones; `None`: chosen at each base
+    /// step (see [`BlockSystem::choose_split`]).
+    split_gap: Option<u8>,
     dynamics: Dynamics,
     rule: StepRule,
     time: f64,
@@ -101,28 +93,32 @@ pub(crate) struct BlockSystem {
     work_fraction: f64,
 }
 
+/// What one kick pass found.
+#[derive(Debug, Clone, Copy)]
+struct KickPass {
+    /// The finest level over the ranks passed.
+    finest: u8,
+    /// The highest rank passed whose level is finer than the lazily drifted ones (0: none;
+    /// only looked for when asked).
+    top_fine: usize,
+    /// Shells kicked.
+    kicked: u64,
+}
+
 impl BlockSystem {
     /// The same shells, clock and rules as a (not yet stepped) global-step system.
     pub(crate) fn from_system(s: ShellSystem) -> BlockSystem {
         let n = s.arrays.len();
-        let mut rank_of = vec![0u32; n];
-        for (rank, &id) in s.arrays.id.iter().enumerate() {
-            rank_of[id as usize] = rank as u32;
-        }
         BlockSystem {
             radius: s.arrays.radius,
             velocity: s.arrays.velocity,
             id: s.arrays.id,
-            rank_of,
             level: vec![0; n],
-            members: vec![Vec::new(); LEVELS],
-            slot: vec![0; n],
-            moves: Vec::new(),
             own: vec![0.0; n],
             step: [0.0; LEVELS],
             descents: Descents::default(),
             reranked: Vec::new(),
-            split_gap: SPLIT_GAP,
+            split_gap: None,
             dynamics: s.dynamics,
             rule: s.rule,
             time: s.time,
@@ -169,10 +165,10 @@ impl BlockSystem {
         dyn_step.min(v_step).min(a_step)
     }
 
-    /// The smallest level k ≥ `from` whose step Δ·2^{−k} is ≤ `want`.
+    /// The smallest level k whose step Δ·2^{−k} is ≤ `want`.
     #[inline]
-    fn level_for(step: &[f64; LEVELS], want: f64, from: u8) -> u8 {
-        let mut k = from as usize;
+    fn level_for(step: &[f64; LEVELS], want: f64) -> u8 {
+        let mut k = 0;
         while k < TICK_BITS as usize && step[k] > want {
             k += 1;
         }
@@ -219,33 +215,30 @@ impl BlockSystem {
             *step = s;
             s *= 0.5;
         }
-        for list in &mut self.members {
-            list.clear();
-        }
-        for (k, (v, &own)) in self.velocity.iter_mut().zip(&self.own).enumerate() {
-            let id = self.id[k] as usize;
-            let lv = Self::level_for(&self.step, own, 0);
-            self.level[id] = lv;
-            self.slot[id] = self.members[lv as usize].len() as u32;
-            self.members[lv as usize].push(id as u32);
-            let g = d.acceleration(k, self.radius[k]);
-            *v += g * 0.5 * self.step[lv as usize];
+        for (k, ((v, lv), &own)) in self
+            .velocity
+            .iter_mut()
+            .zip(self.level.iter_mut())
+            .zip(&self.own)
+            .enumerate()
+        {
+            *lv = Self::level_for(&self.step, own);
+            *v += d.acceleration(k, self.radius[k]) * 0.5 * self.step[*lv as usize];
         }
         let tick = base / (1u64 << TICK_BITS) as f64;
         let full: u64 = 1 << TICK_BITS;
         let n = self.radius.len();
+        let mut finest = self.level.iter().copied().max().unwrap_or(0);
         // Shells of level ≤ coarse are drifted lazily: only at events where one of them is
         // due, or when the inner ones might reach them.
-        let coarse = (self.finest_level() as u8).saturating_sub(self.split_gap);
-        let mut split = self.split_for(coarse, 0);
-        let mut finest = self.finest_level();
-        let mut outer_speed = self.outer_speed(split);
+        let (coarse, mut split) = self.choose_split(finest);
+        let (mut outer_speed, mut outer_level) = self.outer_stats(split);
         let mut outer_tick: u64 = 0;
         let mut now: u64 = 0;
         while now < full {
             // The next end of a finest step (a level that just emptied may leave `now` off
             // the grid of the new finest level).
-            let stride = 1u64 << (TICK_BITS - finest);
+            let stride = 1u64 << (TICK_BITS - u32::from(finest));
             let next = (now / stride + 1) * stride;
             let due = (TICK_BITS - next.trailing_zeros().min(TICK_BITS)) as u8;
             self.drift(0, split, (next - now) as f64 * tick);
@@ -266,12 +259,14 @@ impl BlockSystem {
             now = next;
             self.events += 1;
             let below = if outer_moved { n } else { split };
-            if self.kick_due(due, finest, below, now, now == full) {
-                finest = self.finest_level();
-            }
+            let pass = self.kick_pass(below, due, coarse, now == full, outer_moved);
+            self.kicks += pass.kicked;
             if outer_moved {
-                split = self.split_for(coarse, split);
-                outer_speed = self.outer_speed(split);
+                finest = pass.finest;
+                split = split.max(pass.top_fine + 1).min(n);
+                (outer_speed, outer_level) = self.outer_stats(split);
+            } else {
+                finest = pass.finest.max(outer_level);
             }
         }
         self.time = if last {
@@ -281,33 +276,44 @@ impl BlockSystem {
         };
     }
 
-    /// The finest occupied level.
-    fn finest_level(&self) -> u32 {
-        self.members
-            .iter()
-            .rposition(|m| !m.is_empty())
-            .unwrap_or(0) as u32
-    }
-
-    /// The split rank: every shell at or above it has level ≤ `coarse` (at least `from`).
+    /// The coarsest eagerly drifted level and the split rank: every shell at or above the
+    /// split is on that level or coarser.
     ///
-    /// Found from the member lists of the finer levels, which hold the few shells that need
-    /// short steps, rather than by a walk down from the outermost rank.
-    fn split_for(&self, coarse: u8, from: usize) -> usize {
+    /// The shells below the split are drifted at every event, all shells at the events where
+    /// a lazy one is due, at least every 2^{finest − coarse} events; the level is chosen to
+    /// minimise split + N/2^{finest − coarse}, the shells drifted per event.
+    fn choose_split(&self, finest: u8) -> (u8, usize) {
         let n = self.radius.len();
-        let top = self.members[coarse as usize + 1..]
-            .iter()
-            .flatten()
-            .map(|&id| self.rank_of[id as usize] as usize)
-            .max();
-        top.map_or(from, |k| k + 1).max(from.min(n)).max(1)
+        // One past the highest rank on each level.
+        let mut top_of = [0usize; LEVELS];
+        for (k, &l) in self.level.iter().enumerate() {
+            top_of[l as usize] = k + 1;
+        }
+        let split_for = |coarse: u8| {
+            let top = top_of[coarse as usize + 1..=finest as usize].iter().max();
+            top.copied().unwrap_or(0).clamp(1, n)
+        };
+        if let Some(gap) = self.split_gap {
+            let coarse = finest.saturating_sub(gap);
+            return (coarse, split_for(coarse));
+        }
+        (1..=finest)
+            .map(|gap| {
+                let coarse = finest - gap;
+                let split = split_for(coarse);
+                (split + (n >> gap), coarse, split)
+            })
+            .min()
+            .map_or((0, split_for(0)), |(_, coarse, split)| (coarse, split))
     }
 
-    /// max |u| over the ranks at and above `split` (the lazily drifted shells).
-    fn outer_speed(&self, split: usize) -> f64 {
-        self.velocity[split.min(self.radius.len())..]
+    /// max |u| and the finest level over the ranks at and above `split` (the lazy shells).
+    fn outer_stats(&self, split: usize) -> (f64, u8) {
+        let speed = self.velocity[split..]
             .iter()
-            .fold(0.0f64, |m, &v| m.max(v.abs()))
+            .fold(0u64, |m, v| m.max(v.abs().to_bits()));
+        let level = self.level[split..].iter().copied().max().unwrap_or(0);
+        (f64::from_bits(speed), level)
     }
 
     /// Drift of the shells of rank lo..hi by `delta`, with reflection at r̃_in.
@@ -333,18 +339,18 @@ impl BlockSystem {
         }
     }
 
-    /// Restores the radius order of the ranks below `hi`, keeping the id → rank map; each
-    /// adjacent exchange is a crossing.
+    /// Restores the radius order of the ranks below `hi`; each adjacent exchange is a
+    /// crossing.
     fn restore_order(&mut self, hi: usize) {
         self.descents.clear();
         self.descents.scan_all(&self.radius[..hi], SORT_BLOCK);
         if self.descents.is_empty() {
             return;
         }
-        let mut payload = Ranked {
+        let mut payload = Following {
             velocity: &mut self.velocity,
             id: &mut self.id,
-            rank_of: &mut self.rank_of,
+            level: &mut self.level,
         };
         self.reranked.clear();
         self.counts.crossings += order::restore(
@@ -355,96 +361,68 @@ impl BlockSystem {
         );
     }
 
-    /// Closing (and, unless `closing`, opening) half kicks of the shells due at tick `now`.
+    /// The closing half kick and, unless `closing`, the new level and opening half kick of
+    /// every shell below rank `below` whose level is at least `due` (those whose step ends
+    /// at this event), each with its rank now.
     ///
-    /// Few due shells are found through the level lists; when many are due the ranks are
-    /// walked in order instead (sequential memory access).
+    /// One branch-free pass over the ranks, the due shells selected by masks: the new level
+    /// comes from the ratio q = max{τ²(Km̃/r̃³)/(c_dyn π/2)², τ²(|du/dt̃|+ε)/c_a², (τ(|u|+ε)/c_v)²}
+    /// at the shell's step τ: refine by the m ≥ 0 levels with q ≤ 4^m (read off the exponent
+    /// of q), or coarsen by one where q ≤ 1/4 and the coarser step starts at this event.
     ///
-    /// All due shells are below rank `below`; the finest level is `finest`.
-    /// Returns whether any shell changed level.
-    fn kick_due(&mut self, due: u8, finest: u32, below: usize, now: u64, closing: bool) -> bool {
-        self.moves.clear();
-        let levels = due as usize..=finest as usize;
-        let count: usize = self.members[levels.clone()].iter().map(Vec::len).sum();
-        if count * 8 > below {
-            for k in 0..below {
-                let id = self.id[k];
-                let lv = self.level[id as usize];
-                if lv >= due {
-                    self.kick(k, id, lv, now, closing);
-                }
+    /// Where few shells are due they are found by a scan of the levels and kicked one by
+    /// one with the same arithmetic; where many are, all ranks are passed and the due ones
+    /// selected by masks, a branch-free loop.
+    fn kick_pass(
+        &mut self,
+        below: usize,
+        due: u8,
+        coarse: u8,
+        closing: bool,
+        find_top: bool,
+    ) -> KickPass {
+        let kick = Kick::new(&self.dynamics, &self.rule, self.step[0], due, closing);
+        let levels = &mut self.level[..below];
+        let count = levels.iter().fold(0u32, |c, &l| c + u32::from(l >= due));
+        let (radius, velocity) = (&self.radius[..below], &mut self.velocity[..below]);
+        if 4 * count as usize > below {
+            for (k, ((&r, v), lv)) in radius
+                .iter()
+                .zip(velocity)
+                .zip(levels.iter_mut())
+                .enumerate()
+            {
+                let (v_new, new) = kick.shell(k, r, *v, *lv);
+                let is_due = *lv >= due;
+                *v = if is_due { v_new } else { *v };
+                *lv = if is_due { new } else { *lv };
             }
         } else {
-            for lv in levels {
-                for m in 0..self.members[lv].len() {
-                    let id = self.members[lv][m];
-                    let k = self.rank_of[id as usize] as usize;
-                    self.kick(k, id, lv as u8, now, closing);
+            // Chunks without a due shell are skipped by a vectorised test.
+            for (c, chunk) in levels.chunks_mut(LEVEL_CHUNK).enumerate() {
+                if !chunk.iter().fold(false, |any, &l| any | (l >= due)) {
+                    continue;
+                }
+                let lo = c * LEVEL_CHUNK;
+                for (i, lv) in chunk.iter_mut().enumerate() {
+                    if *lv >= due {
+                        let k = lo + i;
+                        (velocity[k], *lv) = kick.shell(k, radius[k], velocity[k], *lv);
+                    }
                 }
             }
         }
-        for m in 0..self.moves.len() {
-            let (id, new) = self.moves[m];
-            self.relevel(id, new);
-        }
-        !self.moves.is_empty()
-    }
-
-    /// The closing half kick of shell `id` (rank `k`, level `lv`) and, unless `closing`, its
-    /// new level and opening half kick; a level change is queued in `moves`.
-    #[inline]
-    fn kick(&mut self, k: usize, id: u32, lv: u8, now: u64, closing: bool) {
-        let d = &self.dynamics;
-        let rule = &self.rule;
-        let r = self.radius[k];
-        let inv = 1.0 / r;
-        let grav = d.grav * (k as f64 + 1.0) * inv * inv;
-        let g = d.lambda * r - grav;
-        let v_sync = self.velocity[k] + g * 0.5 * self.step[lv as usize];
-        self.kicks += 1;
-        if closing {
-            self.velocity[k] = v_sync;
-            return;
-        }
-        // The own criteria without divisions or roots: a step τ is allowed when
-        // τ²·(K m/r³) ≤ (c_dyn π/2)², τ(|u| + ε) ≤ c_v and τ²(|du/dt| + ε) ≤ c_a².
-        let density = grav * inv;
-        let speed = v_sync.abs() + rule.epsilon;
-        let accel = g.abs() + rule.epsilon;
-        let allowed = |tau: f64| {
-            tau * tau * density <= rule.dyn_factor * rule.dyn_factor
-                && tau * speed <= rule.safety_v
-                && tau * tau * accel <= rule.safety_a * rule.safety_a
+        let finest = levels.iter().copied().max().unwrap_or(0);
+        let top_fine = if find_top {
+            last_above(levels, coarse)
+        } else {
+            0
         };
-        let mut new = lv;
-        while (new as u32) < TICK_BITS && !allowed(self.step[new as usize]) {
-            new += 1;
+        KickPass {
+            finest,
+            top_fine,
+            kicked: u64::from(count),
         }
-        if new == lv && lv > 0 && allowed(self.step[lv as usize - 1]) {
-            // Coarsen by one level where the coarser step starts at this tick.
-            let coarser_ticks = 1u64 << (TICK_BITS - (lv as u32 - 1));
-            if now.is_multiple_of(coarser_ticks) {
-                new = lv - 1;
-            }
-        }
-        if new != lv {
-            self.moves.push((id, new));
-        }
-        self.velocity[k] = v_sync + g * 0.5 * self.step[new as usize];
-    }
-
-    /// Moves shell `id` to level `new` in the member lists.
-    fn relevel(&mut self, id: u32, new: u8) {
-        let old = self.level[id as usize] as usize;
-        let at = self.slot[id as usize] as usize;
-        let list = &mut self.members[old];
-        list.swap_remove(at);
-        if let Some(&moved) = list.get(at) {
-            self.slot[moved as usize] = at as u32;
-        }
-        self.level[id as usize] = new;
-        self.slot[id as usize] = self.members[new as usize].len() as u32;
-        self.members[new as usize].push(id);
     }
 
     /// A synchronised snapshot (valid between base steps).
@@ -617,29 +595,111 @@ impl BlockRun {
     }
 }
 
-/// The arrays that follow the radii in the block scheme, with the id → rank map.
-struct Ranked<'a> {
-    velocity: &'a mut [f64],
-    id: &'a mut [u32],
-    rank_of: &'a mut [u32],
+/// Levels per chunk of the vectorised scans of the level array.
+const LEVEL_CHUNK: usize = 32;
+
+/// The highest rank whose level is above `threshold` (0 if none), scanning whole chunks from
+/// the top with a vectorised test first.
+fn last_above(levels: &[u8], threshold: u8) -> usize {
+    let chunks = levels.len().div_ceil(LEVEL_CHUNK);
+    for c in (0..chunks).rev() {
+        let lo = c * LEVEL_CHUNK;
+        let chunk = &levels[lo..(lo + LEVEL_CHUNK).min(levels.len())];
+        if chunk.iter().fold(false, |any, &l| any | (l > threshold)) {
+            return lo + chunk.iter().rposition(|&l| l > threshold).unwrap_or(0);
+        }
+    }
+    0
 }
 
-impl Payload for Ranked<'_> {
+/// The kick of one due shell at one event: its closing half kick and, unless closing, its
+/// new level and opening half kick (see [`BlockSystem::kick_pass`]).
+struct Kick {
+    grav: f64,
+    lambda: f64,
+    /// 1/(c_dyn π/2)², 1/c_a², 1/c_v and ε of the own criteria.
+    inv_dyn: f64,
+    inv_a: f64,
+    inv_v: f64,
+    epsilon: f64,
+    /// Bits of half the base step: half the step of level l is 2^{−l} times it, exactly.
+    half_base: u64,
+    due: u8,
+    closing: bool,
+}
+
+impl Kick {
+    fn new(d: &Dynamics, rule: &StepRule, base: f64, due: u8, closing: bool) -> Kick {
+        Kick {
+            grav: d.grav,
+            lambda: d.lambda,
+            inv_dyn: 1.0 / (rule.dyn_factor * rule.dyn_factor),
+            inv_a: 1.0 / (rule.safety_a * rule.safety_a),
+            inv_v: 1.0 / rule.safety_v,
+            epsilon: rule.epsilon,
+            half_base: (0.5 * base).to_bits(),
+            due,
+            closing,
+        }
+    }
+
+    /// Half the step of level `l`.
+    #[inline(always)]
+    fn half(&self, l: u8) -> f64 {
+        f64::from_bits(self.half_base - (u64::from(l) << 52))
+    }
+
+    /// The new velocity and level of the shell of rank `k` at `r` with velocity `v` on level
+    /// `l` (meaningful when l ≥ due).
+    #[inline(always)]
+    fn shell(&self, k: usize, r: f64, v: f64, l: u8) -> (f64, u8) {
+        let inv = 1.0 / r;
+        let gg = self.grav * (k as f64 + 1.0) * inv * inv;
+        let g = self.lambda * r - gg;
+        let h = self.half(l);
+        let v_sync = v + g * h;
+        if self.closing {
+            return (v_sync, l);
+        }
+        let tau = 2.0 * h;
+        let t2 = tau * tau;
+        let sv = tau * (v_sync.abs() + self.epsilon) * self.inv_v;
+        let q = (t2 * gg * inv * self.inv_dyn)
+            .max(t2 * (g.abs() + self.epsilon) * self.inv_a)
+            .max(sv * sv);
+        let bits = q.to_bits();
+        let ceil_log2 = (bits >> 52) as i64 - 1023 + i64::from(bits & ((1 << 52) - 1) != 0);
+        let m = if q <= 1.0 { 0 } else { (ceil_log2 + 1) / 2 };
+        let refined = (i64::from(l) + m).min(i64::from(TICK_BITS)) as u8;
+        let new = if m == 0 && l > self.due && 4.0 * q <= 1.0 {
+            l - 1
+        } else {
+            refined
+        };
+        (v_sync + g * self.half(new), new)
+    }
+}
+
+/// The arrays that follow the radii in the block scheme.
+struct Following<'a> {
+    velocity: &'a mut [f64],
+    id: &'a mut [u32],
+    level: &'a mut [u8],
+}
+
+impl Payload for Following<'_> {
     #[inline(always)]
     fn exchange(&mut self, i: usize, swap: bool) {
         order::exchange(self.velocity, i, swap);
         order::exchange(self.id, i, swap);
-        self.rank_of[self.id[i - 1] as usize] = (i - 1) as u32;
-        self.rank_of[self.id[i] as usize] = i as u32;
+        order::exchange(self.level, i, swap);
     }
 
     #[inline(always)]
     fn lift(&mut self, j: usize, i: usize) {
         order::lift(self.velocity, j, i);
         order::lift(self.id, j, i);
-        for (k, &s) in self.id.iter().enumerate().take(i + 1).skip(j) {
-            self.rank_of[s as usize] = k as u32;
-        }
+        order::lift(self.level, j, i);
     }
 }
 
@@ -651,8 +711,8 @@ mod tests {
     use profiles::PowerLaw;
 
     /// |ΔE/E| of block steps only, central ratio 3 from t₀ (N = 10³, c = 10⁻³), with lazy
-    /// drifts below `split_gap` levels under the finest.
-    fn crossing_energy_error(split_gap: u8) -> f64 {
+    /// drifts below `split_gap` levels under the finest (`None`: the chosen gap).
+    fn crossing_energy_error(split_gap: Option<u8>) -> f64 {
         let cosmo = Cosmology::with_densities(0.27, 0.73).expect("ΛCDM");
         let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
         let profile = PowerLaw::new(1.0, 3.0).expect("profile");
@@ -677,9 +737,9 @@ mod tests {
         // all shells are on the finer levels and drifted eagerly. A sort skipped when no
         // shell was lazy (fixed) gave 5e-2 there, so 3e-4 (7× the global run) separates them.
         const BOUND: f64 = 3e-4;
-        for gap in [SPLIT_GAP, 7] {
+        for gap in [None, Some(3), Some(7)] {
             let error = crossing_energy_error(gap);
-            assert!(error < BOUND, "gap {gap}: |dE/E| = {error:e}");
+            assert!(error < BOUND, "gap {gap:?}: |dE/E| = {error:e}");
         }
     }
 }
