@@ -13,18 +13,23 @@
 //! level, or coarsen by one level when the coarser step is aligned with T. At the end of a
 //! base step all shells are synchronised: energies are sampled and levels reassigned there.
 //!
-//! Cost per event: a vectorised drift of the ranks below a split; the shells above it (all
-//! at least 2^3 times coarser than the finest level) are drifted only when one of them is due
-//! or when the inner ones could reach them (checked every event against their largest speed,
-//! so the ranks stay exact); then the force and criteria of the due shells only, found
-//! through per-level lists of shell ids and an id → rank map kept by the insertion sort.
+//! Cost per event: the shells below a split rank are drifted and re-sorted at every event;
+//! the shells above it (all on levels ≤ a coarse level) only at events where one of them is
+//! due, or when the inner ones could reach them (checked every event against their largest
+//! speed, so the ranks stay exact). The coarse level is chosen at each base step to minimise
+//! the shells drifted per event (see [`BlockSystem::choose_split`]). The levels are kept by
+//! rank and moved by the insertion sort with the radii and velocities, so the due shells are
+//! found by a vectorised scan of the levels: one branch-free pass kicks them by masks where
+//! many are due, single kicks where few are.
 //!
-//! Profiled on the paper's crossing run (N = 10⁴): ~43 % of the time is the insertion sort
-//! (the ~2.3·10⁷ crossings, the same work as with the global step), ~30 % the kicks, ~5 %
-//! the drifts. Where nearly all shells need about the same step (the expanding phase of an
-//! early start) the skipped kicks cannot pay for the per-event passes and the power-of-two
-//! rounding (1.5× more events than global steps), so [`BlockRun`] takes the fused global
-//! step there and switches to block steps only where Σ τ_min/τ_i / N < [`TO_BLOCK`].
+//! Measured (issue 5, N = 10⁴, c = 10⁻⁴): on the central-ratio-3 run from t₀ about a third
+//! of the time is the insertion sort (the ~2.3·10⁷ crossings, the same work as with the
+//! global step) and the block run is no faster than the global one; from an early start,
+//! once the core has collapsed, it is ~9× faster. Where nearly all shells need about the same
+//! step (the expanding phase of an early start) the skipped kicks cannot pay for the
+//! per-event passes and the power-of-two rounding (1.5× more events than global steps), so
+//! [`BlockRun`] takes the fused global step there and switches to block steps only where
+//! Σ τ_min/τ_i / N < [`TO_BLOCK`].
 
 use crate::integrator::{Dynamics, EventCounts, StepRule};
 use crate::order::{self, Descents, Payload};
@@ -454,12 +459,14 @@ impl BlockSystem {
 /// Global steps taken between checks of whether block steps would pay.
 const CHECK_INTERVAL: u64 = 256;
 /// Switch to block steps below this Σ τ_min/τ_i / N: a block kick (with its share of the
-/// per-event passes and the power-of-two rounding, ×1.44 on average) costs several fused
-/// global shell-steps, so block steps pay only where they skip most kicks (issue 5 runs).
-const TO_BLOCK: f64 = 0.1;
+/// per-event passes and the power-of-two rounding, ×1.5 on average) costs a few fused
+/// global shell-steps, so block steps pay only where they skip most kicks. On the issue 5
+/// runs 0.1 and 0.25 differ by < 4 % in wall time, and the no-crossing run keeps the global
+/// step throughout with either.
+const TO_BLOCK: f64 = 0.25;
 /// Switch back to global steps above this fraction (twice [`TO_BLOCK`], so that a fraction
 /// near the threshold does not flip the scheme at every check).
-const TO_GLOBAL: f64 = 0.2;
+const TO_GLOBAL: f64 = 0.5;
 
 /// The integrator of [`crate::StepScheme::Block`]: block steps while they skip most kicks,
 /// the fused global step while nearly all shells need about the same step (an early start
