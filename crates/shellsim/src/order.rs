@@ -27,8 +27,8 @@ impl Descents {
     /// Records the descents of `radius`, the ranks from `lo` on, where the shell below `lo` is
     /// at `prev` (−∞ for none). Chunks must be scanned in ascending order of rank.
     ///
-    /// A vectorisable count first; only a chunk with descents is searched for the first and
-    /// last of them, which bound one range.
+    /// A vectorisable count first; a chunk with a few descents records each of them, one
+    /// with many the range from the first to the last.
     #[inline(always)]
     pub(crate) fn scan(&mut self, radius: &[f64], lo: usize, prev: f64) {
         let inner = radius
@@ -39,13 +39,37 @@ impl Descents {
         if inner == 0 && !edge {
             return;
         }
+        let count = inner + u32::from(edge);
+        if 4 * count as usize <= radius.len() {
+            // Few descents: each is a range of its own, found from 8-pair comparison masks.
+            if edge {
+                self.ranges.push((lo, lo, 1));
+            }
+            let (below, above) = (&radius[..radius.len() - 1], &radius[1..]);
+            let (bc, bt) = below.as_chunks::<8>();
+            let (ac, at) = above.as_chunks::<8>();
+            let mut push_mask = |base: usize, mut mask: u32| {
+                while mask != 0 {
+                    let i = lo + base + mask.trailing_zeros() as usize + 1;
+                    self.ranges.push((i, i, 1));
+                    mask &= mask - 1;
+                }
+            };
+            for (c, (b, a)) in bc.iter().zip(ac).enumerate() {
+                let mask = (0..8).fold(0u32, |m, j| m | u32::from(a[j] < b[j]) << j);
+                push_mask(8 * c, mask);
+            }
+            let tail = bt.iter().zip(at).enumerate();
+            let mask = tail.fold(0u32, |m, (j, (b, a))| m | u32::from(a < b) << j);
+            push_mask(8 * bc.len(), mask);
+            return;
+        }
         let descent = |i: &usize| radius[*i] < if *i == 0 { prev } else { radius[*i - 1] };
         if let (Some(first), Some(last)) = (
             (0..radius.len()).find(descent),
             (0..radius.len()).rfind(descent),
         ) {
-            self.ranges
-                .push((lo + first, lo + last, inner + u32::from(edge)));
+            self.ranges.push((lo + first, lo + last, count));
         }
     }
 
