@@ -360,6 +360,7 @@ impl BlockSystem {
         self.reranked.clear();
         self.counts.crossings += order::restore(
             &mut self.radius[..hi],
+            0,
             &self.descents,
             &mut payload,
             &mut self.reranked,

@@ -194,8 +194,6 @@ impl ShellArrays {
         let half = 0.5 * dt;
         let n = self.len();
         let mut total = StepMaxima::default();
-        self.descents.clear();
-        let mut prev = f64::NEG_INFINITY;
         for lo in (0..n).step_by(BLOCK) {
             let hi = (lo + BLOCK).min(n);
             let stats = kdk_block(
@@ -207,13 +205,19 @@ impl ShellArrays {
                 half,
                 dynamics,
             );
-            self.descents.scan(&self.radius[lo..hi], lo, prev);
-            prev = self.radius[hi - 1];
             events.reflections += stats.reflections;
             total = total.merge(stats.maxima);
-        }
-        if !self.descents.is_empty() {
-            total = total.merge(self.restore_order(half, dynamics, events));
+            // The ranks below `lo` are sorted: sort this block in while it is still in cache.
+            let prev = if lo > 0 {
+                self.radius[lo - 1]
+            } else {
+                f64::NEG_INFINITY
+            };
+            self.descents.clear();
+            self.descents.scan(&self.radius[lo..hi], lo, prev);
+            if !self.descents.is_empty() {
+                total = total.merge(self.restore_order(lo, hi, half, dynamics, events));
+            }
         }
         total
     }
@@ -266,6 +270,7 @@ impl ShellArrays {
         self.moved.clear();
         events.crossings += order::restore(
             &mut self.radius,
+            0,
             &self.descents,
             &mut payload,
             &mut self.moved,
@@ -294,6 +299,8 @@ impl ShellArrays {
     /// all shells after every re-sort.
     fn restore_order(
         &mut self,
+        lo: usize,
+        hi: usize,
         half: f64,
         dynamics: &Dynamics,
         events: &mut EventCounts,
@@ -308,24 +315,32 @@ impl ShellArrays {
         } = self;
         moved.clear();
         let mut payload = (&mut velocity[..], &mut accel[..], &mut id[..]);
-        let crossings = order::restore(radius, descents, &mut payload, moved);
+        let crossings = order::restore(&mut radius[..hi], lo, descents, &mut payload, moved);
         events.crossings += crossings;
-        let mut redone = StepMaxima::default();
+        // Maxima as integer maxima of the bit patterns, as in the fused pass.
+        let (mut density, mut speed, mut acc) = (0u64, 0u64, 0u64);
         for &(lo, hi) in moved.iter() {
-            for k in lo..=hi {
-                let r = radius[k];
-                let g_new = dynamics.acceleration(k, r);
-                velocity[k] += (g_new - accel[k]) * half;
-                accel[k] = g_new;
-                redone = redone.merge(StepMaxima {
-                    density: dynamics.density(k as i32 + 1, r),
-                    speed: velocity[k].abs(),
-                    accel: g_new.abs(),
-                    approach: 0.0,
-                });
+            let shells = radius[lo..=hi]
+                .iter()
+                .zip(&mut velocity[lo..=hi])
+                .zip(&mut accel[lo..=hi]);
+            for (((&r, v), g), count) in shells.zip(lo as i32 + 1..) {
+                let inv = 1.0 / r;
+                let gg = dynamics.grav * f64::from(count) * inv * inv;
+                let g_new = dynamics.lambda * r - gg;
+                *v += (g_new - *g) * half;
+                *g = g_new;
+                density = density.max((gg * inv).to_bits());
+                speed = speed.max(v.abs().to_bits());
+                acc = acc.max(g_new.abs().to_bits());
             }
         }
-        redone
+        StepMaxima {
+            density: f64::from_bits(density),
+            speed: f64::from_bits(speed),
+            accel: f64::from_bits(acc),
+            approach: 0.0,
+        }
     }
 }
 

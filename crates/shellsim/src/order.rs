@@ -9,8 +9,8 @@
 /// Scratch ranges of descents, filled by [`Descents::scan`] and consumed by [`restore`].
 #[derive(Debug, Clone, Default)]
 pub(crate) struct Descents {
-    /// (first, last, descents within the chunk), ascending.
-    ranges: Vec<(usize, usize, u32)>,
+    /// [first, last] rank ranges holding every descent, ascending.
+    ranges: Vec<(usize, usize)>,
 }
 
 impl Descents {
@@ -43,7 +43,7 @@ impl Descents {
         if 4 * count as usize <= radius.len() {
             // Few descents: each is a range of its own, found from 8-pair comparison masks.
             if edge {
-                self.ranges.push((lo, lo, 1));
+                self.ranges.push((lo, lo));
             }
             let (below, above) = (&radius[..radius.len() - 1], &radius[1..]);
             let (bc, bt) = below.as_chunks::<8>();
@@ -51,7 +51,7 @@ impl Descents {
             let mut push_mask = |base: usize, mut mask: u32| {
                 while mask != 0 {
                     let i = lo + base + mask.trailing_zeros() as usize + 1;
-                    self.ranges.push((i, i, 1));
+                    self.ranges.push((i, i));
                     mask &= mask - 1;
                 }
             };
@@ -69,7 +69,7 @@ impl Descents {
             (0..radius.len()).find(descent),
             (0..radius.len()).rfind(descent),
         ) {
-            self.ranges.push((lo + first, lo + last, count));
+            self.ranges.push((lo + first, lo + last));
         }
     }
 
@@ -132,51 +132,80 @@ pub(crate) fn exchange<T: Copy>(a: &mut [T], i: usize, exchange: bool) {
 /// Moves `a[i]` down to rank `j ≤ i`, shifting `a[j..i]` up by one.
 #[inline(always)]
 pub(crate) fn lift<T: Copy>(a: &mut [T], j: usize, i: usize) {
-    let x = a[i];
-    for k in (j..i).rev() {
-        a[k + 1] = a[k];
+    let run = &mut a[j..=i];
+    let x = run[run.len() - 1];
+    if run.len() > GALLOP {
+        run.copy_within(..run.len() - 1, 1);
+    } else {
+        for k in (1..run.len()).rev() {
+            run[k] = run[k - 1];
+        }
     }
-    a[j] = x;
+    run[0] = x;
 }
 
-/// Sorts `radius` ascending by insertion over the recorded descents, moving `payload`
+/// Ranks a sinking shell passes one by one before galloping; also the run length above
+/// which [`lift`] moves by `copy_within`.
+const GALLOP: usize = 8;
+
+/// Puts the shell at rank i (≥ 1) in place in the sorted prefix below it, counting the
+/// exchanges; returns the lowest rank it passed (i if it was in place).
+///
+/// The common case, one rank too high, is an exchange by selects; only a shell that must
+/// sink further takes the insertion loop.
+#[inline(always)]
+fn settle(radius: &mut [f64], payload: &mut impl Payload, i: usize, crossings: &mut u64) -> usize {
+    let (below, r) = (radius[i - 1], radius[i]);
+    let out = r < below;
+    radius[i - 1] = if out { r } else { below };
+    radius[i] = if out { below } else { r };
+    payload.exchange(i, out);
+    *crossings += u64::from(out);
+    if !(out && i >= 2 && radius[i - 2] > r) {
+        return i - usize::from(out);
+    }
+    // The sorted prefix below i − 1 holds r's place: a few steps down, then by galloping
+    // and bisection for a shell that passes many (fast shells at large N).
+    let mut j = i - 2;
+    let mut stride = 1;
+    while j > 0 && radius[j - 1] > r {
+        if stride > GALLOP {
+            let floor = j.saturating_sub(stride);
+            if radius[floor] > r && floor > 0 {
+                j = floor;
+                stride *= 2;
+                continue;
+            }
+            j = floor + radius[floor..j].partition_point(|&x| x <= r);
+            break;
+        }
+        j -= 1;
+        stride += 1;
+    }
+    lift(radius, j, i - 1);
+    payload.lift(j, i - 1);
+    *crossings += (i - 1 - j) as u64;
+    j
+}
+
+/// Sorts `radius` ascending by insertion over the recorded descents, all at or above rank
+/// `start` (the ranks below it must be sorted already), moving `payload`
 /// alike; returns the number of adjacent exchanges (crossings) and pushes onto `reranked`
 /// ascending, disjoint rank ranges [lo, hi] outside which no shell changed rank.
 ///
 /// Where shells cross densely (N ≳ 10⁵) about every other shell of a descent range is out
-/// of place, so there the common case, a shell one rank too high, is exchanged by selects:
-/// no branch to mispredict. Only a shell that must sink further takes the insertion loop.
-/// In a sparse range the shells in place are skipped by a branch that is well predicted.
+/// of place, so each shell there is settled by [`settle`] without a branch to mispredict;
+/// sparse descents come as ranges of one shell each (see [`Descents::scan`]).
 #[inline(always)]
 pub(crate) fn restore(
     radius: &mut [f64],
+    start: usize,
     descents: &Descents,
     payload: &mut impl Payload,
     reranked: &mut Vec<(usize, usize)>,
 ) -> u64 {
     let n = radius.len();
     let mut crossings = 0u64;
-    // Puts the shell at i (≥ 1) in place in the sorted prefix below it; returns the lowest
-    // rank it passed (i if it was in place).
-    let mut settle = |radius: &mut [f64], i: usize| -> usize {
-        let (below, r) = (radius[i - 1], radius[i]);
-        let out = r < below;
-        radius[i - 1] = if out { r } else { below };
-        radius[i] = if out { below } else { r };
-        payload.exchange(i, out);
-        crossings += u64::from(out);
-        if !(out && i >= 2 && radius[i - 2] > r) {
-            return i - usize::from(out);
-        }
-        let mut j = i - 2;
-        while j > 0 && radius[j - 1] > r {
-            j -= 1;
-        }
-        lift(radius, j, i - 1);
-        payload.lift(j, i - 1);
-        crossings += (i - 1 - j) as u64;
-        j
-    };
     let mut push = |mut lo: usize, mut hi: usize| {
         if lo >= hi {
             return;
@@ -190,25 +219,25 @@ pub(crate) fn restore(
         }
         reranked.push((lo, hi));
     };
-    let mut next = 1;
-    for &(first, last, count) in &descents.ranges {
+    let mut next = start.max(1);
+    for &(first, last) in &descents.ranges {
         while next < first && radius[next] < radius[next - 1] {
-            let j = settle(radius, next);
+            let j = settle(radius, payload, next, &mut crossings);
             push(j, next);
             next += 1;
         }
-        // A sparse range skips the shells in place by a (well predicted) branch instead.
-        let dense = 4 * count as usize > last - first;
+        // Every shell of the range is settled; the re-ranked span is noted once.
+        let (mut lo, mut hi) = (usize::MAX, 0);
         for i in first.max(next)..=last {
-            if dense || radius[i] < radius[i - 1] {
-                let j = settle(radius, i);
-                push(j, i);
-            }
+            let j = settle(radius, payload, i, &mut crossings);
+            lo = lo.min(j);
+            hi = if j < i { i } else { hi };
         }
+        push(lo, hi);
         next = next.max(last + 1);
     }
     while next < n && radius[next] < radius[next - 1] {
-        let j = settle(radius, next);
+        let j = settle(radius, payload, next, &mut crossings);
         push(j, next);
         next += 1;
     }
@@ -233,15 +262,18 @@ mod tests {
     }
 
     proptest! {
-        /// Small random drifts of a sorted array: the restored order equals a full sort, the
+        /// Random drifts of a sorted array: the restored order equals a full sort, the
         /// payload follows its radius, and the crossings are the inversions of the drifted
         /// array (each adjacent exchange removes exactly one).
         #[test]
         fn restore_matches_a_full_sort(
-            kicks in proptest::collection::vec(-3.0f64..3.0, 2..600),
+            kicks in proptest::collection::vec(-1.0f64..1.0, 2..600),
+            reach in 0.5f64..60.0,
             chunk in 1usize..70,
         ) {
-            let mut radius: Vec<f64> = kicks.iter().enumerate().map(|(i, k)| i as f64 + k).collect();
+            // Shells displaced by up to `reach` ranks: long sinks take the galloping search.
+            let mut radius: Vec<f64> =
+                kicks.iter().enumerate().map(|(i, k)| i as f64 + reach * k).collect();
             let mut payload = Ids((0..radius.len()).collect());
             let inversions = (0..radius.len())
                 .flat_map(|i| (i + 1..radius.len()).map(move |j| (i, j)))
@@ -254,7 +286,7 @@ mod tests {
             descents.scan_all(&radius, chunk);
             let before = radius.clone();
             let mut reranked = Vec::new();
-            let crossings = restore(&mut radius, &descents, &mut payload, &mut reranked);
+            let crossings = restore(&mut radius, 0, &descents, &mut payload, &mut reranked);
             prop_assert_eq!(crossings, inversions);
             for (k, &p) in payload.0.iter().enumerate() {
                 prop_assert_eq!(radius[k], before[p]);
