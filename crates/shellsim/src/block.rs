@@ -45,7 +45,7 @@ const SORT_BLOCK: usize = 256;
 /// A base step spans at least 2^MIN_DEPTH finest steps, so that its O(N) set-up (all own
 /// steps, levels, opening kicks) is spread over many events even when all shells need
 /// about the same step.
-const MIN_DEPTH: u32 = 6;
+const MIN_DEPTH: u32 = 8;
 
 /// Σ_i τ_min/τ_i / N for the shells of a global-step system: the kicks that block steps
 /// would take per shell-step of the global step (1 when all shells need the same step).
@@ -391,7 +391,7 @@ impl BlockSystem {
         let levels = &mut self.level[..below];
         let count = levels.iter().fold(0u32, |c, &l| c + u32::from(l >= due));
         let (radius, velocity) = (&self.radius[..below], &mut self.velocity[..below]);
-        if 4 * count as usize > below {
+        if 4 * count as usize > 3 * below {
             for (k, ((&r, v), lv)) in radius
                 .iter()
                 .zip(velocity)
@@ -672,10 +672,13 @@ impl Kick {
         let tau = 2.0 * h;
         let t2 = tau * tau;
         let sv = tau * (v_sync.abs() + self.epsilon) * self.inv_v;
-        let q = (t2 * gg * inv * self.inv_dyn)
-            .max(t2 * (g.abs() + self.epsilon) * self.inv_a)
-            .max(sv * sv);
-        let bits = q.to_bits();
+        // The largest of three non-negative ratios, as the largest bit pattern (as in the
+        // fused global pass; a NaN ends on the finest level).
+        let bits = (t2 * gg * inv * self.inv_dyn)
+            .to_bits()
+            .max((t2 * (g.abs() + self.epsilon) * self.inv_a).to_bits())
+            .max((sv * sv).to_bits());
+        let q = f64::from_bits(bits);
         let ceil_log2 = (bits >> 52) as i64 - 1023 + i64::from(bits & ((1 << 52) - 1) != 0);
         let m = if q <= 1.0 { 0 } else { (ceil_log2 + 1) / 2 };
         let refined = (i64::from(l) + m).min(i64::from(TICK_BITS)) as u8;
