@@ -4,7 +4,7 @@
 //! the smallest level whose step is within its own criteria min{Δt̃_dyn,i, Δt̃_v,i, Δt̃_a,i}
 //! (the global scheme takes the minimum over all shells instead). Δ is chosen so that the
 //! finest level's step is exactly the global step (the smallest own step); it spans at
-//! least 2^6 and at most 2^40 of those and never passes Δt̃_end. A shell's steps end at
+//! least 2^8 and at most 2^40 of those and never passes Δt̃_end. A shell's steps end at
 //! multiples of its step, so at tick T the shells with k_i ≥ 40 − trailing_zeros(T) are due.
 //! At every event (a finest step) the shells drift to the event time — a shell's velocity is
 //! constant during its own step, so several short drifts are one long one — the radius order

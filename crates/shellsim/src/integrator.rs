@@ -9,11 +9,13 @@
 //! ```
 //!
 //! with m̃_j = (rank_j + 1)·Δm̃ the mass at or inside shell j (rank 0 is the innermost shell).
-//! The arrays are kept sorted by radius, so the rank is the array index. After each drift the
-//! order is restored by an insertion sort over the disordered range only; each adjacent swap is
-//! one shell crossing. One fused pass per step does kick, drift, reflection at the inner sphere,
-//! the new acceleration, the closing kick and the maxima that set the next step. With
-//! thick-shell softening a separate, unfused step is taken instead (`step_softened`).
+//! The arrays are kept sorted by radius, so the rank is the array index. One fused pass per
+//! step, block by block of `BLOCK` ranks, does kick, drift, reflection at the inner sphere,
+//! the new acceleration, the closing kick and the maxima that set the next step; each block is
+//! then sorted into the sorted ranks below it while it is still in cache, by an insertion sort
+//! over the drift's descents only (the `order` module; each adjacent exchange is one shell
+//! crossing), and the re-ranked shells get their force redone. With thick-shell softening a
+//! separate, unfused step is taken instead (`step_softened`).
 
 use crate::order::{self, Descents};
 use crate::soften;
