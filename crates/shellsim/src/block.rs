@@ -371,14 +371,14 @@ impl BlockSystem {
     /// every shell below rank `below` whose level is at least `due` (those whose step ends
     /// at this event), each with its rank now.
     ///
-    /// One branch-free pass over the ranks, the due shells selected by masks: the new level
-    /// comes from the ratio q = max{τ²(Km̃/r̃³)/(c_dyn π/2)², τ²(|du/dt̃|+ε)/c_a², (τ(|u|+ε)/c_v)²}
-    /// at the shell's step τ: refine by the m ≥ 0 levels with q ≤ 4^m (read off the exponent
-    /// of q), or coarsen by one where q ≤ 1/4 and the coarser step starts at this event.
+    /// The new level comes from the ratio
+    /// q = max{τ²(Km̃/r̃³)/(c_dyn π/2)², τ²(|du/dt̃|+ε)/c_a², (τ(|u|+ε)/c_v)²} at the shell's
+    /// step τ: refine by the m ≥ 0 levels with q ≤ 4^m (read off the exponent of q), or
+    /// coarsen by one where q ≤ 1/4 and the coarser step starts at this event.
     ///
-    /// Where few shells are due they are found by a scan of the levels and kicked one by
-    /// one with the same arithmetic; where many are, all ranks are passed and the due ones
-    /// selected by masks, a branch-free loop.
+    /// Where at least 3/4 of the ranks are due, one branch-free pass over them all kicks the
+    /// due ones by masks; elsewhere the due shells are found by a scan of the levels that
+    /// skips chunks without one, and kicked one by one with the same arithmetic.
     fn kick_pass(
         &mut self,
         below: usize,
