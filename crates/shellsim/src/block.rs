@@ -347,7 +347,6 @@ impl BlockSystem {
     /// Restores the radius order of the ranks below `hi`; each adjacent exchange is a
     /// crossing.
     fn restore_order(&mut self, hi: usize) {
-        self.descents.clear();
         self.descents.scan_all(&self.radius[..hi], SORT_BLOCK);
         if self.descents.is_empty() {
             return;
@@ -623,8 +622,7 @@ fn last_above(levels: &[u8], threshold: u8) -> usize {
 /// The kick of one due shell at one event: its closing half kick and, unless closing, its
 /// new level and opening half kick (see [`BlockSystem::kick_pass`]).
 struct Kick {
-    grav: f64,
-    lambda: f64,
+    dynamics: Dynamics,
     /// 1/(c_dyn π/2)², 1/c_a², 1/c_v and ε of the own criteria.
     inv_dyn: f64,
     inv_a: f64,
@@ -639,8 +637,7 @@ struct Kick {
 impl Kick {
     fn new(d: &Dynamics, rule: &StepRule, base: f64, due: u8, closing: bool) -> Kick {
         Kick {
-            grav: d.grav,
-            lambda: d.lambda,
+            dynamics: *d,
             inv_dyn: 1.0 / (rule.dyn_factor * rule.dyn_factor),
             inv_a: 1.0 / (rule.safety_a * rule.safety_a),
             inv_v: 1.0 / rule.safety_v,
@@ -661,9 +658,8 @@ impl Kick {
     /// `l` (meaningful when l ≥ due).
     #[inline(always)]
     fn shell(&self, k: usize, r: f64, v: f64, l: u8) -> (f64, u8) {
-        let inv = 1.0 / r;
-        let gg = self.grav * (k as f64 + 1.0) * inv * inv;
-        let g = self.lambda * r - gg;
+        let (gg, inv) = self.dynamics.gravity(k as f64 + 1.0, r);
+        let g = self.dynamics.lambda * r - gg;
         let h = self.half(l);
         let v_sync = v + g * h;
         if self.closing {

@@ -39,19 +39,27 @@ pub(crate) struct Dynamics {
 }
 
 impl Dynamics {
+    /// (K m̃/r̃², 1/r̃) for the shell with `count` = rank + 1 shells at or inside it, at
+    /// radius `r`: the inward gravity of eq:eom_appendix and the reciprocal it took. Every
+    /// force of the integrators goes through here, so all round alike.
+    #[inline(always)]
+    pub(crate) fn gravity(&self, count: f64, r: f64) -> (f64, f64) {
+        let inv = 1.0 / r;
+        (self.grav * count * inv * inv, inv)
+    }
+
     /// Acceleration du/dt̃ of the shell of rank `rank` at radius `r` (eq:eom_appendix).
     #[inline(always)]
     pub(crate) fn acceleration(&self, rank: usize, r: f64) -> f64 {
-        let inv = 1.0 / r;
-        self.lambda * r - self.grav * (rank as f64 + 1.0) * inv * inv
+        self.lambda * r - self.gravity(rank as f64 + 1.0, r).0
     }
 
     /// K m̃/r̃³ for the shell with `count` = rank + 1 shells at or inside it, at radius `r`:
     /// the inverse square of its dynamical time up to π/2.
     #[inline(always)]
     pub(crate) fn density(&self, count: i32, r: f64) -> f64 {
-        let inv = 1.0 / r;
-        self.grav * f64::from(count) * inv * inv * inv
+        let (gg, inv) = self.gravity(f64::from(count), r);
+        gg * inv
     }
 }
 
@@ -266,7 +274,6 @@ impl ShellArrays {
                 *v = vh;
             }
         }
-        self.descents.clear();
         self.descents.scan_all(&self.radius, BLOCK);
         let mut payload = (&mut self.velocity[..], &mut self.id[..]);
         self.moved.clear();
@@ -327,8 +334,7 @@ impl ShellArrays {
                 .zip(&mut velocity[lo..=hi])
                 .zip(&mut accel[lo..=hi]);
             for (((&r, v), g), count) in shells.zip(lo as i32 + 1..) {
-                let inv = 1.0 / r;
-                let gg = dynamics.grav * f64::from(count) * inv * inv;
+                let (gg, inv) = dynamics.gravity(f64::from(count), r);
                 let g_new = dynamics.lambda * r - gg;
                 *v += (g_new - *g) * half;
                 *g = g_new;
@@ -363,7 +369,7 @@ fn kdk_block(
 ) -> PassStats {
     let two_rin = 2.0 * d.inner_radius;
     let rin = d.inner_radius;
-    let (grav, lam) = (d.grav, d.lambda);
+    let lam = d.lambda;
     // Maxima of non-negative floats as the maxima of their bit patterns, as in `max_abs`
     // (a NaN would win and propagate).
     let (mut density, mut speed, mut acc) = (0u64, 0u64, 0u64);
@@ -382,8 +388,7 @@ fn kdk_block(
         let x = if hit { two_rin - x } else { x };
         let vh = if hit { -vh } else { vh };
         reflections += u64::from(hit);
-        let inv = 1.0 / x;
-        let gg = grav * f64::from(count) * inv * inv;
+        let (gg, inv) = d.gravity(f64::from(count), x);
         let gn = lam * x - gg;
         let vn = vh + gn * half;
         *v = vn;

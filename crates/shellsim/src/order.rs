@@ -73,8 +73,9 @@ impl Descents {
         }
     }
 
-    /// Scans all of `radius` in chunks of `chunk` ranks.
+    /// Forgets the last drift's descents and scans all of `radius` in chunks of `chunk` ranks.
     pub(crate) fn scan_all(&mut self, radius: &[f64], chunk: usize) {
+        self.clear();
         let mut prev = f64::NEG_INFINITY;
         for (c, part) in radius.chunks(chunk).enumerate() {
             self.scan(part, c * chunk, prev);
