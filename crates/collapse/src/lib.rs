@@ -32,4 +32,7 @@ pub use limit::{max_central_ratio, max_central_ratio_at};
 pub use mapping::{Mapping, ShellAtTurnaround};
 pub use mapping_eds::{EDS_MAX_CENTRAL_RATIO, EdsMapping};
 pub use mapping_gen::GeneralMapping;
-pub use turnaround::{AnalyticCollapse, TurnaroundSample, energy_identity, turnaround_energies};
+pub use turnaround::{
+    AnalyticCollapse, LIMIT_MARGIN, TurnaroundSample, energy_identity, turnaround_energies,
+    within_no_crossing_limit,
+};

@@ -18,9 +18,17 @@ use profiles::InitialProfile;
 
 /// Relative tolerance of the tanh-sinh energy integrals.
 const ENERGY_TOL: f64 = 1e-12;
-/// Central ratios within this relative margin of the limit count as at the limit (rounding
-/// of the limit's root solve).
-const LIMIT_MARGIN: f64 = 1e-12;
+/// Central ratios within this relative margin of the no-crossing limit count as at the limit
+/// (the rounding of the limit's root solve). Every caller that decides between the analytic
+/// mapping and the shell code uses [`within_no_crossing_limit`], so the decision and the
+/// mapping's own check can never disagree.
+pub const LIMIT_MARGIN: f64 = 1e-12;
+
+/// Whether `central_ratio` is at or below the no-crossing limit `max` (eq:t_ta_max), up to
+/// [`LIMIT_MARGIN`].
+pub fn within_no_crossing_limit(central_ratio: f64, max: f64) -> bool {
+    central_ratio <= max * (1.0 + LIMIT_MARGIN)
+}
 
 /// The analytic collapse of one profile: its mapping and the quantities derived from it.
 #[derive(Debug)]
@@ -70,7 +78,7 @@ impl<'a> AnalyticCollapse<'a> {
         check_seed(seed)?;
         let max = max_central_ratio(cosmo, seed)?;
         let central = profile.central_ratio();
-        if central > max * (1.0 + LIMIT_MARGIN) {
+        if !within_no_crossing_limit(central, max) {
             return Err(CollapseError::ShellCrossingBeforeTurnaround {
                 central_ratio: central,
                 max,

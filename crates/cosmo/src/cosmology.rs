@@ -24,6 +24,8 @@ const WMAP7_N_S: f64 = 0.97;
 
 /// The six input parameters of a [`Cosmology`]; Ω_k = 1 − Ω_m − Ω_Λ is derived, never stored.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct CosmologyParams {
     /// Present-day matter density parameter Ω_m (> 0).
     pub omega_m: f64,

@@ -26,7 +26,9 @@ const NU_RESIDUAL_TOL: f64 = 1e-14;
 const NU_MAX_ITER: usize = 200;
 
 /// Which collapse seed δ̄_i(R_i)/a_i(z_c).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum SeedChoice {
     /// eq:fitting_di_ai (flat cosmologies only) — the paper's stated choice in App. B.
     #[default]
@@ -46,7 +48,9 @@ impl SeedChoice {
 }
 
 /// Which linear growth factor D(z) (normalised D → a at early times).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum GrowthChoice {
     /// Carroll, Press & Turner 1992 fit, as printed in App. B — the paper's choice.
     #[default]

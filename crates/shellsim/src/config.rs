@@ -3,7 +3,9 @@
 use crate::ShellError;
 
 /// How the time step is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum StepScheme {
     /// One global step min{Δt̃_dyn, Δt̃_v, Δt̃_a, Δt̃_end} for all shells (App. C).
     #[default]

@@ -1,0 +1,42 @@
+//! `deltac`: the virialization overdensity Δ_c of a halo under spherical collapse, for any
+//! initial peak profile and any virialized profile (Rubin & Loeb).
+//!
+//! The library owns the pipeline from a cosmology and two profiles to Δ_c; the physics lives
+//! in the crates below it (`cosmo`, `profiles`, `peaks`, `collapse`, `shellsim`, `virial`).
+//! A [`CollapseContext`] holds what a collapse at z_c needs whatever the profiles (the seed
+//! δ̄_i(R_i)/a_i with its z_c, 𝔛_ta, ζ, the no-crossing limit, the top-hat values); an
+//! [`Evaluator`] takes a [`Request`] to an [`Outcome`] and shares every intermediate between
+//! requests.
+//!
+//! ```
+//! use deltac::{Evaluator, FinalSpec, InitialSpec, CentralRatio, Request};
+//! let eval = Evaluator::new();
+//! let request = Request::new(
+//!     InitialSpec::PowerLaw { beta: 1.0, central_ratio: CentralRatio::Max },
+//!     FinalSpec::Nfw { concentration: 5.0 },
+//! );
+//! let cosmology = cosmo::Cosmology::wmap7();
+//! let out = eval.evaluate(&cosmology, 0.0, peaks::SeedChoice::Exact, &request).unwrap();
+//! let delta_c = out.delta_c.unwrap();
+//! assert!(delta_c.critical > 0.0 && delta_c.mean > delta_c.critical);
+//! ```
+
+mod config;
+mod context;
+mod error;
+mod memo;
+mod outcome;
+mod pipeline;
+
+pub use config::{
+    CentralRatio, EMBEDDED_SPECTRA, FinalSpec, GROWTH_CHOICES, InitialSpec, Method, PeakSpec,
+    Preset, Smoothing, Solver, SpectrumChoice, Stage, growth_choice,
+};
+pub use context::{CollapseContext, Seed, TopHatValues};
+pub use error::{Error, PhysicsError};
+pub use outcome::{ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics};
+pub use pipeline::{Evaluator, Request};
+
+pub use cosmo::{Cosmology, CosmologyParams};
+pub use peaks::{GrowthChoice, SeedChoice};
+pub use shellsim::{ShellConfig, StepScheme};

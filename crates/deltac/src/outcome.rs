@@ -1,0 +1,111 @@
+//! What one evaluation returns: every quantity of the pipeline that applies at the stage
+//! reached, typed.
+
+use std::sync::Arc;
+
+use collapse::TurnaroundEnergies;
+use virial::VirialEnergies;
+
+use crate::config::Solver;
+use crate::context::{Seed, TopHatValues};
+
+/// Δ_c with both reference densities.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeltaC {
+    /// Δ_c relative to the critical density ρ_c(z_c) (eq:delta_c_gen), the paper's.
+    pub critical: f64,
+    /// Δ relative to the mean matter density, Δ_c/Ω_m(z_c) (halo finders, Watson et al.).
+    pub mean: f64,
+}
+
+/// The context's values, as reported with each outcome.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ContextValues {
+    /// The seed δ̄_i(R_i)/a_i and its z_c.
+    pub seed: Seed,
+    /// 𝔛_ta (eq:cubic_ta).
+    pub x_ta: f64,
+    /// (δ̄_i(0)/δ̄_i(R_i))_max (eq:t_ta_max).
+    pub max_central_ratio: f64,
+    /// ζ (eq:zeta_gen).
+    pub zeta: f64,
+    /// The top-hat values at z_c.
+    pub top_hat: TopHatValues,
+}
+
+/// The solved peak (App. B).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PeakQuantities {
+    /// Peak height ν.
+    pub nu: f64,
+    /// θ(γν, γ).
+    pub theta: f64,
+    /// R_i,co, the comoving Lagrangian radius of M, Mpc/h.
+    pub lagrangian_radius_mpc_h: f64,
+}
+
+/// How a shell-code run went.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ShellDiagnostics {
+    /// N_shells.
+    pub shells: usize,
+    /// Steps (global steps plus block-step events).
+    pub steps: u64,
+    /// max |E − E₀|/|E₀|.
+    pub energy_error: f64,
+    /// The tolerance it was held to.
+    pub energy_tolerance: f64,
+    /// Pairwise shell crossings.
+    pub crossings: u64,
+    /// Bounces off the inner sphere.
+    pub reflections: u64,
+    /// The start rule that applied.
+    pub start: shellsim::StartKind,
+    /// Energy samples (start and end included).
+    pub energy_history: Arc<Vec<shellsim::EnergySample>>,
+    /// Tracks of the shells asked for in [`shellsim::ShellConfig::record_shells`].
+    pub tracks: Arc<Vec<shellsim::ShellTrack>>,
+}
+
+impl ShellDiagnostics {
+    /// Whether the energy drift stayed within its tolerance.
+    pub fn energy_ok(&self) -> bool {
+        self.energy_error <= self.energy_tolerance
+    }
+
+    /// `bounce` (the paper's t₀) or `early`.
+    pub fn start_name(&self) -> &'static str {
+        match self.start {
+            shellsim::StartKind::Bounce => "bounce",
+            shellsim::StartKind::Early => "early",
+        }
+    }
+}
+
+/// The outcome of one evaluation; each field is `None` where it does not apply (the stage
+/// was not reached, or the profile is not a peak, or no shell code ran).
+#[derive(Debug, Clone, Default)]
+pub struct Outcome {
+    /// The collapse context (absent at stage `spectrum`).
+    pub context: Option<ContextValues>,
+    /// δ̄_i(0)/δ̄_i(R_i) of the profile used (the limit for `central_ratio = "max"`).
+    pub central_ratio: Option<f64>,
+    /// σ_0, γ, r_*, R_f of the smoothing scale (peaks).
+    pub moments: Option<peaks::SmoothedMoments>,
+    /// ν, θ, R_i,co (peaks, from stage `profile`).
+    pub peak: Option<PeakQuantities>,
+    /// ν_th and the peak-number averages above it (peaks, stage `spectrum`).
+    pub averages: Option<peaks::PeakAverages>,
+    /// The solver used.
+    pub solver: Option<Solver>,
+    /// The shell code's diagnostics, where it ran.
+    pub shells: Option<ShellDiagnostics>,
+    /// 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ.
+    pub turnaround: Option<TurnaroundEnergies>,
+    /// 𝒰_vir, 𝒰_vir^Λ.
+    pub virial: Option<VirialEnergies>,
+    /// R_vir/R_ta (eq:cubic_gen).
+    pub radius_ratio: Option<f64>,
+    /// Δ_c (eq:delta_c_gen).
+    pub delta_c: Option<DeltaC>,
+}

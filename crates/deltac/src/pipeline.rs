@@ -1,0 +1,597 @@
+//! The pipeline: seed → 𝔛_ta, ζ, no-crossing limit → analytic mapping or shell code →
+//! R_vir/R_ta → Δ_c, with every intermediate that several evaluations share computed once.
+//!
+//! An [`Evaluator`] remembers the collapse context of each (cosmology, z_c, seed choice), the
+//! peak solver of each (cosmology, spectrum, cut, growth, seed choice), the initial profile
+//! of each (context, initial request) and the turn-around energies of each (context, initial
+//! request, solver, shell settings). The final profile enters only at the last, cheap step,
+//! so a β × c grid at one z_c runs one mapping per β. Sharing never changes a number: every
+//! value is the one a fresh evaluation would give, bit for bit.
+
+use std::any::Any;
+use std::hash::{Hash, Hasher};
+use std::sync::Arc;
+
+use collapse::{AnalyticCollapse, TurnaroundEnergies};
+use cosmo::Cosmology;
+use peaks::{PeakSolver, SeedChoice};
+use profiles::{FinalProfile, InitialProfile};
+use shellsim::ShellConfig;
+use virial::VirialEnergies;
+
+use crate::config::{
+    CentralRatio, FinalSpec, InitialSpec, Method, PeakSpec, Smoothing, Solver, SpectrumChoice,
+    Stage,
+};
+use crate::context::CollapseContext;
+use crate::error::{Error, PhysicsError, Step};
+use crate::memo::Memo;
+use crate::outcome::{ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics};
+
+/// What to evaluate at one collapse context: the profiles, the solver, how far to go and
+/// the shell code's settings (used only where the shell code runs).
+#[derive(Debug, Clone)]
+pub struct Request {
+    /// The initial profile.
+    pub initial: InitialSpec,
+    /// The virialized profile (needed at [`Stage::Virial`] only).
+    pub final_profile: Option<FinalSpec>,
+    /// Analytic, shells, or auto.
+    pub method: Method,
+    /// How far to go.
+    pub stage: Stage,
+    /// The shell code's settings.
+    pub shells: ShellConfig,
+}
+
+impl Request {
+    /// A request for Δ_c of `initial` virializing into `final_profile`, method `auto`, the
+    /// paper's shell settings.
+    pub fn new(initial: InitialSpec, final_profile: FinalSpec) -> Request {
+        Request {
+            initial,
+            final_profile: Some(final_profile),
+            method: Method::Auto,
+            stage: Stage::Virial,
+            shells: ShellConfig::default(),
+        }
+    }
+}
+
+/// An initial profile ready for the mapping or the shell code.
+#[derive(Debug, Clone)]
+struct ResolvedInitial {
+    profile: Arc<dyn InitialProfile + Send + Sync>,
+    peak: Option<(PeakQuantities, peaks::SmoothedMoments)>,
+}
+
+/// Turn-around energies and, from the shell code, its diagnostics.
+#[derive(Debug, Clone)]
+struct Turnaround {
+    solver: Solver,
+    energies: TurnaroundEnergies,
+    shells: Option<ShellDiagnostics>,
+}
+
+/// Evaluates requests, sharing contexts, solvers, profiles and turn-around energies between
+/// them. Safe to share between threads (`&Evaluator` is `Sync`).
+#[derive(Debug, Default)]
+pub struct Evaluator {
+    contexts: Memo<ContextKey, Arc<CollapseContext>>,
+    solvers: Memo<SolverKey, Arc<PeakSolver>>,
+    initials: Memo<InitialKey, ResolvedInitial>,
+    turnarounds: Memo<TurnaroundKey, Turnaround>,
+}
+
+impl Evaluator {
+    /// A new evaluator with nothing remembered.
+    pub fn new() -> Evaluator {
+        Evaluator::default()
+    }
+
+    /// The collapse context of (cosmology, z_c, seed choice), computed once.
+    ///
+    /// # Errors
+    /// As [`CollapseContext::new`].
+    pub fn context(
+        &self,
+        cosmology: &Cosmology,
+        z_c: f64,
+        seed: SeedChoice,
+    ) -> Result<Arc<CollapseContext>, Error> {
+        self.contexts
+            .get_or_try(ContextKey::new(cosmology, z_c, seed), || {
+                CollapseContext::new(*cosmology, z_c, seed).map(Arc::new)
+            })
+    }
+
+    /// Evaluates `request` for a collapse at z_c in `cosmology` with the seed found by
+    /// `seed` (at stage `spectrum` only the peak's spectral quantities, no context).
+    ///
+    /// # Errors
+    /// The first step that fails, naming its inputs.
+    pub fn evaluate(
+        &self,
+        cosmology: &Cosmology,
+        z_c: f64,
+        seed: SeedChoice,
+        request: &Request,
+    ) -> Result<Outcome, Error> {
+        if request.stage == Stage::Spectrum {
+            return match &request.initial {
+                InitialSpec::Peak(peak) => self.spectrum_stage(cosmology, z_c, seed, peak),
+                _ => Ok(Outcome::default()),
+            };
+        }
+        let context = self.context(cosmology, z_c, seed)?;
+        self.collapse(&context, request)
+    }
+
+    /// Evaluates `request` (stage `profile` or later) at `context`.
+    ///
+    /// # Errors
+    /// The first step that fails, naming its inputs.
+    pub fn collapse(&self, context: &CollapseContext, request: &Request) -> Result<Outcome, Error> {
+        let top_hat = context.top_hat();
+        let mut out = Outcome {
+            context: Some(ContextValues {
+                seed: context.seed(),
+                x_ta: context.x_ta(),
+                max_central_ratio: context.max_central_ratio(),
+                zeta: context.zeta(),
+                top_hat,
+            }),
+            ..Outcome::default()
+        };
+        let initial_key = InitialKey::new(context, &request.initial);
+        let initial = self.initials.get_or_try(initial_key.clone(), || {
+            self.initial_profile(context, &request.initial)
+        })?;
+        let central = initial.profile.central_ratio();
+        out.central_ratio = Some(central);
+        if let Some((peak, moments)) = initial.peak {
+            out.peak = Some(peak);
+            out.moments = Some(moments);
+        }
+        if request.stage == Stage::Profile {
+            return Ok(out);
+        }
+        let solver = match request.method {
+            Method::Analytic => Solver::Analytic,
+            Method::Shells => Solver::Shells,
+            Method::Auto if context.no_crossing(central) => Solver::Analytic,
+            Method::Auto => Solver::Shells,
+        };
+        let key = TurnaroundKey {
+            initial: initial_key,
+            solver,
+            shells: (solver == Solver::Shells).then(|| format!("{:?}", request.shells)),
+        };
+        let ta = self.turnarounds.get_or_try(key, || {
+            turnaround(context, initial.profile.as_ref(), solver, &request.shells)
+        })?;
+        out.solver = Some(ta.solver);
+        out.turnaround = Some(ta.energies);
+        out.shells = ta.shells;
+        if request.stage == Stage::Turnaround {
+            return Ok(out);
+        }
+        let Some(final_spec) = &request.final_profile else {
+            return Ok(out);
+        };
+        let virial_energies = virial_energies(final_spec)?;
+        out.virial = Some(virial_energies);
+        let at_z = format!("collapse.z_c = {}", context.z_c());
+        let what = format!(
+            "virial radius (final.profile = \"{}\", {at_z})",
+            final_spec.kind_name()
+        );
+        let ratio = context
+            .radius_ratio(&ta.energies, &virial_energies)
+            .map_err(Step::at(what.clone()))?;
+        let dc = context.delta_c(ratio).map_err(Step::at(what))?;
+        out.radius_ratio = Some(ratio);
+        out.delta_c = Some(DeltaC {
+            critical: dc.critical(context.cosmology(), context.z_c()),
+            mean: context.mean(dc),
+        });
+        Ok(out)
+    }
+
+    /// σ_0, γ, r_*, R_f of the smoothing scale and the peak-number averages above ν_th(z_c).
+    fn spectrum_stage(
+        &self,
+        cosmology: &Cosmology,
+        z_c: f64,
+        seed: SeedChoice,
+        peak: &PeakSpec,
+    ) -> Result<Outcome, Error> {
+        let solver = self.solver(cosmology, seed, peak)?;
+        let Some(mf) = peak.smoothing_mass() else {
+            return Err(Error::invalid(
+                "initial.smoothing_mass_msun_h",
+                "(missing)",
+                "a smoothing mass (or a halo mass with initial.smoothing_mass_ratio)",
+            ));
+        };
+        let moments = solver
+            .moments()
+            .smoothed_mass(cosmology, mf)
+            .map_err(Step::at(format!(
+                "spectral moments (smoothing mass {mf:e} M_⊙/h)"
+            )))?;
+        let nu_th = peaks::threshold_height(cosmology, z_c, &moments, peak.growth)
+            .map_err(Step::at(format!("ν_th (collapse.z_c = {z_c})")))?;
+        let averages = peaks::peak_averages(&moments, nu_th).map_err(Step::at(format!(
+            "peak averages (ν_th = {nu_th}, collapse.z_c = {z_c})"
+        )))?;
+        Ok(Outcome {
+            moments: Some(moments),
+            averages: Some(averages),
+            ..Outcome::default()
+        })
+    }
+
+    /// The ν solver of a peak's spectrum, computed once per (cosmology, spectrum, cut, growth,
+    /// seed choice).
+    fn solver(
+        &self,
+        cosmology: &Cosmology,
+        seed: SeedChoice,
+        peak: &PeakSpec,
+    ) -> Result<Arc<PeakSolver>, Error> {
+        let key = SolverKey {
+            cosmology: params_bits(cosmology),
+            spectrum: SpectrumKey::new(&peak.spectrum),
+            k_max: peak.k_max_h_mpc.map(f64::to_bits),
+            growth: peak.growth,
+            seed,
+        };
+        self.solvers.get_or_try(key, || {
+            let spectrum = spectrum(cosmology, peak)?;
+            let options = peaks::SolveOptions {
+                seed,
+                growth: peak.growth,
+                ..peaks::SolveOptions::default()
+            };
+            Ok(Arc::new(PeakSolver::new(*cosmology, spectrum, options)))
+        })
+    }
+
+    /// The initial profile of `spec` at `context` (for a peak: the ν solve).
+    fn initial_profile(
+        &self,
+        context: &CollapseContext,
+        spec: &InitialSpec,
+    ) -> Result<ResolvedInitial, Error> {
+        let plain = |profile: Arc<dyn InitialProfile + Send + Sync>| ResolvedInitial {
+            profile,
+            peak: None,
+        };
+        Ok(match spec {
+            InitialSpec::PowerLaw {
+                beta,
+                central_ratio,
+            } => {
+                let ratio = match central_ratio {
+                    CentralRatio::Value(v) => *v,
+                    CentralRatio::Max => context.max_central_ratio(),
+                };
+                let profile = profiles::PowerLaw::new(*beta, ratio).map_err(Step::at(format!(
+                    "initial profile (initial.beta = {beta}, initial.central_ratio = {ratio})"
+                )))?;
+                plain(Arc::new(profile))
+            }
+            InitialSpec::TopHat => plain(Arc::new(profiles::TopHat)),
+            InitialSpec::Table(table) => plain(table.clone()),
+            InitialSpec::Peak(peak) => {
+                let (Some(m), Some(mf)) = (peak.mass_msun_h, peak.smoothing_mass()) else {
+                    return Err(Error::invalid(
+                        "initial.mass_msun_h",
+                        "(missing)",
+                        "a peak profile needs the halo mass",
+                    ));
+                };
+                let solver = self.solver(context.cosmology(), context.seed().choice(), peak)?;
+                let z_c = context.z_c();
+                let solution = solver
+                    .solve(&peaks::PeakRequest {
+                        z_c,
+                        mass_msun_h: m,
+                        smoothing_mass_msun_h: mf,
+                    })
+                    .map_err(Step::at(format!(
+                        "peak profile (initial.mass_msun_h = {m:e}, smoothing mass {mf:e}, collapse.z_c = {z_c})"
+                    )))?;
+                let quantities = PeakQuantities {
+                    nu: solution.nu,
+                    theta: solution.theta,
+                    lagrangian_radius_mpc_h: solution.lagrangian_radius,
+                };
+                let moments = *solution.moments();
+                ResolvedInitial {
+                    profile: Arc::new(solution.profile),
+                    peak: Some((quantities, moments)),
+                }
+            }
+        })
+    }
+}
+
+/// The linear power spectrum of a peak (normalised to the cosmology's σ8, cut at k_max).
+fn spectrum(
+    cosmology: &Cosmology,
+    peak: &PeakSpec,
+) -> Result<Arc<dyn peaks::PowerSpectrum>, Error> {
+    let name = match &peak.spectrum {
+        SpectrumChoice::Table(t) => t.source().to_string(),
+        other => other.embedded_name().unwrap_or_default().to_string(),
+    };
+    let cut = peak
+        .k_max_h_mpc
+        .map(|k| format!(", initial.k_max_h_mpc = {k}"))
+        .unwrap_or_default();
+    let what = format!("power spectrum (initial.power_spectrum = \"{name}\"{cut})");
+    let k_max = peak.k_max_h_mpc;
+    let built = || -> Result<Arc<dyn peaks::PowerSpectrum>, peaks::PeaksError> {
+        Ok(match &peak.spectrum {
+            SpectrumChoice::EisensteinHu | SpectrumChoice::EisensteinHuNoWiggle => {
+                let form = if matches!(peak.spectrum, SpectrumChoice::EisensteinHu) {
+                    peaks::EhForm::Wiggles
+                } else {
+                    peaks::EhForm::NoWiggle
+                };
+                let s = peaks::EisensteinHu::new(cosmology, form)?;
+                Arc::new(match k_max {
+                    Some(k) => s.with_k_max(k)?,
+                    None => s,
+                }) as Arc<dyn peaks::PowerSpectrum>
+            }
+            SpectrumChoice::Bbks => {
+                let s = peaks::Bbks::new(cosmology)?;
+                Arc::new(match k_max {
+                    Some(k) => s.with_k_max(k)?,
+                    None => s,
+                }) as Arc<dyn peaks::PowerSpectrum>
+            }
+            SpectrumChoice::Table(t) => {
+                let s = t.as_ref().clone().normalised_to(cosmology.sigma8())?;
+                Arc::new(match k_max {
+                    Some(k) => s.with_k_max(k)?,
+                    None => s,
+                }) as Arc<dyn peaks::PowerSpectrum>
+            }
+        })
+    };
+    built().map_err(Step::at(what))
+}
+
+/// 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ of `profile` at `context` by `solver`.
+fn turnaround(
+    context: &CollapseContext,
+    profile: &dyn InitialProfile,
+    solver: Solver,
+    shells: &ShellConfig,
+) -> Result<Turnaround, Error> {
+    let cosmology = context.cosmology();
+    let seed = context.seed().value();
+    let central = profile.central_ratio();
+    match solver {
+        Solver::Analytic => {
+            let energies = AnalyticCollapse::new(cosmology, profile, seed)
+                .and_then(|a| a.energies())
+                .map_err(Step::at(format!(
+                    "analytic collapse (initial.central_ratio = {central}, limit {}, collapse.z_c = {})",
+                    context.max_central_ratio(),
+                    context.z_c()
+                )))?;
+            Ok(Turnaround {
+                solver,
+                energies,
+                shells: None,
+            })
+        }
+        Solver::Shells => {
+            let run = shellsim::simulate(cosmology, profile, seed, shells).map_err(|e| {
+                Error::Physics {
+                    step: format!(
+                        "shell simulation (shells.count = {}, shells.safety = {}, shells.inner_radius = {}, central ratio {central})",
+                        shells.count, shells.safety_dyn, shells.inner_radius
+                    ),
+                    source: PhysicsError::Shells(e),
+                }
+            })?;
+            Ok(Turnaround {
+                solver,
+                energies: run.energies,
+                shells: Some(ShellDiagnostics {
+                    shells: shells.count,
+                    steps: run.steps,
+                    energy_error: run.energy_error,
+                    energy_tolerance: run.energy_tolerance,
+                    crossings: run.crossings,
+                    reflections: run.reflections,
+                    start: run.start.kind,
+                    energy_history: Arc::new(run.energy_history),
+                    tracks: Arc::new(run.tracks),
+                }),
+            })
+        }
+    }
+}
+
+/// 𝒰_vir, 𝒰_vir^Λ of a virialized profile.
+fn virial_energies(spec: &FinalSpec) -> Result<VirialEnergies, Error> {
+    let what = match spec {
+        FinalSpec::Nfw { concentration } | FinalSpec::Hernquist { concentration } => format!(
+            "final profile (final.profile = \"{}\", final.concentration = {concentration})",
+            spec.kind_name()
+        ),
+        FinalSpec::Einasto {
+            alpha,
+            concentration,
+        } => format!(
+            "final profile (final.profile = \"einasto\", final.alpha = {alpha}, final.concentration = {concentration})"
+        ),
+        FinalSpec::TopHat => return Ok(VirialEnergies::TOP_HAT),
+        FinalSpec::Table(t) => return Ok(VirialEnergies::of(t.as_ref())),
+    };
+    let profile: Box<dyn FinalProfile> = match spec {
+        FinalSpec::Nfw { concentration } => {
+            Box::new(profiles::Nfw::new(*concentration).map_err(Step::at(what))?)
+        }
+        FinalSpec::Hernquist { concentration } => {
+            Box::new(profiles::Hernquist::new(*concentration).map_err(Step::at(what))?)
+        }
+        FinalSpec::Einasto {
+            alpha,
+            concentration,
+        } => Box::new(profiles::Einasto::new(*alpha, *concentration).map_err(Step::at(what))?),
+        FinalSpec::TopHat | FinalSpec::Table(_) => unreachable!("returned above"),
+    };
+    Ok(VirialEnergies::of(profile.as_ref()))
+}
+
+/// The bits of a cosmology's six parameters.
+fn params_bits(c: &Cosmology) -> [u64; 6] {
+    let p = c.params();
+    [p.omega_m, p.omega_lambda, p.h, p.omega_b, p.sigma8, p.n_s].map(f64::to_bits)
+}
+
+/// (cosmology, z_c, seed choice), by bits.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+struct ContextKey {
+    cosmology: [u64; 6],
+    z_c: u64,
+    seed: SeedChoice,
+}
+
+impl ContextKey {
+    fn new(cosmology: &Cosmology, z_c: f64, seed: SeedChoice) -> ContextKey {
+        ContextKey {
+            cosmology: params_bits(cosmology),
+            z_c: z_c.to_bits(),
+            seed,
+        }
+    }
+
+    fn of(context: &CollapseContext) -> ContextKey {
+        ContextKey::new(context.cosmology(), context.z_c(), context.seed().choice())
+    }
+}
+
+/// A shared table, identified by its allocation (the key holds it, so the address cannot
+/// be reused by another table while the key lives).
+#[derive(Debug, Clone)]
+struct ByAddress(Arc<dyn Any + Send + Sync>);
+
+impl ByAddress {
+    fn of<T: Any + Send + Sync>(table: &Arc<T>) -> ByAddress {
+        ByAddress(table.clone())
+    }
+    fn address(&self) -> *const () {
+        Arc::as_ptr(&self.0).cast()
+    }
+}
+
+impl PartialEq for ByAddress {
+    fn eq(&self, other: &Self) -> bool {
+        std::ptr::eq(self.address(), other.address())
+    }
+}
+impl Eq for ByAddress {}
+impl Hash for ByAddress {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        self.address().hash(state);
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+enum SpectrumKey {
+    Embedded(&'static str),
+    Table(ByAddress),
+}
+
+impl SpectrumKey {
+    fn new(s: &SpectrumChoice) -> SpectrumKey {
+        match s {
+            SpectrumChoice::Table(t) => SpectrumKey::Table(ByAddress::of(t)),
+            other => SpectrumKey::Embedded(other.embedded_name().unwrap_or_default()),
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+struct SolverKey {
+    cosmology: [u64; 6],
+    spectrum: SpectrumKey,
+    k_max: Option<u64>,
+    growth: peaks::GrowthChoice,
+    seed: SeedChoice,
+}
+
+/// An initial request at a context, by bits.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+enum InitialSpecKey {
+    PowerLaw {
+        beta: u64,
+        central_ratio: Option<u64>,
+    },
+    TopHat,
+    Peak {
+        mass: Option<u64>,
+        smoothing: (bool, u64),
+        spectrum: SpectrumKey,
+        k_max: Option<u64>,
+        growth: peaks::GrowthChoice,
+    },
+    Table(ByAddress),
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+struct InitialKey {
+    context: ContextKey,
+    spec: InitialSpecKey,
+}
+
+impl InitialKey {
+    fn new(context: &CollapseContext, spec: &InitialSpec) -> InitialKey {
+        let spec = match spec {
+            InitialSpec::PowerLaw {
+                beta,
+                central_ratio,
+            } => InitialSpecKey::PowerLaw {
+                beta: beta.to_bits(),
+                central_ratio: match central_ratio {
+                    CentralRatio::Value(v) => Some(v.to_bits()),
+                    CentralRatio::Max => None,
+                },
+            },
+            InitialSpec::TopHat => InitialSpecKey::TopHat,
+            InitialSpec::Table(t) => InitialSpecKey::Table(ByAddress::of(t)),
+            InitialSpec::Peak(p) => InitialSpecKey::Peak {
+                mass: p.mass_msun_h.map(f64::to_bits),
+                smoothing: match p.smoothing {
+                    Smoothing::Mass(m) => (true, m.to_bits()),
+                    Smoothing::Ratio(r) => (false, r.to_bits()),
+                },
+                spectrum: SpectrumKey::new(&p.spectrum),
+                k_max: p.k_max_h_mpc.map(f64::to_bits),
+                growth: p.growth,
+            },
+        };
+        InitialKey {
+            context: ContextKey::of(context),
+            spec,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+struct TurnaroundKey {
+    initial: InitialKey,
+    solver: Solver,
+    /// The shell settings, spelled out (`Debug` writes every float in its shortest
+    /// round-trip form, so equal text means equal settings).
+    shells: Option<String>,
+}
