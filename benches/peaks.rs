@@ -29,7 +29,7 @@ fn benches(c: &mut Criterion) {
     let solver = PeakSolver::new(
         cosmo::Cosmology::wmap7(),
         Arc::new(spectrum),
-        SolveOptions::default(),
+        SolveOptions::paper(),
     );
     let request = PeakRequest::with_ratio(1.0, 1e12, 1e-5);
     let mut group = c.benchmark_group("peaks/nu solve");

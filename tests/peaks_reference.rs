@@ -150,7 +150,7 @@ fn table_mf_stuff_with_eisenstein_hu() {
 #[test]
 fn nu_solve_on_the_paper_grid() {
     let spectrum = Arc::new(camb().with_k_max(1000.0).unwrap());
-    let solver = PeakSolver::new(cosmo::Cosmology::wmap7(), spectrum, SolveOptions::default());
+    let solver = PeakSolver::new(cosmo::Cosmology::wmap7(), spectrum, SolveOptions::paper());
     println!("tab:nu_table grid (paper defaults: seed fit, CPT growth, no (1+delta) factor):");
     println!("  z_c      M       M_f/M      nu          theta      central ratio");
     for &m in &[1e15, 1e13, 1e11, 1e9] {

@@ -1,530 +1,178 @@
-//! One point through the physics crates: seed, initial profile, turn-around, virial state.
-//!
-//! cosmo gives the seed δ̄_i(R_i)/a_i(z_c) and 𝔛_ta; profiles (or peaks) the initial profile;
-//! collapse (no crossing) or shellsim (crossing) the energies at turn-around; virial
-//! R_vir/R_ta and Δ_c. Each lower-crate error becomes one [`CliError::Physics`] line naming
-//! the run file, the point, the field and its value.
+//! One resolved point through the `deltac` library, its outcome written into the point's
+//! record. The library does the physics and shares contexts, solvers, profiles and
+//! turn-around energies between the points of a run; this module only translates.
 
-use std::fmt::Display;
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
+use std::path::PathBuf;
 
-use collapse::{AnalyticCollapse, TurnaroundEnergies};
-use cosmo::{Cosmology, CosmologyParams};
-use profiles::{FinalProfile, InitialProfile};
-use virial::{Overdensity, VirialEnergies};
+use deltac::{Error, Evaluator, Outcome, Request};
 
 use crate::error::CliError;
 use crate::output::{Record, Scalar};
-use crate::resolve::{FinalInput, InitialInput, PeakInput, Point, ShellsInput};
-use crate::schema::{CentralRatio, Method, SeedKind, Stage, StepScheme};
+use crate::resolve::Point;
 
-/// Where a run's relative file names are resolved and errors point to.
+/// The run a point belongs to, for messages.
 #[derive(Debug, Clone)]
 pub struct Context {
-    /// The run file (for messages).
+    /// The run file.
     pub file: PathBuf,
-    /// Directory of relative file names.
-    pub base_dir: PathBuf,
 }
 
-/// Central ratios this far (relative) above the no-crossing limit still count as at it, as in
-/// `collapse` (the limit is a root solve good to rounding).
-const LIMIT_MARGIN: f64 = 1e-12;
-
-/// Builds [`CliError::Physics`] for point `index`.
-pub struct Fail<'a> {
-    ctx: &'a Context,
-    index: usize,
-}
-
-impl<'a> Fail<'a> {
-    /// Errors of point `index` of the run in `ctx`.
-    pub fn new(ctx: &'a Context, index: usize) -> Self {
-        Fail { ctx, index }
-    }
-
-    /// The error of step `what` (naming fields and values) with the lower crate's message.
-    pub fn at(&self, what: impl Into<String>, e: impl Display) -> CliError {
-        CliError::Physics {
-            file: self.ctx.file.clone(),
-            index: self.index,
-            what: what.into(),
-            message: e.to_string().replace('\n', " "),
-        }
-    }
-}
-
-/// The point's background cosmology.
-pub fn cosmology(fail: &Fail, p: &Point) -> Result<Cosmology, CliError> {
-    let c = &p.cosmology;
-    Cosmology::new(CosmologyParams {
-        omega_m: c.omega_m,
-        omega_lambda: c.omega_lambda,
-        h: c.h,
-        omega_b: c.omega_b,
-        sigma8: c.sigma8,
-        n_s: c.n_s,
-    })
-    .map_err(|e| {
-        fail.at(
-            format!(
-                "cosmology (cosmology.omega_m = {}, cosmology.omega_lambda = {})",
-                c.omega_m, c.omega_lambda
-            ),
-            e,
-        )
-    })
-}
-
-/// The seed δ̄_i(R_i)/a_i that collapses at the point's z_c.
-pub fn seed(fail: &Fail, cosmo: &Cosmology, p: &Point) -> Result<f64, CliError> {
-    let (r, name) = match p.seed {
-        SeedKind::Exact => (cosmo::seed_exact(cosmo, p.z_c), "exact"),
-        SeedKind::Fit => (cosmo::seed_fit(cosmo, p.z_c), "fit"),
-    };
-    r.map_err(|e| {
-        fail.at(
-            format!(
-                "seed (collapse.seed = \"{name}\", collapse.z_c = {})",
-                p.z_c
-            ),
-            e,
-        )
-    })
-}
-
-/// The point's linear power spectrum (normalised to the cosmology's σ8, cut at k_max).
-pub fn spectrum(
-    ctx: &Context,
-    fail: &Fail,
-    cosmo: &Cosmology,
-    pk: &PeakInput,
-) -> Result<Arc<dyn peaks::PowerSpectrum>, CliError> {
-    let what = || {
-        let cut = pk
-            .k_max_h_mpc
-            .map(|k| format!(", initial.k_max_h_mpc = {k}"))
-            .unwrap_or_default();
-        format!(
-            "power spectrum (initial.power_spectrum = \"{}\"{cut})",
-            pk.power_spectrum
-        )
-    };
-    let eh = |form| -> Result<Arc<dyn peaks::PowerSpectrum>, peaks::PeaksError> {
-        let s = peaks::EisensteinHu::new(cosmo, form)?;
-        Ok(Arc::new(match pk.k_max_h_mpc {
-            Some(k) => s.with_k_max(k)?,
-            None => s,
-        }))
-    };
-    let r: Result<Arc<dyn peaks::PowerSpectrum>, peaks::PeaksError> =
-        match pk.power_spectrum.as_str() {
-            "eisenstein-hu" => eh(peaks::EhForm::Wiggles),
-            "eisenstein-hu-no-wiggle" => eh(peaks::EhForm::NoWiggle),
-            "bbks" => peaks::Bbks::new(cosmo).and_then(|s| {
-                Ok(Arc::new(match pk.k_max_h_mpc {
-                    Some(k) => s.with_k_max(k)?,
-                    None => s,
-                }) as Arc<dyn peaks::PowerSpectrum>)
-            }),
-            file => peaks::TabulatedSpectrum::from_file(&ctx.base_dir.join(file))
-                .and_then(|t| t.normalised_to(cosmo.sigma8()))
-                .and_then(|t| {
-                    Ok(Arc::new(match pk.k_max_h_mpc {
-                        Some(k) => t.with_k_max(k)?,
-                        None => t,
-                    }) as Arc<dyn peaks::PowerSpectrum>)
-                }),
-        };
-    r.map_err(|e| fail.at(what(), e))
-}
-
-/// The ν solve's options from the point (`collapse.seed`, `initial.growth`).
-fn solve_options(p: &Point, pk: &PeakInput) -> peaks::SolveOptions {
-    peaks::SolveOptions {
-        seed: match p.seed {
-            SeedKind::Exact => peaks::SeedChoice::Exact,
-            SeedKind::Fit => peaks::SeedChoice::Fit,
+/// The library's error as the CLI's, naming the run file and the point.
+pub fn cli_error(ctx: &Context, index: usize, e: Error) -> CliError {
+    match e {
+        Error::Invalid {
+            name,
+            value,
+            allowed,
+        } => CliError::Invalid {
+            file: ctx.file.clone(),
+            key: name,
+            value,
+            allowed,
         },
-        growth: growth_choice(&pk.growth),
-        ..peaks::SolveOptions::default()
-    }
-}
-
-/// `initial.growth` names (validated in `resolve`).
-fn growth_choice(name: &str) -> peaks::GrowthChoice {
-    if name == "exact" {
-        peaks::GrowthChoice::Exact
-    } else {
-        peaks::GrowthChoice::CarrollPressTurner
-    }
-}
-
-/// The solved peak of a point (ν, θ and the profile).
-pub fn peak(
-    ctx: &Context,
-    fail: &Fail,
-    cosmo: &Cosmology,
-    p: &Point,
-    pk: &PeakInput,
-) -> Result<peaks::PeakSolution, CliError> {
-    let spectrum = spectrum(ctx, fail, cosmo, pk)?;
-    let (Some(m), Some(mf)) = (pk.mass_msun_h, pk.smoothing_mass()) else {
-        return Err(fail.at("initial.mass_msun_h", "a peak profile needs the halo mass"));
-    };
-    let solver = peaks::PeakSolver::new(*cosmo, spectrum, solve_options(p, pk));
-    solver
-        .solve(&peaks::PeakRequest {
-            z_c: p.z_c,
-            mass_msun_h: m,
-            smoothing_mass_msun_h: mf,
-        })
-        .map_err(|e| {
-            fail.at(
-                format!(
-                    "peak profile (initial.mass_msun_h = {m:e}, smoothing mass {mf:e}, collapse.z_c = {})",
-                    p.z_c
-                ),
-                e,
-            )
-        })
-}
-
-/// The initial profile of a point, with `max` the no-crossing limit at its seed; for a peak
-/// also its solution (ν, θ, moments).
-pub fn initial_profile(
-    ctx: &Context,
-    fail: &Fail,
-    cosmo: &Cosmology,
-    p: &Point,
-    max: f64,
-) -> Result<(Box<dyn InitialProfile>, Option<peaks::PeakSolution>), CliError> {
-    Ok(match &p.initial {
-        InitialInput::PowerLaw {
-            beta,
-            central_ratio,
-        } => {
-            let ratio = match central_ratio {
-                CentralRatio::Value(v) => *v,
-                CentralRatio::Max => max,
+        other => {
+            let what = match &other {
+                Error::Physics { step, .. } => step.clone(),
+                _ => String::new(),
             };
-            let profile = profiles::PowerLaw::new(*beta, ratio).map_err(|e| {
-                fail.at(
-                    format!(
-                        "initial profile (initial.beta = {beta}, initial.central_ratio = {ratio})"
-                    ),
-                    e,
-                )
-            })?;
-            (Box::new(profile), None)
+            CliError::Physics {
+                file: ctx.file.clone(),
+                index,
+                what,
+                message: other.reason(),
+            }
         }
-        InitialInput::TopHat => (Box::new(profiles::TopHat), None),
-        InitialInput::Table(name) => (
-            Box::new(
-                profiles::TabulatedInitial::from_csv(&ctx.base_dir.join(name)).map_err(|e| {
-                    fail.at(format!("initial profile (initial.file = \"{name}\")"), e)
-                })?,
-            ),
-            None,
-        ),
-        InitialInput::Peak(pk) => {
-            let solution = peak(ctx, fail, cosmo, p, pk)?;
-            (Box::new(solution.profile.clone()), Some(solution))
-        }
-    })
-}
-
-/// σ_0, γ, r_*, R_f and the peak-number averages above ν_th at z_c (`stage = "spectrum"`).
-fn spectrum_stage(
-    ctx: &Context,
-    fail: &Fail,
-    cosmo: &Cosmology,
-    p: &Point,
-    pk: &PeakInput,
-    rec: &mut Record,
-) -> Result<(), CliError> {
-    let spectrum = spectrum(ctx, fail, cosmo, pk)?;
-    let Some(mf) = pk.smoothing_mass() else {
-        return Err(fail.at("initial.smoothing_mass_msun_h", "needs a smoothing mass"));
-    };
-    let what = || format!("spectral moments (smoothing mass {mf:e} M_⊙/h)");
-    let m = peaks::SpectralMoments::new(spectrum.as_ref())
-        .smoothed_mass(cosmo, mf)
-        .map_err(|e| fail.at(what(), e))?;
-    set_moments(rec, &m);
-    let growth = growth_choice(&pk.growth);
-    let nu_th = peaks::threshold_height(cosmo, p.z_c, &m, growth)
-        .map_err(|e| fail.at(format!("ν_th (collapse.z_c = {})", p.z_c), e))?;
-    let avg = peaks::peak_averages(&m, nu_th).map_err(|e| {
-        fail.at(
-            format!("peak averages (ν_th = {nu_th}, collapse.z_c = {})", p.z_c),
-            e,
-        )
-    })?;
-    rec.set("nu_threshold", Scalar::num(avg.nu_threshold));
-    rec.set("nu_mean", Scalar::num(avg.nu_mean));
-    rec.set("nu_sigma", Scalar::num(avg.nu_sigma));
-    rec.set("theta_mean", Scalar::num(avg.theta_mean));
-    rec.set("theta_sigma", Scalar::num(avg.theta_sigma));
-    Ok(())
-}
-
-fn set_moments(rec: &mut Record, m: &peaks::SmoothedMoments) {
-    rec.set("sigma0", Scalar::num(m.sigma0));
-    rec.set("gamma", Scalar::num(m.gamma));
-    rec.set("r_star", Scalar::num(m.r_star));
-    rec.set("smoothing_radius_mpc_h", Scalar::num(m.smoothing_radius));
-}
-
-/// The virialized profile of a point.
-pub fn final_profile(
-    ctx: &Context,
-    fail: &Fail,
-    f: &FinalInput,
-) -> Result<Box<dyn FinalProfile>, CliError> {
-    let what = match f {
-        FinalInput::Nfw(c) | FinalInput::Hernquist(c) => format!(
-            "final profile (final.profile = \"{}\", final.concentration = {c})",
-            f.kind_name()
-        ),
-        FinalInput::Einasto {
-            alpha,
-            concentration,
-        } => format!(
-            "final profile (final.profile = \"einasto\", final.alpha = {alpha}, final.concentration = {concentration})"
-        ),
-        FinalInput::TopHat => "final profile (final.profile = \"top-hat\")".to_string(),
-        FinalInput::Table(name) => format!("final profile (final.file = \"{name}\")"),
-    };
-    let r: Result<Box<dyn FinalProfile>, profiles::ProfileError> = match f {
-        FinalInput::Nfw(c) => profiles::Nfw::new(*c).map(|p| Box::new(p) as _),
-        FinalInput::Hernquist(c) => profiles::Hernquist::new(*c).map(|p| Box::new(p) as _),
-        FinalInput::Einasto {
-            alpha,
-            concentration,
-        } => profiles::Einasto::new(*alpha, *concentration).map(|p| Box::new(p) as _),
-        FinalInput::TopHat => Ok(Box::new(profiles::TopHatFinal)),
-        FinalInput::Table(name) => {
-            profiles::TabulatedFinal::from_csv(&ctx.base_dir.join(name)).map(|p| Box::new(p) as _)
-        }
-    };
-    r.map_err(|e| fail.at(what, e))
-}
-
-/// The shell code's settings of a point (paper defaults for what the run file cannot set).
-pub fn shell_config(s: &ShellsInput) -> shellsim::ShellConfig {
-    shellsim::ShellConfig {
-        count: usize::try_from(s.count).unwrap_or(usize::MAX),
-        safety_dyn: s.safety_dyn,
-        safety_v: s.safety_v,
-        safety_a: s.safety_a,
-        inner_radius: s.inner_radius,
-        softening: s.softening,
-        crossing_steps: s.crossing_steps,
-        epsilon: s.epsilon,
-        energy_tolerance: s.energy_tolerance,
-        steps: match s.steps {
-            StepScheme::Global => shellsim::StepScheme::Global,
-            StepScheme::Block => shellsim::StepScheme::Block,
-        },
-        ..shellsim::ShellConfig::default()
     }
 }
 
-/// Run the shell code for a point, with the error naming the shell settings.
-pub fn simulate(
-    fail: &Fail,
-    cosmo: &Cosmology,
-    profile: &dyn InitialProfile,
-    seed: f64,
-    s: &ShellsInput,
-    config: &shellsim::ShellConfig,
-) -> Result<shellsim::ShellRun, CliError> {
-    shellsim::simulate(cosmo, profile, seed, config).map_err(|e| {
-        fail.at(
-            format!(
-                "shell simulation (shells.count = {}, shells.safety = {}, shells.inner_radius = {}, central ratio {})",
-                s.count,
-                s.safety_dyn,
-                s.inner_radius,
-                profile.central_ratio()
-            ),
-            e,
-        )
-    })
+/// The library request of a point.
+pub fn request(p: &Point) -> Request {
+    Request {
+        initial: p.initial.clone(),
+        final_profile: p.final_.clone(),
+        method: p.method,
+        stage: p.stage,
+        shells: p.shells.clone().unwrap_or_default(),
+    }
 }
 
-/// 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ from the shell code, with its diagnostics written into `rec`; a run
-/// whose energy drift exceeds `shells.energy_tolerance` is flagged (`energy_ok = no`) and warned
-/// about, never silently accepted.
-fn shell_energies(
-    fail: &Fail,
-    cosmo: &Cosmology,
-    profile: &dyn InitialProfile,
-    seed: f64,
+/// Evaluates point `index` with `eval`: its outcome, or the error naming the point.
+pub fn outcome(
+    eval: &Evaluator,
+    ctx: &Context,
+    index: usize,
     p: &Point,
-    rec: &mut Record,
-) -> Result<TurnaroundEnergies, CliError> {
-    let Some(s) = &p.shells else {
-        return Err(fail.at("collapse.method", "the shell code needs [shells] settings"));
-    };
-    let run = simulate(fail, cosmo, profile, seed, s, &shell_config(s))?;
-    rec.set("shells", Scalar::Int(s.count));
-    rec.set("steps", Scalar::Int(run.steps));
-    rec.set("energy_error", Scalar::num(run.energy_error));
-    rec.set("crossings", Scalar::Int(run.crossings));
-    rec.set("reflections", Scalar::Int(run.reflections));
-    rec.set(
-        "shell_start",
-        Scalar::text(match run.start.kind {
-            shellsim::StartKind::Bounce => "bounce",
-            shellsim::StartKind::Early => "early",
+) -> Result<Outcome, CliError> {
+    let cosmology = cosmo::Cosmology::new(p.cosmology).map_err(|e| CliError::Physics {
+        file: ctx.file.clone(),
+        index,
+        what: format!(
+            "cosmology (cosmology.omega_m = {}, cosmology.omega_lambda = {})",
+            p.cosmology.omega_m, p.cosmology.omega_lambda
+        ),
+        message: e.to_string().replace('\n', " "),
+    })?;
+    eval.evaluate(&cosmology, p.z_c, p.seed, &request(p))
+        .map_err(|e| cli_error(ctx, index, e))
+}
+
+/// Writes the outputs of `out` into `rec` (the point's input columns); warns on stderr when
+/// a shell run's energy drift exceeds its tolerance (the `energy_ok` column says so too).
+///
+/// # Errors
+/// A quantity that is NaN or infinite is never written: it is an error naming the point and
+/// the column.
+pub fn record(ctx: &Context, index: usize, out: &Outcome, rec: Record) -> Result<Record, CliError> {
+    let rec = fill(ctx, index, out, rec);
+    let bad = rec.iter().find_map(|(column, v)| match v {
+        Scalar::Num(x) if !x.is_finite() => Some((column.to_string(), *x)),
+        _ => None,
+    });
+    match bad {
+        Some((column, x)) => Err(CliError::Physics {
+            file: ctx.file.clone(),
+            index,
+            what: format!("output column `{column}`"),
+            message: format!("the computed value is {x}, not a finite number"),
         }),
-    );
-    if !run.energy_within_tolerance() {
-        eprintln!(
-            "deltac: warning: {}: point {}: shell-code energy error {:e} exceeds the tolerance {:e}",
-            fail.ctx.file.display(),
-            fail.index,
-            run.energy_error,
-            run.energy_tolerance
+        None => Ok(rec),
+    }
+}
+
+/// [`record`] without the finiteness check.
+fn fill(ctx: &Context, index: usize, out: &Outcome, mut rec: Record) -> Record {
+    let num = Scalar::Num;
+    if let Some(c) = &out.context {
+        rec.set("seed", num(c.seed.value()));
+        rec.set("x_ta", num(c.x_ta));
+        rec.set("central_ratio_max", num(c.max_central_ratio));
+        rec.set("zeta", num(c.zeta));
+        rec.set("delta_c_top_hat", num(c.top_hat.delta_c));
+        rec.set("radius_ratio_top_hat", num(c.top_hat.radius_ratio));
+        rec.set(
+            "delta_c_bryan_norman",
+            c.top_hat.bryan_norman.map_or(Scalar::Null, num),
         );
     }
-    rec.set(
-        "energy_ok",
-        Scalar::text(if run.energy_within_tolerance() {
-            "yes"
-        } else {
-            "no"
-        }),
-    );
-    Ok(run.energies)
-}
-
-/// Whether `method` = auto/analytic/shells uses the analytic mapping for this central ratio.
-fn use_analytic(method: Method, central: f64, max: f64) -> bool {
-    match method {
-        Method::Analytic => true,
-        Method::Shells => false,
-        Method::Auto => central <= max * (1.0 + LIMIT_MARGIN),
+    if let Some(central) = out.central_ratio {
+        rec.set("central_ratio", num(central));
     }
-}
-
-/// Evaluate point `index`; `rec` holds its input columns and receives the outputs.
-pub fn evaluate(
-    ctx: &Context,
-    index: usize,
-    p: &Point,
-    mut rec: Record,
-) -> Result<Record, CliError> {
-    let fail = Fail { ctx, index };
-    let cosmo = cosmology(&fail, p)?;
-    if p.stage == Stage::Spectrum {
-        if let InitialInput::Peak(pk) = &p.initial {
-            spectrum_stage(ctx, &fail, &cosmo, p, pk, &mut rec)?;
+    if let Some(m) = &out.moments {
+        rec.set("sigma0", num(m.sigma0));
+        rec.set("gamma", num(m.gamma));
+        rec.set("r_star", num(m.r_star));
+        rec.set("smoothing_radius_mpc_h", num(m.smoothing_radius));
+    }
+    if let Some(pk) = &out.peak {
+        rec.set("nu", num(pk.nu));
+        rec.set("theta", num(pk.theta));
+        rec.set("lagrangian_radius_mpc_h", num(pk.lagrangian_radius_mpc_h));
+    }
+    if let Some(a) = &out.averages {
+        rec.set("nu_threshold", num(a.nu_threshold));
+        rec.set("nu_mean", num(a.nu_mean));
+        rec.set("nu_sigma", num(a.nu_sigma));
+        rec.set("theta_mean", num(a.theta_mean));
+        rec.set("theta_sigma", num(a.theta_sigma));
+    }
+    if let Some(solver) = out.solver {
+        rec.set("method", Scalar::text(solver.name()));
+    }
+    if let Some(s) = &out.shells {
+        rec.set("shells", Scalar::Int(s.shells as u64));
+        rec.set("steps", Scalar::Int(s.steps));
+        rec.set("energy_error", num(s.energy_error));
+        rec.set("crossings", Scalar::Int(s.crossings));
+        rec.set("reflections", Scalar::Int(s.reflections));
+        rec.set("shell_start", Scalar::text(s.start_name()));
+        if !s.energy_ok() {
+            eprintln!(
+                "deltac: warning: {}: point {index}: shell-code energy error {:e} exceeds the tolerance {:e}",
+                ctx.file.display(),
+                s.energy_error,
+                s.energy_tolerance
+            );
         }
-        return Ok(rec);
+        rec.set(
+            "energy_ok",
+            Scalar::text(if s.energy_ok() { "yes" } else { "no" }),
+        );
     }
-    let seed = seed(&fail, &cosmo, p)?;
-    let at_z = format!("collapse.z_c = {}", p.z_c);
-    let x_ta = cosmo::turnaround_radius(&cosmo, seed)
-        .map_err(|e| fail.at(format!("turn-around radius ({at_z})"), e))?;
-    let max = collapse::max_central_ratio(&cosmo, seed)
-        .map_err(|e| fail.at(format!("no-crossing limit ({at_z})"), e))?;
-    let zeta = virial::zeta(&cosmo, seed).map_err(|e| fail.at(format!("ζ ({at_z})"), e))?;
-    rec.set("seed", Scalar::num(seed));
-    rec.set("x_ta", Scalar::num(x_ta));
-    rec.set("central_ratio_max", Scalar::num(max));
-    rec.set("zeta", Scalar::num(zeta));
-    let top_hat = virial::delta_c_top_hat(&cosmo, p.z_c)
-        .map_err(|e| fail.at(format!("top-hat Δ_c ({at_z})"), e))?;
-    rec.set("delta_c_top_hat", Scalar::num(top_hat));
-    let top_hat_ratio = virial::radius_ratio(
-        &cosmo,
-        seed,
-        &TurnaroundEnergies::TOP_HAT,
-        &VirialEnergies::TOP_HAT,
-    )
-    .map_err(|e| fail.at(format!("top-hat R_vir/R_ta ({at_z})"), e))?;
-    rec.set("radius_ratio_top_hat", Scalar::num(top_hat_ratio));
-    // Bryan & Norman's fit exists only for flat or Ω_Λ = 0 backgrounds: blank elsewhere.
-    rec.set(
-        "delta_c_bryan_norman",
-        virial::delta_c_bryan_norman(&cosmo, p.z_c).map_or(Scalar::Null, Scalar::num),
-    );
-    let (profile, solution) = initial_profile(ctx, &fail, &cosmo, p, max)?;
-    let central = profile.central_ratio();
-    rec.set("central_ratio", Scalar::num(central));
-    if let Some(s) = &solution {
-        set_moments(&mut rec, s.moments());
-        rec.set("nu", Scalar::num(s.nu));
-        rec.set("theta", Scalar::num(s.theta));
-        rec.set("lagrangian_radius_mpc_h", Scalar::num(s.lagrangian_radius));
+    if let Some(e) = &out.turnaround {
+        rec.set("u_ta", num(e.potential));
+        rec.set("k_ta", num(e.kinetic));
+        rec.set("u_ta_lambda", num(e.lambda_potential));
     }
-    if p.stage == Stage::Profile {
-        return Ok(rec);
+    if let Some(v) = &out.virial {
+        rec.set("u_vir", num(v.potential));
+        rec.set("u_vir_lambda", num(v.lambda_potential));
     }
-    let energies: TurnaroundEnergies = if use_analytic(p.method, central, max) {
-        rec.set("method", Scalar::text("analytic"));
-        AnalyticCollapse::new(&cosmo, profile.as_ref(), seed)
-            .and_then(|a| a.energies())
-            .map_err(|e| {
-                fail.at(
-                    format!(
-                        "analytic collapse (initial.central_ratio = {central}, limit {max}, {at_z})"
-                    ),
-                    e,
-                )
-            })?
-    } else {
-        rec.set("method", Scalar::text("shells"));
-        shell_energies(&fail, &cosmo, profile.as_ref(), seed, p, &mut rec)?
-    };
-    rec.set("u_ta", Scalar::num(energies.potential));
-    rec.set("k_ta", Scalar::num(energies.kinetic));
-    rec.set("u_ta_lambda", Scalar::num(energies.lambda_potential));
-    if p.stage == Stage::Turnaround {
-        return Ok(rec);
+    if let Some(r) = out.radius_ratio {
+        rec.set("radius_ratio", num(r));
     }
-    let Some(f) = &p.final_ else {
-        return Ok(rec);
-    };
-    let virial_energies = match f {
-        FinalInput::TopHat => VirialEnergies::TOP_HAT,
-        other => VirialEnergies::of(final_profile(ctx, &fail, other)?.as_ref()),
-    };
-    rec.set("u_vir", Scalar::num(virial_energies.potential));
-    rec.set(
-        "u_vir_lambda",
-        Scalar::num(virial_energies.lambda_potential),
-    );
-    let what = || {
-        format!(
-            "virial radius (final.profile = \"{}\", {at_z})",
-            f.kind_name()
-        )
-    };
-    let ratio = virial::radius_ratio(&cosmo, seed, &energies, &virial_energies)
-        .map_err(|e| fail.at(what(), e))?;
-    let dc = virial::delta_c(&cosmo, p.z_c, seed, ratio).map_err(|e| fail.at(what(), e))?;
-    rec.set("radius_ratio", Scalar::num(ratio));
-    rec.set("delta_c", Scalar::num(dc));
-    rec.set(
-        "delta_c_mean",
-        Scalar::num(Overdensity::Critical(dc).mean(&cosmo, p.z_c)),
-    );
-    Ok(rec)
-}
-
-/// The growth-factor choices of the peak ν solve (`initial.growth`): the Carroll–Press–Turner
-/// fit (the paper's, App. B) or the exact growing mode.
-pub const GROWTH_CHOICES: &[&str] = &["carroll-press-turner", "exact"];
-
-/// A run's context from its loaded file.
-pub fn context(file: &Path, base_dir: &Path) -> Context {
-    Context {
-        file: file.to_path_buf(),
-        base_dir: base_dir.to_path_buf(),
+    if let Some(d) = out.delta_c {
+        rec.set("delta_c", num(d.critical));
+        rec.set("delta_c_mean", num(d.mean));
     }
+    rec
 }

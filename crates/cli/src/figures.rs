@@ -1,42 +1,18 @@
-//! What each run's figure shows: panels built from its records (and, for profile figures, from
-//! the physics crates again, since curves are not stored per point).
+//! What each run's figure shows: panels built from its stored records (and, for profile,
+//! mapping, mass-function and shell figures, from the curves stored with each point).
 //!
 //! Lines: the x axis is `output.x` (default: the swept column with most values); every
 //! combination of the other swept columns is one line, coloured by the last of them and dashed
 //! by the first when there are two or more.
-
-use serde::{Deserialize, Serialize};
 
 use crate::curves;
 use crate::error::CliError;
 use crate::output::Record;
 use crate::plot::{Dash, Panel, Series};
 use crate::resolve::Loaded;
+use crate::schema::FigureKind;
 use crate::sweep;
-
-/// The kind of figure a run draws (`output.figure`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum FigureKind {
-    /// R_vir/R_ta and Δ_c against the swept parameter (the default).
-    DeltaC,
-    /// Any columns against any column: `output.panels = [[x, y, ...], ...]`.
-    Columns,
-    /// δ̄_i(x)/δ̄_i(R_i) (solid) and δ_i(x)/δ̄_i(R_i) (dashed) of every point.
-    InitialProfiles,
-    /// The turn-around position y(x) of every point (analytic mapping).
-    Mapping,
-    /// Velocity, density and enclosed mass at turn-around against y (analytic mapping).
-    TurnaroundState,
-    /// Means with ±1σ lines: `output.panels = [[x, mean, sigma], ...]` (fig:nu_theta).
-    Bands,
-    /// Watson et al.'s f_Δ/f_178 against halo mass for each point's Δ_c (fig:mass_func).
-    MassFunction,
-    /// Histories of chosen shells and the energy error of a shell run (fig:example).
-    ShellExample,
-    /// No figure: a table of `output.columns`.
-    Table,
-}
+use crate::traces::Traces;
 
 /// Flat column of a dotted run-file key.
 pub fn flat_name(dotted: &str) -> String {
@@ -292,7 +268,11 @@ fn reference(records: &[Record], x: &str, y: &str, label: &str) -> Option<Series
 }
 
 /// The run's figure, or `None` for tables and runs without a figure.
-pub fn panels(loaded: &Loaded, records: &[Record]) -> Result<Option<Vec<Panel>>, CliError> {
+pub fn panels(
+    loaded: &Loaded,
+    records: &[Record],
+    traces: &[Traces],
+) -> Result<Option<Vec<Panel>>, CliError> {
     let out = &loaded.run.output;
     let kind = out.figure.unwrap_or(FigureKind::DeltaC);
     let log_x = out.log_x.unwrap_or(false);
@@ -360,7 +340,7 @@ pub fn panels(loaded: &Loaded, records: &[Record]) -> Result<Option<Vec<Panel>>,
                 .collect()
         }
         FigureKind::InitialProfiles | FigureKind::Mapping | FigureKind::TurnaroundState => {
-            curves::curves_figure(loaded, records, kind)?
+            curves::curves_figure(loaded, records, traces, kind)
         }
         FigureKind::Bands => {
             let spec = out.panels.clone().unwrap_or_default();
@@ -369,8 +349,8 @@ pub fn panels(loaded: &Loaded, records: &[Record]) -> Result<Option<Vec<Panel>>,
                 .map(|c| bands_panel(loaded, records, &c[0], &c[1], &c[2], log_x, log_y))
                 .collect()
         }
-        FigureKind::MassFunction => curves::mass_function(loaded, records)?,
-        FigureKind::ShellExample => curves::shell_example(loaded, records)?,
+        FigureKind::MassFunction => curves::mass_function(loaded, records, traces),
+        FigureKind::ShellExample => curves::shell_example(records, traces),
     }))
 }
 
@@ -474,15 +454,28 @@ mod tests {
                 shells_safety: OV.shells_safety,
             });
             let plan = crate::run::plan(&loaded, OV).unwrap();
-            let ctx = crate::evaluate::context(&loaded.file, &loaded.base_dir);
-            let records: Vec<Record> = plan
+            let ctx = crate::evaluate::Context {
+                file: loaded.file.clone(),
+            };
+            let eval = deltac::Evaluator::new();
+            let kind = loaded
+                .run
+                .output
+                .figure
+                .filter(|k| crate::traces::needed(*k));
+            let record_shells = loaded.run.output.record_shells.as_deref();
+            let stored: Vec<_> = plan
                 .par_iter()
                 .enumerate()
                 .map(|(i, p)| {
-                    crate::evaluate::evaluate(&ctx, i, &p.point, p.inputs.clone()).unwrap()
+                    crate::run::evaluate_point(&eval, &ctx, i, p, kind, record_shells).unwrap()
                 })
                 .collect();
-            let panels = panels(&loaded, &records).unwrap().expect("a figure");
+            let records: Vec<Record> = stored.iter().map(|s| s.record.clone()).collect();
+            let traces: Vec<_> = stored.into_iter().map(|s| s.traces).collect();
+            let panels = panels(&loaded, &records, &traces)
+                .unwrap()
+                .expect("a figure");
             assert!(!panels.is_empty(), "{name}: no panels");
             for (k, p) in panels.iter().enumerate() {
                 assert!(

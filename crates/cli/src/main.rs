@@ -5,6 +5,7 @@
 //! `points/*.json`, `results.json`, `results.csv` and a figure; `deltac collect DIR` merges
 //! the points of a sharded run; `deltac reproduce` redraws every figure and table of the paper.
 
+mod atomic;
 mod curves;
 mod error;
 mod evaluate;
@@ -18,6 +19,7 @@ mod resolve;
 mod run;
 mod schema;
 mod sweep;
+mod traces;
 
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -11,10 +11,12 @@ use serde::de::{MapAccess, Visitor};
 use serde::ser::SerializeMap;
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+use crate::atomic::write_atomic;
 use crate::error::CliError;
-use crate::points::write_atomic;
-use crate::resolve::{FinalInput, InitialInput, Point, Smoothing};
-use crate::schema::{CentralRatio, Method, Preset, SeedKind, Stage, StepScheme};
+use deltac::{CentralRatio, FinalSpec, InitialSpec, Smoothing, SpectrumChoice};
+
+use crate::resolve::Point;
+use crate::schema::{Method, Preset, SeedChoice, Stage, StepScheme};
 
 /// Input columns, in order (see the README's output contract).
 pub const INPUT_COLUMNS: &[&str] = &[
@@ -253,9 +255,8 @@ pub fn inputs(p: &Point) -> Record {
     let c = &p.cosmology;
     let mut r = Record::default();
     let omega_k = 1.0 - c.omega_m - c.omega_lambda;
-    let preset: &Preset = &c.preset;
     for (k, v) in [
-        ("preset", name(preset)),
+        ("preset", name::<Preset>(&p.preset)),
         ("omega_m", Scalar::num(c.omega_m)),
         ("omega_lambda", Scalar::num(c.omega_lambda)),
         ("omega_k", Scalar::num(omega_k)),
@@ -264,7 +265,7 @@ pub fn inputs(p: &Point) -> Record {
         ("sigma8", Scalar::num(c.sigma8)),
         ("n_s", Scalar::num(c.n_s)),
         ("z_c", Scalar::num(p.z_c)),
-        ("seed_method", name::<SeedKind>(&p.seed)),
+        ("seed_method", name::<SeedChoice>(&p.seed)),
         ("method_requested", name::<Method>(&p.method)),
         ("stage", name::<Stage>(&p.stage)),
         ("initial_profile", Scalar::text(p.initial.kind_name())),
@@ -278,10 +279,10 @@ pub fn inputs(p: &Point) -> Record {
         Scalar::Null,
         Scalar::Null,
     );
-    let (mut ps, mut kmax, mut growth, mut ifile) =
-        (Scalar::Null, Scalar::Null, Scalar::Null, Scalar::Null);
+    let (mut ps, mut kmax, mut growth) = (Scalar::Null, Scalar::Null, Scalar::Null);
+    let text = |s: &Option<String>| s.as_deref().map_or(Scalar::Null, Scalar::text);
     match &p.initial {
-        InitialInput::PowerLaw {
+        InitialSpec::PowerLaw {
             beta: b,
             central_ratio,
         } => {
@@ -291,18 +292,21 @@ pub fn inputs(p: &Point) -> Record {
                 CentralRatio::Max => Scalar::text("max"),
             };
         }
-        InitialInput::TopHat => central = Scalar::Num(1.0),
-        InitialInput::Peak(pk) => {
+        InitialSpec::TopHat => central = Scalar::Num(1.0),
+        InitialSpec::Peak(pk) => {
             mass = opt(pk.mass_msun_h);
             (mf, ratio) = match pk.smoothing {
                 Smoothing::Mass(m) => (Scalar::num(m), opt(pk.smoothing_ratio())),
                 Smoothing::Ratio(q) => (opt(pk.smoothing_mass()), Scalar::num(q)),
             };
-            ps = Scalar::text(&pk.power_spectrum);
+            ps = match &pk.spectrum {
+                SpectrumChoice::Table(_) => text(&p.files.power_spectrum),
+                embedded => Scalar::text(embedded.embedded_name().unwrap_or_default()),
+            };
             kmax = opt(pk.k_max_h_mpc);
-            growth = Scalar::text(&pk.growth);
+            growth = name(&pk.growth);
         }
-        InitialInput::Table(f) => ifile = Scalar::text(f),
+        InitialSpec::Table(_) => {}
     }
     for (k, v) in [
         ("beta", beta),
@@ -313,39 +317,39 @@ pub fn inputs(p: &Point) -> Record {
         ("power_spectrum", ps),
         ("k_max_h_mpc", kmax),
         ("growth", growth),
-        ("initial_file", ifile),
+        ("initial_file", text(&p.files.initial)),
     ] {
         r.set(k, v);
     }
-    let (mut fname, mut conc, mut alpha, mut ffile) =
-        (Scalar::Null, Scalar::Null, Scalar::Null, Scalar::Null);
+    let (mut fname, mut conc, mut alpha) = (Scalar::Null, Scalar::Null, Scalar::Null);
     if let Some(f) = &p.final_ {
         fname = Scalar::text(f.kind_name());
         match f {
-            FinalInput::Nfw(c) | FinalInput::Hernquist(c) => conc = Scalar::num(*c),
-            FinalInput::Einasto {
+            FinalSpec::Nfw { concentration } | FinalSpec::Hernquist { concentration } => {
+                conc = Scalar::num(*concentration);
+            }
+            FinalSpec::Einasto {
                 alpha: a,
                 concentration,
             } => {
                 alpha = Scalar::num(*a);
                 conc = Scalar::num(*concentration);
             }
-            FinalInput::TopHat => {}
-            FinalInput::Table(t) => ffile = Scalar::text(t),
+            FinalSpec::TopHat | FinalSpec::Table(_) => {}
         }
     }
     for (k, v) in [
         ("final_profile", fname),
         ("concentration", conc),
         ("alpha", alpha),
-        ("final_file", ffile),
+        ("final_file", text(&p.files.final_)),
     ] {
         r.set(k, v);
     }
     let s = p.shells.as_ref();
     r.set(
         "shell_count",
-        s.map_or(Scalar::Null, |s| Scalar::Int(s.count)),
+        s.map_or(Scalar::Null, |s| Scalar::Int(s.count as u64)),
     );
     r.set("safety_dyn", opt(s.map(|s| s.safety_dyn)));
     r.set("safety_v", opt(s.map(|s| s.safety_v)));

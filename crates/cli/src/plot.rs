@@ -12,9 +12,6 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use crate::error::CliError;
-use crate::figures;
-use crate::output::Record;
-use crate::resolve::Loaded;
 
 static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
@@ -78,20 +75,6 @@ const PALETTE: [RGBColor; 10] = [
 
 fn color(i: Option<usize>) -> RGBColor {
     i.map_or(BLACK, |i| PALETTE[i % PALETTE.len()])
-}
-
-/// Draw a run's figure from its records (see `figures`); returns the files written.
-pub fn draw(
-    dir: &Path,
-    name: &str,
-    loaded: &Loaded,
-    records: &[Record],
-) -> Result<Vec<PathBuf>, CliError> {
-    let Some(panels) = figures::panels(loaded, records)? else {
-        return Ok(Vec::new());
-    };
-    let title = loaded.run.output.title.clone().unwrap_or_default();
-    render(&dir.join(name), &title, &panels)
 }
 
 /// Write `stem.png` and `stem.svg` holding `panels`.

@@ -9,8 +9,10 @@
 
 use std::path::{Path, PathBuf};
 
+use crate::atomic::write_atomic;
 use crate::error::CliError;
 use crate::output::{Record, Scalar};
+use crate::traces::Traces;
 
 /// FNV-1a, 64 bits.
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
@@ -44,30 +46,22 @@ pub fn key(inputs: &Record) -> String {
     format!("{:016x}", fnv1a64(canonical(inputs).as_bytes()))
 }
 
-/// Write `bytes` to `path` atomically (temporary name, then rename).
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
-    if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::output(dir, e))?;
-    }
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(format!(".tmp.{}", std::process::id()));
-    let tmp = PathBuf::from(tmp);
-    std::fs::write(&tmp, bytes).map_err(|e| CliError::output(&tmp, e))?;
-    std::fs::rename(&tmp, path).map_err(|e| CliError::output(path, e))
-}
-
 /// The file holding the point with `key` in run directory `dir`.
 pub fn point_path(dir: &Path, key: &str) -> PathBuf {
     dir.join("points").join(format!("{key}.json"))
 }
 
-/// A stored point: its key and its full record (inputs then outputs).
+/// A stored point: its key, its full record (inputs then outputs) and the curves its
+/// figure draws.
 #[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
 pub struct StoredPoint {
     /// [`key`] of its inputs.
     pub key: String,
     /// Every column.
     pub record: Record,
+    /// The curves a figure of the run draws for this point (see `traces`).
+    #[serde(default, skip_serializing_if = "Traces::is_empty")]
+    pub traces: Traces,
 }
 
 /// Read a stored point, `None` if absent; a file that does not parse or whose key does not

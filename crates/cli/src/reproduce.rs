@@ -4,8 +4,8 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use crate::atomic::write_atomic;
 use crate::error::CliError;
-use crate::points::write_atomic;
 use crate::resolve;
 use crate::run::{self, RunOptions};
 

@@ -5,30 +5,25 @@
 //! allowed ranges and returns a [`Point`]. Keys that do not apply to a point (say `beta` for a
 //! top-hat) are dropped from it, so points that then coincide are evaluated once.
 
+use std::collections::HashMap;
 use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex, PoisonError};
+
+use deltac::{
+    CosmologyParams, FinalSpec, InitialSpec, PeakSpec, ShellConfig, Smoothing, SpectrumChoice,
+    StepScheme,
+};
+use peaks::TabulatedSpectrum;
+use profiles::{TabulatedFinal, TabulatedInitial};
 
 use crate::error::CliError;
 use crate::schema::{
-    CentralRatio, FinalKind, InitialKind, Key, Method, OneOrMany, Preset, RunFile, SeedKind, Stage,
-    StepScheme,
+    CentralRatio, FigureKind, FinalKind, InitialKind, Key, Method, OneOrMany, Preset, RunFile,
+    SeedChoice, Stage,
 };
 
 /// Defaults of the `[shells]` section: the paper's configuration (App. C).
 pub mod defaults {
-    /// Shell count N_shells (App. C: 10⁴).
-    pub const SHELL_COUNT: u64 = 10_000;
-    /// c_dyn = c_v = c_a (App. C: 10⁻⁴).
-    pub const SAFETY: f64 = 1e-4;
-    /// Reflecting inner sphere r̃_in (App. C: 0.01).
-    pub const INNER_RADIUS: f64 = 0.01;
-    /// No softening of crossings (thin shells, as the paper's results).
-    pub const SOFTENING: f64 = 0.0;
-    /// Steps per overlap of a softened crossing (shellsim's default; the paper gives none).
-    pub const CROSSING_STEPS: f64 = 16.0;
-    /// ε of the step criteria (shellsim's default; the paper gives none).
-    pub const EPSILON: f64 = 1e-10;
-    /// Energy drift above which a shell run is flagged (issue 5).
-    pub const ENERGY_TOLERANCE: f64 = 1e-3;
     /// The embedded power spectrum.
     pub const POWER_SPECTRUM: &str = "eisenstein-hu";
     /// The growth-factor choice of the ν solve (the paper's Carroll–Press–Turner fit, App. B).
@@ -109,184 +104,63 @@ fn dotted_key(text: &str, pos: usize) -> Option<String> {
     })
 }
 
-/// Background cosmology of a point: a preset and the six parameters it resolves to.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CosmologyInput {
-    /// The preset the parameters started from.
-    pub preset: Preset,
-    /// Ω_m.
-    pub omega_m: f64,
-    /// Ω_Λ.
-    pub omega_lambda: f64,
-    /// h.
-    pub h: f64,
-    /// Ω_b.
-    pub omega_b: f64,
-    /// σ8.
-    pub sigma8: f64,
-    /// n_s.
-    pub n_s: f64,
+/// The file names a point reads, as written in the run file (relative to it).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Files {
+    /// `initial.file`.
+    pub initial: Option<String>,
+    /// `initial.power_spectrum` when it is a file.
+    pub power_spectrum: Option<String>,
+    /// `final.file`.
+    pub final_: Option<String>,
 }
 
-/// The preset's parameters (Ω_m, Ω_Λ, h, Ω_b, σ8, n_s), as `cosmo` defines them.
-pub fn preset_parameters(p: Preset) -> [f64; 6] {
-    let c = match p {
-        Preset::Eds => cosmo::Cosmology::eds(),
-        Preset::Wmap7 => cosmo::Cosmology::wmap7(),
-        Preset::Planck18 => cosmo::Cosmology::planck18(),
-    };
-    let q = c.params();
-    [q.omega_m, q.omega_lambda, q.h, q.omega_b, q.sigma8, q.n_s]
-}
-
-/// How a peak's smoothing scale was given.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Smoothing {
-    /// M_f in M_⊙/h.
-    Mass(f64),
-    /// M_f / M.
-    Ratio(f64),
-}
-
-/// A BBKS peak profile's inputs.
-#[derive(Debug, Clone, PartialEq)]
-pub struct PeakInput {
-    /// M in M_⊙/h (absent only at `stage = "spectrum"`).
-    pub mass_msun_h: Option<f64>,
-    /// The smoothing scale.
-    pub smoothing: Smoothing,
-    /// `eisenstein-hu`, `eisenstein-hu-no-wiggle`, `bbks` or a file (as written, relative to the run file).
-    pub power_spectrum: String,
-    /// Cut of every k integral, h/Mpc.
-    pub k_max_h_mpc: Option<f64>,
-    /// The ν solve's growth choice.
-    pub growth: String,
-}
-
-impl PeakInput {
-    /// M_f in M_⊙/h, when it can be known.
-    pub fn smoothing_mass(&self) -> Option<f64> {
-        match self.smoothing {
-            Smoothing::Mass(m) => Some(m),
-            Smoothing::Ratio(r) => self.mass_msun_h.map(|m| m * r),
-        }
-    }
-    /// M_f / M, when it can be known.
-    pub fn smoothing_ratio(&self) -> Option<f64> {
-        match self.smoothing {
-            Smoothing::Mass(m) => self.mass_msun_h.map(|big| m / big),
-            Smoothing::Ratio(r) => Some(r),
-        }
-    }
-}
-
-/// The initial profile of a point.
-#[derive(Debug, Clone, PartialEq)]
-pub enum InitialInput {
-    /// eq:initial_density_profile.
-    PowerLaw {
-        /// β.
-        beta: f64,
-        /// δ̄_i(0)/δ̄_i(R_i) or the no-crossing limit.
-        central_ratio: CentralRatio,
-    },
-    /// Uniform sphere.
-    TopHat,
-    /// BBKS peak.
-    Peak(PeakInput),
-    /// CSV table (as written, relative to the run file).
-    Table(String),
-}
-
-impl InitialInput {
-    /// The `initial.profile` name.
-    pub fn kind_name(&self) -> &'static str {
-        match self {
-            InitialInput::PowerLaw { .. } => "power-law",
-            InitialInput::TopHat => "top-hat",
-            InitialInput::Peak(_) => "peak",
-            InitialInput::Table(_) => "table",
-        }
-    }
-}
-
-/// The virialized profile of a point.
-#[derive(Debug, Clone, PartialEq)]
-pub enum FinalInput {
-    /// NFW(c).
-    Nfw(f64),
-    /// Uniform sphere.
-    TopHat,
-    /// Einasto(α, c).
-    Einasto {
-        /// α.
-        alpha: f64,
-        /// c.
-        concentration: f64,
-    },
-    /// Hernquist(c).
-    Hernquist(f64),
-    /// CSV table (as written, relative to the run file).
-    Table(String),
-}
-
-impl FinalInput {
-    /// The `final.profile` name.
-    pub fn kind_name(&self) -> &'static str {
-        match self {
-            FinalInput::Nfw(_) => "nfw",
-            FinalInput::TopHat => "top-hat",
-            FinalInput::Einasto { .. } => "einasto",
-            FinalInput::Hernquist(_) => "hernquist",
-            FinalInput::Table(_) => "table",
-        }
-    }
-}
-
-/// The shell code's settings of a point.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ShellsInput {
-    /// N_shells.
-    pub count: u64,
-    /// c_dyn.
-    pub safety_dyn: f64,
-    /// c_v.
-    pub safety_v: f64,
-    /// c_a.
-    pub safety_a: f64,
-    /// r̃_in.
-    pub inner_radius: f64,
-    /// Thick-shell width w (0: thin shells).
-    pub softening: f64,
-    /// n_cross, steps per softened crossing.
-    pub crossing_steps: f64,
-    /// ε of the step criteria.
-    pub epsilon: f64,
-    /// Flagging threshold of the energy drift.
-    pub energy_tolerance: f64,
-    /// Step scheme.
-    pub steps: StepScheme,
-}
-
-/// One fully resolved point of a run.
-#[derive(Debug, Clone, PartialEq)]
+/// One fully resolved point of a run: the library's inputs, and the names they came from.
+#[derive(Debug, Clone)]
 pub struct Point {
-    /// Background.
-    pub cosmology: CosmologyInput,
+    /// The preset the cosmology started from.
+    pub preset: Preset,
+    /// The background.
+    pub cosmology: CosmologyParams,
     /// z_c.
     pub z_c: f64,
     /// Seed rule.
-    pub seed: SeedKind,
+    pub seed: SeedChoice,
     /// Requested solver.
     pub method: Method,
     /// How far the point goes.
     pub stage: Stage,
-    /// Initial profile.
-    pub initial: InitialInput,
+    /// Initial profile (tables loaded).
+    pub initial: InitialSpec,
     /// Virialized profile (only at `stage = "virial"`).
-    pub final_: Option<FinalInput>,
+    pub final_: Option<FinalSpec>,
     /// Shell settings (only where the shell code may run).
-    pub shells: Option<ShellsInput>,
+    pub shells: Option<ShellConfig>,
+    /// The files read.
+    pub files: Files,
+}
+
+/// Tables read by a run, each loaded once and shared by every point that names it.
+#[derive(Debug, Default)]
+pub struct Tables {
+    initial: Mutex<HashMap<PathBuf, Arc<TabulatedInitial>>>,
+    final_: Mutex<HashMap<PathBuf, Arc<TabulatedFinal>>>,
+    spectra: Mutex<HashMap<PathBuf, Arc<TabulatedSpectrum>>>,
+}
+
+/// The table at `path` from `cache`, read by `load` the first time.
+fn cached<T, E: std::fmt::Display>(
+    cache: &Mutex<HashMap<PathBuf, Arc<T>>>,
+    path: PathBuf,
+    load: impl FnOnce(&Path) -> Result<T, E>,
+) -> Result<Arc<T>, String> {
+    let mut map = cache.lock().unwrap_or_else(PoisonError::into_inner);
+    if let Some(t) = map.get(&path) {
+        return Ok(t.clone());
+    }
+    let t = Arc::new(load(&path).map_err(|e| e.to_string().replace('\n', " "))?);
+    map.insert(path, t.clone());
+    Ok(t)
 }
 
 /// Overrides from the command line, applied to every point before validation.
@@ -305,6 +179,8 @@ fn one<T: Clone>(k: &Key<T>) -> Option<T> {
 
 struct Ctx<'a> {
     file: &'a Path,
+    base_dir: &'a Path,
+    tables: &'a Tables,
 }
 
 impl Ctx<'_> {
@@ -329,13 +205,26 @@ impl Ctx<'_> {
         }
     }
 
-    /// Checks that `name` (relative to `base`) is a file; returns it as written.
-    fn path(&self, base: &Path, key: &str, name: &str) -> Result<String, CliError> {
-        if base.join(name).is_file() {
-            Ok(name.to_string())
+    /// Checks that `name` (relative to the run file) is a file; returns its path.
+    fn path(&self, key: &str, name: &str) -> Result<PathBuf, CliError> {
+        let path = self.base_dir.join(name);
+        if path.is_file() {
+            Ok(path)
         } else {
             Err(self.invalid(key, format!("\"{name}\""), "no such file"))
         }
+    }
+
+    /// The table `name` of `key` from `cache`, loaded by `load`.
+    fn table<T, E: std::fmt::Display>(
+        &self,
+        key: &str,
+        name: &str,
+        cache: &Mutex<HashMap<PathBuf, Arc<T>>>,
+        load: impl FnOnce(&Path) -> Result<T, E>,
+    ) -> Result<Arc<T>, CliError> {
+        let path = self.path(key, name)?;
+        cached(cache, path, load).map_err(|e| self.invalid(key, format!("\"{name}\""), &e))
     }
 }
 
@@ -343,13 +232,19 @@ impl Ctx<'_> {
 pub fn resolve(
     file: &Path,
     base_dir: &Path,
+    tables: &Tables,
     run: &RunFile,
     ov: Overrides,
 ) -> Result<Point, CliError> {
-    let cx = Ctx { file };
+    let cx = Ctx {
+        file,
+        base_dir,
+        tables,
+    };
     let c = &run.cosmology;
     let preset = one(&c.preset).unwrap_or(Preset::Wmap7);
-    let base = preset_parameters(preset);
+    let p = preset.params();
+    let base = [p.omega_m, p.omega_lambda, p.h, p.omega_b, p.sigma8, p.n_s];
     let omega_m = cx.check(
         "cosmology.omega_m",
         one(&c.omega_m).unwrap_or(base[0]),
@@ -377,8 +272,7 @@ pub fn resolve(
     cx.check("cosmology.sigma8", sigma8, sigma8 > 0.0, "allowed σ8 > 0")?;
     let n_s = one(&c.n_s).unwrap_or(base[5]);
     cx.check("cosmology.n_s", n_s, true, "must be finite")?;
-    let cosmology = CosmologyInput {
-        preset,
+    let cosmology = CosmologyParams {
         omega_m,
         omega_lambda,
         h,
@@ -390,9 +284,9 @@ pub fn resolve(
     let k = &run.collapse;
     let z_c = one(&k.z_c).unwrap_or(0.0);
     cx.check("collapse.z_c", z_c, z_c >= 0.0, "allowed z_c ≥ 0")?;
-    let seed = one(&k.seed).unwrap_or(SeedKind::Exact);
-    let method = one(&k.method).unwrap_or(Method::Auto);
-    let stage = one(&k.stage).unwrap_or(Stage::Virial);
+    let seed = one(&k.seed).unwrap_or_default();
+    let method = one(&k.method).unwrap_or_default();
+    let stage = one(&k.stage).unwrap_or_default();
 
     let i = &run.initial;
     let kind = cx.require(
@@ -407,11 +301,12 @@ pub fn resolve(
             "needs initial.profile = \"peak\"",
         ));
     }
+    let mut files = Files::default();
     let initial = match kind {
         InitialKind::PowerLaw => {
             let beta = cx.require(&i.beta, "initial.beta", "required for a power law: β > 0")?;
             cx.check("initial.beta", beta, beta > 0.0, "allowed β > 0")?;
-            let central_ratio = one(&i.central_ratio).unwrap_or(CentralRatio::Max);
+            let central_ratio = one(&i.central_ratio).unwrap_or_default();
             if let CentralRatio::Value(v) = central_ratio {
                 cx.check(
                     "initial.central_ratio",
@@ -420,21 +315,28 @@ pub fn resolve(
                     "allowed δ̄_i(0)/δ̄_i(R_i) ≥ 1, or \"max\"",
                 )?;
             }
-            InitialInput::PowerLaw {
+            InitialSpec::PowerLaw {
                 beta,
                 central_ratio,
             }
         }
-        InitialKind::TopHat => InitialInput::TopHat,
+        InitialKind::TopHat => InitialSpec::TopHat,
         InitialKind::Table => {
             let name = cx.require(&i.file, "initial.file", "required for a table: a CSV file")?;
-            InitialInput::Table(cx.path(base_dir, "initial.file", &name)?)
+            let table = cx.table(
+                "initial.file",
+                &name,
+                &cx.tables.initial,
+                TabulatedInitial::from_csv,
+            )?;
+            files.initial = Some(name);
+            InitialSpec::Table(table)
         }
-        InitialKind::Peak => InitialInput::Peak(resolve_peak(&cx, base_dir, run, stage)?),
+        InitialKind::Peak => InitialSpec::Peak(resolve_peak(&cx, run, stage, &mut files)?),
     };
 
     let final_ = if stage == Stage::Virial {
-        Some(resolve_final(&cx, base_dir, run)?)
+        Some(resolve_final(&cx, run, &mut files)?)
     } else {
         None
     };
@@ -445,6 +347,7 @@ pub fn resolve(
         None
     };
     Ok(Point {
+        preset,
         cosmology,
         z_c,
         seed,
@@ -453,15 +356,16 @@ pub fn resolve(
         initial,
         final_,
         shells,
+        files,
     })
 }
 
 fn resolve_peak(
     cx: &Ctx,
-    base_dir: &Path,
     run: &RunFile,
     stage: Stage,
-) -> Result<PeakInput, CliError> {
+    files: &mut Files,
+) -> Result<PeakSpec, CliError> {
     let i = &run.initial;
     let mass = one(&i.mass_msun_h);
     if let Some(m) = mass {
@@ -511,9 +415,18 @@ fn resolve_peak(
         }
     };
     let ps = one(&i.power_spectrum).unwrap_or_else(|| defaults::POWER_SPECTRUM.to_string());
-    let power_spectrum = match ps.as_str() {
-        "eisenstein-hu" | "eisenstein-hu-no-wiggle" | "bbks" => ps,
-        file => cx.path(base_dir, "initial.power_spectrum", file)?,
+    let spectrum = match SpectrumChoice::embedded(&ps) {
+        Some(embedded) => embedded,
+        None => {
+            let table = cx.table(
+                "initial.power_spectrum",
+                &ps,
+                &cx.tables.spectra,
+                TabulatedSpectrum::from_file,
+            )?;
+            files.power_spectrum = Some(ps);
+            SpectrumChoice::Table(table)
+        }
     };
     let k_max_h_mpc = one(&i.k_max_h_mpc);
     if let Some(k) = k_max_h_mpc {
@@ -524,24 +437,24 @@ fn resolve_peak(
             "allowed k_max > 0 (h/Mpc)",
         )?;
     }
-    let growth = one(&i.growth).unwrap_or_else(|| defaults::GROWTH.to_string());
-    if !crate::evaluate::GROWTH_CHOICES.contains(&growth.as_str()) {
+    let growth_name = one(&i.growth).unwrap_or_else(|| defaults::GROWTH.to_string());
+    let Some(growth) = deltac::growth_choice(&growth_name) else {
         return Err(cx.invalid(
             "initial.growth",
-            format!("\"{growth}\""),
-            &format!("one of {:?}", crate::evaluate::GROWTH_CHOICES),
+            format!("\"{growth_name}\""),
+            &format!("one of {:?}", deltac::GROWTH_CHOICES),
         ));
-    }
-    Ok(PeakInput {
+    };
+    Ok(PeakSpec {
         mass_msun_h: mass,
         smoothing,
-        power_spectrum,
+        spectrum,
         k_max_h_mpc,
         growth,
     })
 }
 
-fn resolve_final(cx: &Ctx, base_dir: &Path, run: &RunFile) -> Result<FinalInput, CliError> {
+fn resolve_final(cx: &Ctx, run: &RunFile, files: &mut Files) -> Result<FinalSpec, CliError> {
     let f = &run.final_;
     let kind = cx.require(
         &f.profile,
@@ -553,34 +466,46 @@ fn resolve_final(cx: &Ctx, base_dir: &Path, run: &RunFile) -> Result<FinalInput,
         cx.check("final.concentration", c, c > 0.0, "allowed c > 0")
     };
     Ok(match kind {
-        FinalKind::Nfw => FinalInput::Nfw(conc(cx)?),
-        FinalKind::Hernquist => FinalInput::Hernquist(conc(cx)?),
-        FinalKind::TopHat => FinalInput::TopHat,
+        FinalKind::Nfw => FinalSpec::Nfw {
+            concentration: conc(cx)?,
+        },
+        FinalKind::Hernquist => FinalSpec::Hernquist {
+            concentration: conc(cx)?,
+        },
+        FinalKind::TopHat => FinalSpec::TopHat,
         FinalKind::Einasto => {
             let alpha = cx.require(&f.alpha, "final.alpha", "required for Einasto: α > 0")?;
             cx.check("final.alpha", alpha, alpha > 0.0, "allowed α > 0")?;
-            FinalInput::Einasto {
+            FinalSpec::Einasto {
                 alpha,
                 concentration: conc(cx)?,
             }
         }
         FinalKind::Table => {
             let name = cx.require(&f.file, "final.file", "required for a table: a CSV file")?;
-            FinalInput::Table(cx.path(base_dir, "final.file", &name)?)
+            let table = cx.table(
+                "final.file",
+                &name,
+                &cx.tables.final_,
+                TabulatedFinal::from_csv,
+            )?;
+            files.final_ = Some(name);
+            FinalSpec::Table(table)
         }
     })
 }
 
-fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellsInput, CliError> {
+fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellConfig, CliError> {
     let s = &run.shells;
-    let mut count = one(&s.count).unwrap_or(defaults::SHELL_COUNT);
+    let d = ShellConfig::default();
+    let mut count = one(&s.count).unwrap_or(d.count as u64);
     if count < 2 {
         return Err(cx.invalid("shells.count", count, "allowed N_shells ≥ 2"));
     }
     if let Some(cap) = ov.shells_count {
         count = count.min(cap);
     }
-    let common = one(&s.safety).unwrap_or(defaults::SAFETY);
+    let common = one(&s.safety).unwrap_or(d.safety_dyn);
     cx.check("shells.safety", common, common > 0.0, "allowed safety > 0")?;
     let safety = |key: &str, k: &Key<f64>| -> Result<f64, CliError> {
         let v = cx.check(
@@ -594,15 +519,15 @@ fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellsInput,
     let safety_dyn = safety("shells.safety_dyn", &s.safety_dyn)?;
     let safety_v = safety("shells.safety_v", &s.safety_v)?;
     let safety_a = safety("shells.safety_a", &s.safety_a)?;
-    let inner_radius = one(&s.inner_radius).unwrap_or(defaults::INNER_RADIUS);
+    let inner_radius = one(&s.inner_radius).unwrap_or(d.inner_radius);
     cx.check(
         "shells.inner_radius",
         inner_radius,
         inner_radius > 0.0 && inner_radius < 1.0,
         "allowed 0 < r_in < 1",
     )?;
-    let steps = one(&s.steps).unwrap_or(StepScheme::Global);
-    let softening = one(&s.softening).unwrap_or(defaults::SOFTENING);
+    let steps = one(&s.steps).unwrap_or(d.steps);
+    let softening = one(&s.softening).unwrap_or(d.softening);
     cx.check(
         "shells.softening",
         softening,
@@ -616,24 +541,24 @@ fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellsInput,
             "softening needs shells.steps = \"global\"",
         ));
     }
-    let crossing_steps = one(&s.crossing_steps).unwrap_or(defaults::CROSSING_STEPS);
+    let crossing_steps = one(&s.crossing_steps).unwrap_or(d.crossing_steps);
     cx.check(
         "shells.crossing_steps",
         crossing_steps,
         crossing_steps > 0.0,
         "allowed n_cross > 0",
     )?;
-    let epsilon = one(&s.epsilon).unwrap_or(defaults::EPSILON);
+    let epsilon = one(&s.epsilon).unwrap_or(d.epsilon);
     cx.check("shells.epsilon", epsilon, epsilon > 0.0, "allowed ε > 0")?;
-    let energy_tolerance = one(&s.energy_tolerance).unwrap_or(defaults::ENERGY_TOLERANCE);
+    let energy_tolerance = one(&s.energy_tolerance).unwrap_or(d.energy_tolerance);
     cx.check(
         "shells.energy_tolerance",
         energy_tolerance,
         energy_tolerance > 0.0,
         "allowed tolerance > 0",
     )?;
-    Ok(ShellsInput {
-        count,
+    Ok(ShellConfig {
+        count: usize::try_from(count).unwrap_or(usize::MAX),
         safety_dyn,
         safety_v,
         safety_a,
@@ -643,6 +568,7 @@ fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellsInput,
         epsilon,
         energy_tolerance,
         steps,
+        ..d
     })
 }
 
@@ -654,36 +580,35 @@ pub fn with_defaults(loaded: &Loaded) -> RunFile {
             *k = Some(OneOrMany::One(v));
         }
     }
-    fill(&mut run.cosmology.preset, Preset::Wmap7);
+    fill(&mut run.cosmology.preset, Preset::default());
     fill(&mut run.collapse.z_c, 0.0);
-    fill(&mut run.collapse.seed, SeedKind::Exact);
-    fill(&mut run.collapse.method, Method::Auto);
-    fill(&mut run.collapse.stage, Stage::Virial);
+    fill(&mut run.collapse.seed, SeedChoice::default());
+    fill(&mut run.collapse.method, Method::default());
+    fill(&mut run.collapse.stage, Stage::default());
     let i = &mut run.initial;
     let kinds = |k: &Key<InitialKind>, want: InitialKind| {
         k.as_ref()
             .is_some_and(|v| (0..v.len()).any(|n| *v.get(n) == want))
     };
     if kinds(&i.profile, InitialKind::PowerLaw) {
-        fill(&mut i.central_ratio, CentralRatio::Max);
+        fill(&mut i.central_ratio, CentralRatio::default());
     }
     if kinds(&i.profile, InitialKind::Peak) {
         fill(&mut i.power_spectrum, defaults::POWER_SPECTRUM.to_string());
         fill(&mut i.growth, defaults::GROWTH.to_string());
     }
     let s = &mut run.shells;
-    fill(&mut s.count, defaults::SHELL_COUNT);
-    fill(&mut s.safety, defaults::SAFETY);
-    fill(&mut s.inner_radius, defaults::INNER_RADIUS);
-    fill(&mut s.softening, defaults::SOFTENING);
-    fill(&mut s.crossing_steps, defaults::CROSSING_STEPS);
-    fill(&mut s.epsilon, defaults::EPSILON);
-    fill(&mut s.energy_tolerance, defaults::ENERGY_TOLERANCE);
-    fill(&mut s.steps, StepScheme::Global);
+    let d = ShellConfig::default();
+    fill(&mut s.count, d.count as u64);
+    fill(&mut s.safety, d.safety_dyn);
+    fill(&mut s.inner_radius, d.inner_radius);
+    fill(&mut s.softening, d.softening);
+    fill(&mut s.crossing_steps, d.crossing_steps);
+    fill(&mut s.epsilon, d.epsilon);
+    fill(&mut s.energy_tolerance, d.energy_tolerance);
+    fill(&mut s.steps, d.steps);
     run.output.plots.get_or_insert(true);
-    run.output
-        .figure
-        .get_or_insert(crate::figures::FigureKind::DeltaC);
+    run.output.figure.get_or_insert(FigureKind::DeltaC);
     run
 }
 
@@ -719,6 +644,7 @@ mod tests {
         let e = resolve(
             Path::new("f.toml"),
             Path::new("."),
+            &Tables::default(),
             &run,
             Overrides::default(),
         )
@@ -733,7 +659,7 @@ mod tests {
         fn non_positive_beta_is_always_named(beta in -1e6f64..=0.0) {
             let text = format!("[initial]\nprofile = \"power-law\"\nbeta = {beta:?}\n");
             let run: RunFile = toml::from_str(&text).unwrap();
-            let e = resolve(Path::new("f.toml"), Path::new("."), &run, Overrides::default())
+            let e = resolve(Path::new("f.toml"), Path::new("."), &Tables::default(), &run, Overrides::default())
                 .expect_err("β ≤ 0 is out of range")
                 .to_string();
             proptest::prop_assert!(e.starts_with(&format!("f.toml: initial.beta = {beta}: ")), "{}", e);

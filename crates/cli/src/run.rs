@@ -5,13 +5,16 @@ use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
 
+use deltac::Evaluator;
+
+use crate::atomic::write_atomic;
 use crate::error::CliError;
 use crate::evaluate::{self, Context};
 use crate::output::{self, Record, Scalar};
 use crate::points::{self, Shard, StoredPoint};
-use crate::resolve::{self, Loaded, Overrides, Point};
-use crate::schema::{Provenance, RunFile};
-use crate::{plot, progress, sweep};
+use crate::resolve::{self, Loaded, Overrides, Point, Tables};
+use crate::schema::{FigureKind, Provenance, RunFile};
+use crate::{figures, plot, progress, sweep, traces};
 
 /// Options of `deltac run`.
 #[derive(Debug, Clone)]
@@ -68,8 +71,9 @@ pub fn plan(loaded: &Loaded, ov: Overrides) -> Result<Vec<Planned>, CliError> {
         allowed: e.reason,
     })?;
     let mut out: Vec<Planned> = Vec::with_capacity(expanded.len());
+    let tables = Tables::default();
     for single in &expanded {
-        let point = resolve::resolve(&loaded.file, &loaded.base_dir, single, ov)?;
+        let point = resolve::resolve(&loaded.file, &loaded.base_dir, &tables, single, ov)?;
         let inputs = output::inputs(&point);
         let key = points::key(&inputs);
         if !out.iter().any(|p| p.key == key) {
@@ -141,35 +145,40 @@ pub fn run(file: &Path, opts: &RunOptions) -> Result<RunSummary, CliError> {
             std::fs::remove_file(&p).map_err(|e| CliError::output(&p, e))?;
         }
     }
-    points::write_atomic(
+    write_atomic(
         &dir.join("resolved.toml"),
         resolved_text(&loaded, &dir, &plan, opts.overrides)?.as_bytes(),
     )?;
+    let figure = loaded.run.output.figure.unwrap_or(FigureKind::DeltaC);
+    let with_traces = traces::needed(figure) && loaded.run.output.plots.unwrap_or(true);
     let mut todo = Vec::new();
     for (i, p) in plan.iter().enumerate() {
-        if opts.shard.owns(i) && points::read(&dir, &p.key)?.is_none() {
+        // A stored point is reused unless the figure needs curves it was stored without.
+        let stored = points::read(&dir, &p.key)?
+            .is_some_and(|s| !with_traces || !s.traces.is_empty() || p.point.final_.is_none());
+        if opts.shard.owns(i) && !stored {
             todo.push((i, p));
         }
     }
+    let record_shells = loaded.run.output.record_shells.clone();
+    let eval = Evaluator::new();
     let started = Instant::now();
     let ctx = Context {
         file: loaded.file.clone(),
-        base_dir: loaded.base_dir.clone(),
     };
     let bar = progress::bar(todo.len(), &stem(file), opts.quiet);
     let work = || -> Vec<(usize, Result<(), CliError>)> {
         todo.par_iter()
             .map(|(i, p)| {
-                let result =
-                    evaluate::evaluate(&ctx, *i, &p.point, p.inputs.clone()).and_then(|record| {
-                        points::write(
-                            &dir,
-                            &StoredPoint {
-                                key: p.key.clone(),
-                                record,
-                            },
-                        )
-                    });
+                let result = evaluate_point(
+                    &eval,
+                    &ctx,
+                    *i,
+                    p,
+                    with_traces.then_some(figure),
+                    record_shells.as_deref(),
+                )
+                .and_then(|stored| points::write(&dir, &stored));
                 bar.inc(1);
                 (*i, result)
             })
@@ -223,16 +232,31 @@ pub fn run(file: &Path, opts: &RunOptions) -> Result<RunSummary, CliError> {
     })
 }
 
-/// The command-line overrides a `resolved.toml` was written with.
-pub fn overrides_of(loaded: &Loaded) -> Overrides {
-    loaded
-        .run
-        .deltac
-        .as_ref()
-        .map_or_else(Overrides::default, |p| Overrides {
-            shells_count: p.shells_count,
-            shells_safety: p.shells_safety,
-        })
+/// Evaluates one planned point, with the curves a figure of `kind` draws when given.
+pub(crate) fn evaluate_point(
+    eval: &Evaluator,
+    ctx: &Context,
+    index: usize,
+    planned: &Planned,
+    kind: Option<FigureKind>,
+    record_shells: Option<&[u64]>,
+) -> Result<StoredPoint, CliError> {
+    let mut point = planned.point.clone();
+    if let (Some(FigureKind::ShellExample), Some(s)) = (kind, point.shells.as_mut()) {
+        s.record_shells = traces::recorded_shells(record_shells, s.count);
+        s.energy_interval = traces::EXAMPLE_SAMPLE_INTERVAL;
+    }
+    let out = evaluate::outcome(eval, ctx, index, &point)?;
+    let record = evaluate::record(ctx, index, &out, planned.inputs.clone())?;
+    let traces = match kind {
+        Some(kind) => traces::traces(eval, ctx, index, &point, &out, kind)?,
+        None => traces::Traces::new(),
+    };
+    Ok(StoredPoint {
+        key: planned.key.clone(),
+        record,
+        traces,
+    })
 }
 
 /// `deltac collect DIR`: merge the point files listed in `DIR/resolved.toml` into results.
@@ -245,11 +269,15 @@ fn assemble(dir: &Path, plots: bool) -> Result<Vec<PathBuf>, CliError> {
     let loaded = resolve::load(&dir.join("resolved.toml"))?;
     let listed = loaded.run.points.clone().unwrap_or_default();
     let mut records = Vec::with_capacity(listed.len());
+    let mut curves = Vec::with_capacity(listed.len());
     let mut missing = Vec::new();
     for (i, t) in listed.iter().enumerate() {
         let key = t.get("key").and_then(|k| k.as_str()).unwrap_or_default();
         match points::read(dir, key)? {
-            Some(p) => records.push(p.record),
+            Some(p) => {
+                records.push(p.record);
+                curves.push(p.traces);
+            }
             None => missing.push((i, key.to_string())),
         }
     }
@@ -271,21 +299,36 @@ fn assemble(dir: &Path, plots: bool) -> Result<Vec<PathBuf>, CliError> {
         .deltac
         .as_ref()
         .map_or_else(|| "figure".to_string(), |p| p.source.clone());
-    if let Some(table) = crate::figures::table_csv(&loaded, &records) {
+    if let Some(table) = figures::table_csv(&loaded, &records) {
         let path = dir.join(format!("{name}.csv"));
-        points::write_atomic(&path, table.as_bytes())?;
+        write_atomic(&path, table.as_bytes())?;
         return Ok(vec![path]);
     }
-    if plots && run.output.plots.unwrap_or(true) {
-        plot::draw(dir, &name, &loaded, &records)
-    } else {
-        Ok(Vec::new())
+    if !(plots && run.output.plots.unwrap_or(true)) {
+        return Ok(Vec::new());
     }
+    let Some(panels) = figures::panels(&loaded, &records, &curves)? else {
+        return Ok(Vec::new());
+    };
+    let title = run.output.title.clone().unwrap_or_default();
+    plot::render(&dir.join(&name), &title, &panels)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The command-line overrides a `resolved.toml` was written with.
+    fn overrides_of(loaded: &Loaded) -> Overrides {
+        loaded
+            .run
+            .deltac
+            .as_ref()
+            .map_or_else(Overrides::default, |p| Overrides {
+                shells_count: p.shells_count,
+                shells_safety: p.shells_safety,
+            })
+    }
 
     #[test]
     fn resolved_toml_plans_the_same_points_as_its_source() {

@@ -7,6 +7,8 @@
 use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
+pub use deltac::{CentralRatio, Method, Preset, SeedChoice, Stage, StepScheme};
+
 /// A key's value: one scalar, or a list of them to sweep over.
 #[derive(Debug, Clone, PartialEq)]
 pub enum OneOrMany<T> {
@@ -66,54 +68,6 @@ impl<T: Serialize> Serialize for OneOrMany<T> {
 /// A key that may be swept: absent, one value or a list.
 pub type Key<T> = Option<OneOrMany<T>>;
 
-/// A cosmology preset (`cosmology.preset`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Preset {
-    /// Einstein–de Sitter, Ω_m = 1.
-    Eds,
-    /// WMAP7+BAO+H0 (0.27, 0.73), the paper's cosmology.
-    Wmap7,
-    /// Planck 2018.
-    Planck18,
-}
-
-/// How the seed δ̄_i(R_i)/a_i is found from z_c (`collapse.seed`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum SeedKind {
-    /// Solve 2𝓘(0, X_ta, d) = H0 t(a_c) exactly.
-    Exact,
-    /// The fit eq:fitting_di_ai (flat cosmologies only).
-    Fit,
-}
-
-/// Which collapse solver a point uses (`collapse.method`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Method {
-    /// Analytic where no shell crosses before turn-around, shells otherwise.
-    Auto,
-    /// The analytic mapping (refuses a profile whose shells cross).
-    Analytic,
-    /// The Lagrangian shell simulation.
-    Shells,
-}
-
-/// How far a point is taken (`collapse.stage`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Stage {
-    /// Peak profiles only: the spectral moments σ_0, γ, r_* of the smoothing scale.
-    Spectrum,
-    /// The initial profile (and for peaks ν, θ), the seed and the no-crossing limit.
-    Profile,
-    /// Also the energies at turn-around.
-    Turnaround,
-    /// Also R_vir/R_ta and Δ_c.
-    Virial,
-}
-
 /// The initial profile family (`initial.profile`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
@@ -144,63 +98,28 @@ pub enum FinalKind {
     Table,
 }
 
-/// The shell code's time-step scheme (`shells.steps`).
+/// The kind of figure a run draws (`output.figure`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
-pub enum StepScheme {
-    /// One adaptive step for all shells.
-    Global,
-    /// Individual power-of-two block steps.
-    Block,
-}
-
-/// `initial.central_ratio`: a number ≥ 1, or `"max"` for the no-crossing limit at z_c.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum CentralRatio {
-    /// δ̄_i(0)/δ̄_i(R_i) as given.
-    Value(f64),
-    /// (δ̄_i(0)/δ̄_i(R_i))_max at the point's z_c (eq:t_ta_max).
-    Max,
-}
-
-impl<'de> Deserialize<'de> for CentralRatio {
-    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl serde::de::Visitor<'_> for V {
-            type Value = CentralRatio;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a number or \"max\"")
-            }
-            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<CentralRatio, E> {
-                Ok(CentralRatio::Value(v))
-            }
-            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<CentralRatio, E> {
-                Ok(CentralRatio::Value(v as f64))
-            }
-            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<CentralRatio, E> {
-                Ok(CentralRatio::Value(v as f64))
-            }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<CentralRatio, E> {
-                if v == "max" {
-                    Ok(CentralRatio::Max)
-                } else {
-                    Err(E::custom(format!(
-                        "expected a number or \"max\", got \"{v}\""
-                    )))
-                }
-            }
-        }
-        d.deserialize_any(V)
-    }
-}
-
-impl Serialize for CentralRatio {
-    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        match self {
-            CentralRatio::Value(v) => s.serialize_f64(*v),
-            CentralRatio::Max => s.serialize_str("max"),
-        }
-    }
+pub enum FigureKind {
+    /// R_vir/R_ta and Δ_c against the swept parameter (the default).
+    DeltaC,
+    /// Any columns against any column: `output.panels = [[x, y, ...], ...]`.
+    Columns,
+    /// δ̄_i(x)/δ̄_i(R_i) (solid) and δ_i(x)/δ̄_i(R_i) (dashed) of every point.
+    InitialProfiles,
+    /// The turn-around position y(x) of every point (analytic mapping).
+    Mapping,
+    /// Velocity, density and enclosed mass at turn-around against y (analytic mapping).
+    TurnaroundState,
+    /// Means with ±1σ lines: `output.panels = [[x, mean, sigma], ...]` (fig:nu_theta).
+    Bands,
+    /// Watson et al.'s f_Δ/f_178 against halo mass for each point's Δ_c (fig:mass_func).
+    MassFunction,
+    /// Histories of chosen shells and the energy error of a shell run (fig:example).
+    ShellExample,
+    /// No figure: a table of `output.columns`.
+    Table,
 }
 
 /// A whole run file.
@@ -300,7 +219,7 @@ pub struct CollapseSection {
     pub z_c: Key<f64>,
     /// `exact` or `fit`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub seed: Key<SeedKind>,
+    pub seed: Key<SeedChoice>,
     /// `auto`, `analytic` or `shells`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub method: Key<Method>,
@@ -414,7 +333,7 @@ pub struct OutputSection {
     pub plots: Option<bool>,
     /// Which figure: see `plot::FigureKind`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub figure: Option<crate::figures::FigureKind>,
+    pub figure: Option<FigureKind>,
     /// The swept key (flat output name, e.g. `beta`) on the figure's x axis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub x: Option<String>,

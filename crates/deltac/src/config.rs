@@ -98,6 +98,49 @@ pub enum CentralRatio {
     Max,
 }
 
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for CentralRatio {
+    /// A number, or the string `"max"`.
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = CentralRatio;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number or \"max\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<CentralRatio, E> {
+                Ok(CentralRatio::Value(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<CentralRatio, E> {
+                Ok(CentralRatio::Value(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<CentralRatio, E> {
+                Ok(CentralRatio::Value(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<CentralRatio, E> {
+                if v == "max" {
+                    Ok(CentralRatio::Max)
+                } else {
+                    Err(E::custom(format!(
+                        "expected a number or \"max\", got \"{v}\""
+                    )))
+                }
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for CentralRatio {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            CentralRatio::Value(v) => s.serialize_f64(*v),
+            CentralRatio::Max => s.serialize_str("max"),
+        }
+    }
+}
+
 impl Default for CentralRatio {
     /// `"max"`, the run files' default.
     fn default() -> Self {

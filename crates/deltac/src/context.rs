@@ -1,9 +1,9 @@
 //! The collapse context: everything about a collapse at z_c that does not depend on the
 //! profiles, computed once and shared by every profile evaluated there.
 
+use collapse::TurnaroundEnergies;
 use cosmo::Cosmology;
 use peaks::SeedChoice;
-use collapse::TurnaroundEnergies;
 use virial::{Overdensity, VirialEnergies};
 
 use crate::error::{Error, Step};
@@ -67,16 +67,16 @@ impl CollapseContext {
     /// turns around.
     pub fn new(cosmology: Cosmology, z_c: f64, choice: SeedChoice) -> Result<Self, Error> {
         if !(z_c.is_finite() && z_c >= 0.0) {
-            return Err(Error::invalid("collapse.z_c", z_c, "z_c ≥ 0"));
+            return Err(Error::invalid("collapse.z_c", z_c, "allowed z_c ≥ 0"));
         }
         let at_z = format!("collapse.z_c = {z_c}");
         let name = match choice {
             SeedChoice::Exact => "exact",
             SeedChoice::Fit => "fit",
         };
-        let seed = choice
-            .seed(&cosmology, z_c)
-            .map_err(Step::at(format!("seed (collapse.seed = \"{name}\", {at_z})")))?;
+        let seed = choice.seed(&cosmology, z_c).map_err(Step::at(format!(
+            "seed (collapse.seed = \"{name}\", {at_z})"
+        )))?;
         let x_ta = cosmo::turnaround_radius(&cosmology, seed)
             .map_err(Step::at(format!("turn-around radius ({at_z})")))?;
         let max_central_ratio = collapse::max_central_ratio(&cosmology, seed)
@@ -165,8 +165,13 @@ impl CollapseContext {
     /// # Errors
     /// When R_vir/R_ta is not finite and positive.
     pub fn delta_c(&self, radius_ratio: f64) -> Result<Overdensity, virial::VirialError> {
-        virial::delta_c(&self.cosmology, self.seed.z_c, self.seed.value, radius_ratio)
-            .map(Overdensity::Critical)
+        virial::delta_c(
+            &self.cosmology,
+            self.seed.z_c,
+            self.seed.value,
+            radius_ratio,
+        )
+        .map(Overdensity::Critical)
     }
 
     /// Δ relative to the mean matter density at z_c, Δ_c/Ω_m(z_c).

@@ -32,13 +32,13 @@ pub enum PhysicsError {
 #[non_exhaustive]
 pub enum Error {
     /// An input outside its allowed range: `name = value: allowed …`.
-    #[error("{name} = {value}: allowed {allowed}")]
+    #[error("{name} = {value}: {allowed}")]
     Invalid {
         /// The input, as a dotted run-file key (`initial.beta`).
         name: String,
         /// Its value as given.
         value: String,
-        /// What is allowed.
+        /// What is allowed, in words (`allowed β > 0`).
         allowed: String,
     },
     /// A step of the pipeline failed: `step (inputs): reason`.

@@ -198,6 +198,23 @@ impl Evaluator {
         Ok(out)
     }
 
+    /// The initial profile δ̄_i(x)/δ̄_i(R_i) of `spec` at `context` (for `central_ratio =
+    /// "max"` the limit at z_c; for a peak the solved profile), shared with [`Self::collapse`].
+    ///
+    /// # Errors
+    /// As [`Self::collapse`] at stage `profile`.
+    pub fn profile(
+        &self,
+        context: &CollapseContext,
+        spec: &InitialSpec,
+    ) -> Result<Arc<dyn InitialProfile + Send + Sync>, Error> {
+        self.initials
+            .get_or_try(InitialKey::new(context, spec), || {
+                self.initial_profile(context, spec)
+            })
+            .map(|r| r.profile)
+    }
+
     /// σ_0, γ, r_*, R_f of the smoothing scale and the peak-number averages above ν_th(z_c).
     fn spectrum_stage(
         &self,

@@ -10,7 +10,7 @@
 //! use profiles::InitialProfile;
 //! let cosmo = cosmo::Cosmology::wmap7();
 //! let spectrum = EisensteinHu::new(&cosmo, EhForm::Wiggles)?;
-//! let solver = PeakSolver::new(cosmo, std::sync::Arc::new(spectrum), SolveOptions::default());
+//! let solver = PeakSolver::new(cosmo, std::sync::Arc::new(spectrum), SolveOptions::paper());
 //! let peak = solver.solve(&PeakRequest::with_ratio(0.0, 1e12, 1e-5))?;
 //! assert!((peak.implied_seed() / peak.seed - 1.0).abs() < 1e-10);
 //! assert!((peak.profile.shape(1.0) - 1.0).abs() < 1e-14 && peak.profile.central_ratio() > 1.0);

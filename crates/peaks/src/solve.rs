@@ -30,11 +30,13 @@ const NU_MAX_ITER: usize = 200;
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum SeedChoice {
-    /// eq:fitting_di_ai (flat cosmologies only) — the paper's stated choice in App. B.
+    /// The exact seed, 2𝓘(0, X_ta, d) = H₀t(a_c) (eq:collapse_time, eq:friedmann): the
+    /// default everywhere (library, run files, Python).
     #[default]
-    Fit,
-    /// The exact seed, 2𝓘(0, X_ta, d) = H₀t(a_c) (eq:collapse_time, eq:friedmann).
     Exact,
+    /// eq:fitting_di_ai (flat cosmologies only) — the paper's stated choice in App. B
+    /// ([`SolveOptions::paper`]).
+    Fit,
 }
 
 impl SeedChoice {
@@ -82,7 +84,8 @@ pub enum LagrangianRadius {
     },
 }
 
-/// The options of the ν solve; `Default` is the paper's prescription.
+/// The options of the ν solve. `Default` takes the exact seed; [`SolveOptions::paper`] is
+/// the paper's prescription (App. B: the fitted seed).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SolveOptions {
     /// Which seed.
@@ -91,6 +94,17 @@ pub struct SolveOptions {
     pub growth: GrowthChoice,
     /// How M sets R_i,co.
     pub lagrangian: LagrangianRadius,
+}
+
+impl SolveOptions {
+    /// The paper's prescription (App. B): the fitted seed eq:fitting_di_ai, the
+    /// Carroll–Press–Turner growth factor and the unperturbed Lagrangian radius.
+    pub fn paper() -> SolveOptions {
+        SolveOptions {
+            seed: SeedChoice::Fit,
+            ..SolveOptions::default()
+        }
+    }
 }
 
 /// What to solve for: collapse redshift, halo mass and smoothing mass (M_⊙/h).

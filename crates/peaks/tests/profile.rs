@@ -33,13 +33,13 @@ fn solver(options: SolveOptions) -> PeakSolver {
 
 fn paper_solver() -> &'static PeakSolver {
     static S: OnceLock<PeakSolver> = OnceLock::new();
-    S.get_or_init(|| solver(SolveOptions::default()))
+    S.get_or_init(|| solver(SolveOptions::paper()))
 }
 
 #[test]
 fn nu_solve_round_trips_to_the_seed() {
     let options = [
-        SolveOptions::default(),
+        SolveOptions::paper(),
         SolveOptions {
             seed: SeedChoice::Exact,
             growth: GrowthChoice::Exact,

@@ -130,7 +130,7 @@ fn main() {
             let solver = peaks::PeakSolver::new(
                 cosmo,
                 std::sync::Arc::new(spectrum),
-                peaks::SolveOptions::default(),
+                peaks::SolveOptions::paper(),
             );
             let peak = solver
                 .solve(&peaks::PeakRequest::with_ratio(0.0, 1e9, 1e-4))
