@@ -5,30 +5,15 @@
 //! `points/*.json`, `results.json`, `results.csv` and a figure; `deltac collect DIR` merges
 //! the points of a sharded run; `deltac reproduce` redraws every figure and table of the paper.
 
-mod atomic;
-mod curves;
-mod error;
-mod evaluate;
-mod figures;
-mod output;
-mod plot;
-mod points;
-mod progress;
-mod reproduce;
-mod resolve;
-mod run;
-mod schema;
-mod sweep;
-mod traces;
-
 use std::path::PathBuf;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use crate::error::CliError;
-use crate::points::Shard;
-use crate::resolve::Overrides;
+use deltac_cli::error::CliError;
+use deltac_cli::points::Shard;
+use deltac_cli::resolve::Overrides;
+use deltac_cli::{reproduce, run};
 
 /// Command line.
 #[derive(Debug, Parser)]

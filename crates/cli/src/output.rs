@@ -375,6 +375,20 @@ pub fn full_row(rec: &Record) -> Vec<Scalar> {
         .collect()
 }
 
+/// `rec` with every column in contract order (`Null` where absent): a point of
+/// `results.json`.
+pub fn full_record(rec: &Record) -> Record {
+    let mut full = Record::default();
+    for (c, v) in INPUT_COLUMNS
+        .iter()
+        .chain(OUTPUT_COLUMNS)
+        .zip(full_row(rec))
+    {
+        full.set(c, v);
+    }
+    full
+}
+
 /// `results.csv`: a header of every column, one row per point.
 pub fn csv_text(records: &[Record]) -> Result<String, CliError> {
     let mut w = csv::Writer::from_writer(Vec::new());
@@ -401,16 +415,7 @@ pub fn write_results(
     run: &serde_json::Value,
     records: &[Record],
 ) -> Result<(), CliError> {
-    let rows: Vec<Record> = records
-        .iter()
-        .map(|r| {
-            let mut full = Record::default();
-            for (c, v) in INPUT_COLUMNS.iter().chain(OUTPUT_COLUMNS).zip(full_row(r)) {
-                full.set(c, v);
-            }
-            full
-        })
-        .collect();
+    let rows: Vec<Record> = records.iter().map(full_record).collect();
     let json = serde_json::json!({ "run": run, "points": rows });
     let text = serde_json::to_string_pretty(&json).map_err(|e| CliError::output(dir, e))?;
     write_atomic(&dir.join("results.json"), text.as_bytes())?;

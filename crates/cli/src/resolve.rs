@@ -47,15 +47,25 @@ pub fn load(file: &Path) -> Result<Loaded, CliError> {
         file: file.to_path_buf(),
         source,
     })?;
-    let run: RunFile = toml::from_str(&text).map_err(|e| syntax_error(file, &text, &e))?;
+    let base_dir = file
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_default()
+        .canonicalize()
+        .unwrap_or_default();
+    parse(file, &text, base_dir)
+}
+
+/// A run file's text, named `file` in messages, whose relative file names are taken from
+/// `base_dir` (unless it is a `resolved.toml`, which records its own).
+///
+/// # Errors
+/// [`CliError::Syntax`] naming the line and the dotted key.
+pub fn parse(file: &Path, text: &str, base_dir: PathBuf) -> Result<Loaded, CliError> {
+    let run: RunFile = toml::from_str(text).map_err(|e| syntax_error(file, text, &e))?;
     let base_dir = match &run.deltac {
         Some(p) => PathBuf::from(&p.base_dir),
-        None => file
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_default()
-            .canonicalize()
-            .unwrap_or_default(),
+        None => base_dir,
     };
     Ok(Loaded {
         file: file.to_path_buf(),

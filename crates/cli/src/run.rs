@@ -135,9 +135,14 @@ fn resolved_text(
 
 /// `deltac run FILE`.
 pub fn run(file: &Path, opts: &RunOptions) -> Result<RunSummary, CliError> {
-    let loaded = resolve::load(file)?;
-    let dir = out_dir(&loaded, &opts.out);
-    let plan = plan(&loaded, opts.overrides)?;
+    run_loaded(&resolve::load(file)?, opts)
+}
+
+/// [`run`] of a run file already parsed (from a file or, in Python, from a dict).
+pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliError> {
+    let file = loaded.file.as_path();
+    let dir = out_dir(loaded, &opts.out);
+    let plan = plan(loaded, opts.overrides)?;
     // A run that fails must leave no results file: remove stale ones first.
     for name in ["results.json", "results.csv"] {
         let p = dir.join(name);
@@ -147,7 +152,7 @@ pub fn run(file: &Path, opts: &RunOptions) -> Result<RunSummary, CliError> {
     }
     write_atomic(
         &dir.join("resolved.toml"),
-        resolved_text(&loaded, &dir, &plan, opts.overrides)?.as_bytes(),
+        resolved_text(loaded, &dir, &plan, opts.overrides)?.as_bytes(),
     )?;
     let figure = loaded.run.output.figure.unwrap_or(FigureKind::DeltaC);
     let with_traces = traces::needed(figure) && loaded.run.output.plots.unwrap_or(true);
@@ -230,6 +235,25 @@ pub fn run(file: &Path, opts: &RunOptions) -> Result<RunSummary, CliError> {
         elapsed,
         figures,
     })
+}
+
+/// Every point of a loaded run evaluated in memory, in sweep order, each with every column
+/// (as the points of `results.json`), on the current rayon pool. Nothing is written.
+///
+/// # Errors
+/// The first invalid input or failed point, as `deltac run` reports it.
+pub fn records(loaded: &Loaded, ov: Overrides) -> Result<Vec<Record>, CliError> {
+    let plan = plan(loaded, ov)?;
+    let ctx = Context {
+        file: loaded.file.clone(),
+    };
+    let eval = Evaluator::new();
+    plan.par_iter()
+        .enumerate()
+        .map(|(i, p)| {
+            evaluate_point(&eval, &ctx, i, p, None, None).map(|s| output::full_record(&s.record))
+        })
+        .collect()
 }
 
 /// Evaluates one planned point, with the curves a figure of `kind` draws when given.

@@ -27,6 +27,11 @@ impl<T> OneOrMany<T> {
         }
     }
 
+    /// Never true: a list to sweep over is not empty (the parser refuses `[]`).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
     /// The `i`-th value (`i < len()`).
     pub fn get(&self, i: usize) -> &T {
         match self {

@@ -1,0 +1,22 @@
+//! The `deltac` command as a library: run files, sweeps, the point store, results and
+//! figures over the `deltac` library crate. The modules form one way: `schema` (the run
+//! file as written) → `sweep` (its points) → `resolve` (validated library inputs) →
+//! `evaluate` (the library call) → `points`/`output` (the store and the results files) →
+//! `figures`/`curves` (panels from stored results) → `plot` (PNG and SVG). `run` and
+//! `reproduce` drive them; the `deltac` binary and the Python package call `run`.
+
+pub mod atomic;
+pub mod curves;
+pub mod error;
+pub mod evaluate;
+pub mod figures;
+pub mod output;
+pub mod plot;
+pub mod points;
+pub mod progress;
+pub mod reproduce;
+pub mod resolve;
+pub mod run;
+pub mod schema;
+pub mod sweep;
+pub mod traces;
