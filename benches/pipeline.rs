@@ -1,39 +1,65 @@
-//! Criterion benchmarks of the analytic Δ_c pipeline (issue 3): one full evaluation and a
-//! 50-point Δ_c(z_c) curve, both in ΛCDM (0.27, 0.73) with a power-law initial profile
-//! (β = 1, central ratio 1.479) and an NFW final profile (c = 5).
+//! Criterion benchmarks of the `deltac` library's one call on the analytic path (issue 10):
+//! one evaluation, and the 90-point ΛCDM grid β ∈ {0.1, 0.5, 1, 3, 7} × c ∈ {1, 5, 10} ×
+//! z_c ∈ {0, 0.5, 1, 3, 5, 10} (power law at central ratio 1.479, NFW), once with one shared
+//! [`Evaluator`] (30 mappings: the turn-around energies depend on (z_c, β), not on c) and once
+//! with a fresh evaluator per point (90 mappings, as without sharing). `benches/grid90.toml`
+//! is the same grid as a run file for `deltac run --threads 1`.
 
-use collapse::AnalyticCollapse;
 use cosmo::Cosmology;
 use criterion::{Criterion, criterion_group, criterion_main};
-use profiles::{Nfw, PowerLaw};
+use deltac::{CentralRatio, Evaluator, FinalSpec, InitialSpec, Request, SeedChoice};
 use std::hint::black_box;
-use virial::{VirialEnergies, delta_c, radius_ratio};
 
-fn delta_c_at(cosmo: &Cosmology, profile: &PowerLaw, vir: &VirialEnergies, z_c: f64) -> f64 {
-    let seed = cosmo::seed_exact(cosmo, z_c).unwrap();
-    let ta = AnalyticCollapse::new(cosmo, profile, seed)
-        .unwrap()
-        .energies()
+const BETAS: [f64; 5] = [0.1, 0.5, 1.0, 3.0, 7.0];
+const CONCENTRATIONS: [f64; 3] = [1.0, 5.0, 10.0];
+const REDSHIFTS: [f64; 6] = [0.0, 0.5, 1.0, 3.0, 5.0, 10.0];
+
+fn request(beta: f64, concentration: f64) -> Request {
+    Request::new(
+        InitialSpec::PowerLaw {
+            beta,
+            central_ratio: CentralRatio::Value(1.479),
+        },
+        FinalSpec::Nfw { concentration },
+    )
+}
+
+/// Σ Δ_c over the grid, each point evaluated by `point(z_c, β, c)`.
+fn grid(mut point: impl FnMut(f64, f64, f64) -> f64) -> f64 {
+    let mut sum = 0.0;
+    for z_c in REDSHIFTS {
+        for beta in BETAS {
+            for c in CONCENTRATIONS {
+                sum += point(black_box(z_c), beta, c);
+            }
+        }
+    }
+    sum
+}
+
+/// Δ_c of one grid point by `eval`.
+fn delta_c(eval: &Evaluator, cosmo: &Cosmology, z_c: f64, beta: f64, c: f64) -> f64 {
+    let out = eval
+        .evaluate(cosmo, z_c, SeedChoice::Exact, &request(beta, c))
         .unwrap();
-    let r = radius_ratio(cosmo, seed, &ta, vir).unwrap();
-    delta_c(cosmo, z_c, seed, r).unwrap()
+    out.delta_c.unwrap().critical
 }
 
 fn pipeline(c: &mut Criterion) {
     let cosmo = Cosmology::wmap7();
-    let profile = PowerLaw::new(1.0, 1.479).unwrap();
-    let vir = VirialEnergies::of(&Nfw::new(5.0).unwrap());
     let mut group = c.benchmark_group("delta_c");
     group.sample_size(20);
-    group.bench_function("one evaluation (z_c = 0)", |b| {
-        b.iter(|| delta_c_at(&cosmo, &profile, &vir, black_box(0.0)))
+    group.bench_function("one evaluation (z_c = 0, fresh evaluator)", |b| {
+        b.iter(|| delta_c(&Evaluator::new(), &cosmo, black_box(0.0), 1.0, 5.0))
     });
-    group.bench_function("50-point curve z_c in [0, 10]", |b| {
+    group.bench_function("90-point grid, one shared evaluator", |b| {
         b.iter(|| {
-            (0..50)
-                .map(|i| delta_c_at(&cosmo, &profile, &vir, black_box(0.2 * f64::from(i))))
-                .sum::<f64>()
+            let eval = Evaluator::new();
+            grid(|z, beta, c| delta_c(&eval, &cosmo, z, beta, c))
         })
+    });
+    group.bench_function("90-point grid, a fresh evaluator per point", |b| {
+        b.iter(|| grid(|z, beta, c| delta_c(&Evaluator::new(), &cosmo, z, beta, c)))
     });
     group.finish();
 }

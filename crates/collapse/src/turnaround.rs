@@ -77,6 +77,35 @@ impl<'a> AnalyticCollapse<'a> {
     ) -> Result<Self, CollapseError> {
         check_seed(seed)?;
         let max = max_central_ratio(cosmo, seed)?;
+        Self::general_below(cosmo, profile, seed, max)
+    }
+
+    /// As [`AnalyticCollapse::new`] with the no-crossing limit `max` =
+    /// [`max_central_ratio`]`(cosmo, seed)` already known (it is a root solve of its own), as
+    /// a collapse context shared by many profiles has it.
+    ///
+    /// # Errors
+    /// As [`AnalyticCollapse::new`].
+    pub fn with_limit(
+        cosmo: &Cosmology,
+        profile: &'a dyn InitialProfile,
+        seed: f64,
+        max: f64,
+    ) -> Result<Self, CollapseError> {
+        if cosmo.omega_m() == 1.0 && cosmo.omega_lambda() == 0.0 {
+            return Self::new(cosmo, profile, seed);
+        }
+        check_seed(seed)?;
+        Self::general_below(cosmo, profile, seed, max)
+    }
+
+    /// The general mapping of a profile checked against the limit `max`.
+    fn general_below(
+        cosmo: &Cosmology,
+        profile: &'a dyn InitialProfile,
+        seed: f64,
+        max: f64,
+    ) -> Result<Self, CollapseError> {
         let central = profile.central_ratio();
         if !within_no_crossing_limit(central, max) {
             return Err(CollapseError::ShellCrossingBeforeTurnaround {

@@ -395,8 +395,9 @@ fn turnaround(
     let central = profile.central_ratio();
     match solver {
         Solver::Analytic => {
-            let energies = AnalyticCollapse::new(cosmology, profile, seed)
-                .and_then(|a| a.energies())
+            let energies =
+                AnalyticCollapse::with_limit(cosmology, profile, seed, context.max_central_ratio())
+                    .and_then(|a| a.energies())
                 .map_err(Step::at(format!(
                     "analytic collapse (initial.central_ratio = {central}, limit {}, collapse.z_c = {})",
                     context.max_central_ratio(),
