@@ -59,7 +59,10 @@ fn eds_top_hat_is_18_pi_squared_against_both_densities() {
         )
         .unwrap();
     let d = out.delta_c.unwrap();
-    assert!((d.critical / (18.0 * PI * PI) - 1.0).abs() < EXACT_TOL, "{d:?}");
+    assert!(
+        (d.critical / (18.0 * PI * PI) - 1.0).abs() < EXACT_TOL,
+        "{d:?}"
+    );
     assert!((d.mean / d.critical - 1.0).abs() < EXACT_TOL);
     assert!((out.radius_ratio.unwrap() - 0.5).abs() < EXACT_TOL);
     let c = out.context.unwrap();
@@ -107,9 +110,7 @@ fn auto_takes_the_analytic_path_up_to_the_limit_margin_and_shells_beyond() {
             FinalSpec::Nfw { concentration: 5.0 },
         )
     };
-    let just_above = eval
-        .collapse(&context, &at(max, Stage::Virial))
-        .unwrap();
+    let just_above = eval.collapse(&context, &at(max, Stage::Virial)).unwrap();
     assert_eq!(just_above.solver, Some(Solver::Analytic));
     let beyond = eval
         .collapse(&context, &at(max * (1.0 + 1e-9), Stage::Turnaround))

@@ -25,5 +25,7 @@ mod radius;
 pub use energies::VirialEnergies;
 pub use error::VirialError;
 pub use mass_function::watson_rescaling;
-pub use overdensity::{Overdensity, delta_c, delta_c_bryan_norman, delta_c_top_hat};
+pub use overdensity::{
+    Overdensity, delta_c, delta_c_bryan_norman, delta_c_for_x_ta, delta_c_top_hat,
+};
 pub use radius::{radius_ratio, radius_ratio_for_zeta, zeta};

@@ -19,22 +19,39 @@ pub fn delta_c(
     seed: f64,
     radius_ratio: f64,
 ) -> Result<f64, VirialError> {
-    if !(z_c > -1.0 && z_c.is_finite()) {
-        return Err(VirialError::InvalidArgument {
-            name: "z_c",
-            value: z_c,
-            allowed: "a finite redshift > −1",
-        });
-    }
-    if !(radius_ratio > 0.0 && radius_ratio.is_finite()) {
-        return Err(VirialError::InvalidArgument {
-            name: "radius_ratio",
-            value: radius_ratio,
-            allowed: "a finite positive R_vir/R_ta",
-        });
+    let x_ta = cosmo::turnaround_radius(cosmo, seed)?;
+    delta_c_for_x_ta(cosmo, z_c, x_ta, radius_ratio)
+}
+
+/// [`delta_c`] with 𝔛_ta (eq:cubic_ta) already known, as a collapse context has it.
+///
+/// # Errors
+/// As [`delta_c`] for z_c and R_vir/R_ta; 𝔛_ta must be finite and positive.
+pub fn delta_c_for_x_ta(
+    cosmo: &Cosmology,
+    z_c: f64,
+    x_ta: f64,
+    radius_ratio: f64,
+) -> Result<f64, VirialError> {
+    for (name, value, ok, allowed) in [
+        ("z_c", z_c, z_c > -1.0, "a finite redshift > −1"),
+        (
+            "radius_ratio",
+            radius_ratio,
+            radius_ratio > 0.0,
+            "a finite positive R_vir/R_ta",
+        ),
+        ("x_ta", x_ta, x_ta > 0.0, "a finite positive 𝔛_ta"),
+    ] {
+        if !(ok && value.is_finite()) {
+            return Err(VirialError::InvalidArgument {
+                name,
+                value,
+                allowed,
+            });
+        }
     }
     let a_c = 1.0 / (1.0 + z_c);
-    let x_ta = cosmo::turnaround_radius(cosmo, seed)?;
     Ok((a_c / (x_ta * radius_ratio)).powi(3) * cosmo.omega_m_at(z_c))
 }
 
