@@ -175,3 +175,49 @@ fn nu_solve_on_the_paper_grid() {
         }
     }
 }
+
+/// θ and ln G against 60-digit mpmath quadratures (`data/peak_curvature_mpmath.csv`, made by
+/// `scripts/peak_curvature_reference.py`): the fixed 32-panel rule reaches ~1e-13; 1e-11
+/// leaves room for the rounding of f's closed form (it cancels to ~3 digits near x = 0.6).
+const CURVATURE_REFERENCE_TOL: f64 = 1e-11;
+
+/// (γ, γν, θ, ln G) from `data/peak_curvature_mpmath.csv`.
+fn curvature_table() -> Vec<[f64; 4]> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/peak_curvature_mpmath.csv");
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.starts_with("gamma"))
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|f| f.trim().parse().unwrap()).collect();
+            [v[0], v[1], v[2], v[4]]
+        })
+        .collect()
+}
+
+#[test]
+fn theta_and_g_against_mpmath_including_negative_gamma_nu() {
+    let table = curvature_table();
+    assert_eq!(table.len(), 48, "6 values of γ × 8 of γν");
+    for [g, y, theta, log_g] in table {
+        let got_theta = peaks::theta(y, g).unwrap();
+        let got_log_g = peaks::log_g_function(g, y).unwrap();
+        assert!(
+            (got_theta / theta - 1.0).abs() < CURVATURE_REFERENCE_TOL,
+            "θ(γν = {y}, γ = {g}) = {got_theta}, mpmath {theta}"
+        );
+        // ln G is compared absolutely: an absolute error ε in ln G is a relative error ε in G.
+        assert!(
+            (got_log_g - log_g).abs() < CURVATURE_REFERENCE_TOL * log_g.abs().max(1.0),
+            "ln G(γ = {g}, γν = {y}) = {got_log_g}, mpmath {log_g}"
+        );
+        let g_value = peaks::g_function(g, y).unwrap();
+        if log_g > -700.0 {
+            assert!(
+                (g_value / log_g.exp() - 1.0).abs()
+                    < CURVATURE_REFERENCE_TOL * log_g.abs().max(1.0),
+                "G(γ = {g}, γν = {y}) = {g_value}"
+            );
+        }
+    }
+}

@@ -28,7 +28,9 @@ mod turnaround;
 
 pub use energies::TurnaroundEnergies;
 pub use error::CollapseError;
-pub use limit::{max_central_ratio, max_central_ratio_at};
+pub use limit::{
+    LIMIT_MARGIN, at_limit, crosses_before_turnaround, max_central_ratio, max_central_ratio_at,
+};
 pub use mapping::{Mapping, ShellAtTurnaround};
 pub use mapping_eds::{EDS_MAX_CENTRAL_RATIO, EdsMapping};
 pub use mapping_gen::GeneralMapping;

@@ -8,6 +8,25 @@ use crate::CollapseError;
 use crate::mapping_eds::EDS_MAX_CENTRAL_RATIO;
 use cosmo::{Cosmology, ShellOrbit};
 
+/// The one margin of the no-crossing decision: a central ratio within this relative distance
+/// of the limit counts as *at* the limit (the rounding of the limit's root solve, ~1e-14,
+/// with room), above it shells cross before turn-around. Both the analytic path and any
+/// method choice must decide through [`crosses_before_turnaround`] so that they agree.
+pub const LIMIT_MARGIN: f64 = 1e-12;
+
+/// Whether shells cross before the outer turn-around: `central_ratio` > `max`·(1 +
+/// [`LIMIT_MARGIN`]), with `max` from [`max_central_ratio`]. Exactly when this is false the
+/// analytic mapping accepts the profile.
+pub fn crosses_before_turnaround(central_ratio: f64, max: f64) -> bool {
+    !(central_ratio <= max * (1.0 + LIMIT_MARGIN))
+}
+
+/// Whether `central_ratio` is at the no-crossing limit `max` to within [`LIMIT_MARGIN`]: the
+/// innermost shell then reaches the centre exactly at the outer turn-around.
+pub fn at_limit(central_ratio: f64, max: f64) -> bool {
+    (central_ratio / max - 1.0).abs() <= LIMIT_MARGIN
+}
+
 /// Relative tolerance of the root in C: rounding of the orbit times (~1e-15) limits it.
 const LIMIT_TOL: f64 = 1e-14;
 

@@ -18,9 +18,6 @@ use profiles::InitialProfile;
 
 /// Relative tolerance of the tanh-sinh energy integrals.
 const ENERGY_TOL: f64 = 1e-12;
-/// Central ratios within this relative margin of the limit count as at the limit (rounding
-/// of the limit's root solve).
-const LIMIT_MARGIN: f64 = 1e-12;
 
 /// The analytic collapse of one profile: its mapping and the quantities derived from it.
 #[derive(Debug)]
@@ -69,15 +66,7 @@ impl<'a> AnalyticCollapse<'a> {
     ) -> Result<Self, CollapseError> {
         check_seed(seed)?;
         let max = max_central_ratio(cosmo, seed)?;
-        let central = profile.central_ratio();
-        if central > max * (1.0 + LIMIT_MARGIN) {
-            return Err(CollapseError::ShellCrossingBeforeTurnaround {
-                central_ratio: central,
-                max,
-                z_c: None,
-            });
-        }
-        let mapping = GeneralMapping::new(cosmo, profile, seed)?;
+        let mapping = GeneralMapping::new(cosmo, profile, seed, max)?;
         Ok(Self {
             x_ta: mapping.x_ta(),
             mapping: Solution::General(Box::new(mapping)),

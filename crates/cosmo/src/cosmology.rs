@@ -11,6 +11,10 @@
 use crate::error::CosmoError;
 use crate::orbit::turnaround_radius;
 
+/// |Ω_k| below which a cosmology counts as flat ([`Cosmology::is_flat`]): the round-off of
+/// 1 − Ω_m − Ω_Λ for decimal inputs is ~1e-16, and no fit used here distinguishes curvature
+/// this small.
+pub const FLAT_TOLERANCE: f64 = 1e-12;
 /// WMAP7 Hubble parameter h = H0/(100 km/s/Mpc), the paper's value.
 const WMAP7_H: f64 = 0.7;
 /// WMAP7 baryon density parameter, the paper's value.
@@ -187,6 +191,11 @@ impl Cosmology {
     #[doc(alias = "Omega_k")]
     pub fn omega_k(&self) -> f64 {
         1.0 - self.p.omega_m - self.p.omega_lambda
+    }
+    /// Whether |Ω_k| ≤ [`FLAT_TOLERANCE`]: the one test of flatness every crate uses (for the
+    /// fits that hold only for flat cosmologies).
+    pub fn is_flat(&self) -> bool {
+        self.omega_k().abs() <= FLAT_TOLERANCE
     }
     /// Dimensionless Hubble parameter h.
     pub fn h(&self) -> f64 {

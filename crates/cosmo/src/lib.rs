@@ -13,7 +13,7 @@ pub mod growth;
 pub mod orbit;
 pub mod seed;
 
-pub use cosmology::{Cosmology, CosmologyParams};
+pub use cosmology::{Cosmology, CosmologyParams, FLAT_TOLERANCE};
 pub use error::CosmoError;
 pub use orbit::{ShellOrbit, collapse_time_integral, turnaround_radius};
-pub use seed::{FLAT_TOLERANCE, critical_seed, linear_collapse_threshold, seed_exact, seed_fit};
+pub use seed::{critical_seed, linear_collapse_threshold, seed_exact, seed_fit};

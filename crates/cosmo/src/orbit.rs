@@ -55,6 +55,7 @@ const ROOT_SLACK: f64 = 1e-12;
 #[derive(Debug, Clone, Copy)]
 pub struct ShellOrbit {
     seed: f64,
+    omega_m: f64,
     omega_lambda: f64,
     /// 𝔵_TA.
     x_ta: f64,
@@ -117,6 +118,7 @@ impl ShellOrbit {
         }
         let mut orbit = ShellOrbit {
             seed,
+            omega_m: om,
             omega_lambda: ol,
             x_ta,
             g_ta,
@@ -256,6 +258,51 @@ impl ShellOrbit {
         };
         let middle: f64 = self.panel[a.panel + 1..b.panel].iter().sum();
         rest_of_a + middle + self.time_in_panel(b)
+    }
+
+    /// t_c(d) − t_c(d₀): this orbit's collapse time minus that of `reference` (seed d₀, same
+    /// cosmology), given `seed_change` = d − d₀ formed by the caller without cancellation.
+    ///
+    /// Formed without the cancellation of the difference of two nearly equal times: with
+    /// P(λ; c) = Ω_Λλ³ + cλ + Ω_m (eq:cubic_ta) and δc = −(5/3)Ω_m δd, subtracting P(X; c) = 0
+    /// at both seeds gives δX = −δc X₀/(Ω_Λ(X² + XX₀ + X₀²) + c) exactly, then δg(X) and the
+    /// integrand's change X sin²/√g (module docs) follow as products of small differences.
+    /// Relative accuracy ~1e-14 however small δd is; meant for |δd| ≪ d (it stays exact but
+    /// the panels follow this orbit, so the reference should have the larger seed).
+    pub fn collapse_time_change(&self, reference: &ShellOrbit, seed_change: f64) -> f64 {
+        let (ol, om) = (self.omega_lambda, self.omega_m);
+        let (x1, x0) = (self.x_ta, reference.x_ta);
+        // c at this seed from P(X₁) = 0.
+        let c1 = -(ol * x1 * x1 * x1 + om) / x1;
+        let dc = -5.0 / 3.0 * om * seed_change;
+        let dx = -dc * x0 / (ol * (x1 * x1 + x1 * x0 + x0 * x0) + c1);
+        // g(X) = Ω_m/X − 2Ω_ΛX².
+        let dg_ta = -om * dx / (x0 * x1) - 2.0 * ol * dx * (x1 + x0);
+        let change = |sin2: f64, cos2: f64| {
+            let shape = ol * cos2 * (2.0 + sin2);
+            let g1 = self.g_ta + shape * x1 * x1;
+            let g0 = reference.g_ta + shape * x0 * x0;
+            let dg = dg_ta + shape * (x1 + x0) * dx;
+            let (r1, r0) = (g1.sqrt(), g0.sqrt());
+            sin2 * (dx / r1 - x0 * dg / (r1 * r0 * (r1 + r0)))
+        };
+        let gl = rule();
+        let mut total = 0.0;
+        for j in 0..=self.graded {
+            let (lo, hi) = self.panel_range(j);
+            total += if j == 0 {
+                gl.integrate(lo, hi, |psi| {
+                    let (sn, cs) = (0.5 * psi).sin_cos();
+                    change(sn * sn, cs * cs)
+                })
+            } else {
+                gl.integrate(lo, hi, |s| {
+                    let (sn, cs) = (0.5 * s).sin_cos();
+                    change(cs * cs, sn * sn)
+                })
+            };
+        }
+        2.0 * total
     }
 
     /// The seed d = δ̄_i(r_i)/a_i of this shell.
@@ -499,7 +546,13 @@ pub fn turnaround_radius(cosmo: &Cosmology, d: f64) -> Result<f64, CosmoError> {
         }
         x = next;
     }
-    Ok(x)
+    // Every step is a Newton step inside the bracket or halves it; Newton converges
+    // quadratically at this simple root, so this is reached only if the bracket had to be
+    // halved ~MAX_ROOT_STEPS times: for a root below 2^{-200}·λ_min (a seed ≳ 1e60).
+    Err(CosmoError::NoConvergence {
+        what: "turn-around radius (eq:cubic_ta)",
+        detail: format!("seed {d}: bracket [{lo:e}, {hi:e}] after {MAX_ROOT_STEPS} steps"),
+    })
 }
 
 /// The collapse-time integral 𝓘(l, u, d) = ∫_l^u dλ [1 + Ω_m(1/λ − 1 − 5d/3) + Ω_Λ(λ² − 1)]^{-1/2}

@@ -17,9 +17,6 @@ use crate::error::CosmoError;
 use crate::growth::cpt_braces;
 use crate::orbit::ShellOrbit;
 
-/// |Ω_k| below which a cosmology counts as flat for eq:fitting_di_ai (round-off of
-/// 1 − Ω_m − Ω_Λ for decimal inputs is ~1e-16).
-pub const FLAT_TOLERANCE: f64 = 1e-12;
 /// Steps of the bracket search in [`seed_exact`] (each doubles or halves the distance to the
 /// critical seed: 200 steps span any representable range).
 const MAX_BRACKET_STEPS: usize = 200;
@@ -152,12 +149,13 @@ const FIT_AMPLITUDE: f64 = 0.674588;
 /// better at high z_c); the printed one does not. Validity: flat cosmologies.
 ///
 /// # Errors
-/// [`CosmoError::FitNeedsFlat`] unless |Ω_k| ≤ [`FLAT_TOLERANCE`];
+/// [`CosmoError::FitNeedsFlat`] unless [`Cosmology::is_flat`];
 /// [`CosmoError::InvalidParameter`] naming `z_c` unless finite and > −1.
 pub fn seed_fit(cosmo: &Cosmology, z_c: f64) -> Result<f64, CosmoError> {
-    let omega_k = cosmo.omega_k();
-    if omega_k.abs() > FLAT_TOLERANCE {
-        return Err(CosmoError::FitNeedsFlat { omega_k });
+    if !cosmo.is_flat() {
+        return Err(CosmoError::FitNeedsFlat {
+            omega_k: cosmo.omega_k(),
+        });
     }
     check_redshift("z_c", z_c)?;
     let (om, ol) = (cosmo.omega_m_at(z_c), cosmo.omega_lambda_at(z_c));

@@ -73,25 +73,42 @@ struct Weighted {
     m1: f64,
 }
 
-fn weighted(gamma: f64, y: f64) -> Weighted {
-    let s2 = 1.0 - gamma * gamma;
-    let s = s2.sqrt();
-    let span = (2.0 * LOG_WEIGHT_SPAN).sqrt() * s;
-    let (lo, hi, log_max) = if y >= 0.0 {
+/// The integration interval [lo, hi] of the weight and its log-maximum ℓ_max on x ≥ 0.
+///
+/// For y ≥ 0 the weight peaks at x = y and falls by e^{−L} at y ± √(2L)s. For y < 0 it is
+/// e^{−y²/(2s²)} e^{−x(x−2y)/(2s²)}, largest at x = 0, and falls by e^{−L} at the positive
+/// root of x² − 2yx − 2s²L = 0, x = y + √(y² + 2s²L) = 2s²L/(√(y² + 2s²L) − y) (written
+/// without cancellation). Beyond either end f grows at most like x³ while the weight falls
+/// faster than e^{−L}, so the neglected tail is below e^{−L/2} of the integral for the
+/// allowed γ and y (checked against mpmath in `tests/peaks_reference.rs`).
+fn interval(s2: f64, y: f64) -> (f64, f64, f64) {
+    if y >= 0.0 {
+        let span = (2.0 * LOG_WEIGHT_SPAN * s2).sqrt();
         ((y - span).max(0.0), y + span, 0.0)
     } else {
-        // weight e^{−x(x−2y)/(2s²)} · e^{−y²/(2s²)}, falling from x = 0
-        let hi = -y + (y * y + 2.0 * s2 * LOG_WEIGHT_SPAN).sqrt();
-        (0.0, hi, -y * y / (2.0 * s2))
-    };
-    let log_w = |x: f64| {
-        if y >= 0.0 {
-            -(x - y) * (x - y) / (2.0 * s2)
-        } else {
-            -x * (x - 2.0 * y) / (2.0 * s2)
-        }
-    };
-    let (m0, m1) = integrate_panels_pair(|x| log_w(x).exp() * curvature_weight(x), y, lo, hi);
+        let c = 2.0 * s2 * LOG_WEIGHT_SPAN;
+        (0.0, c / ((y * y + c).sqrt() - y), -y * y / (2.0 * s2))
+    }
+}
+
+/// ln of the weight relative to its maximum on x ≥ 0 (see [`interval`]).
+fn log_weight(s2: f64, y: f64, x: f64) -> f64 {
+    if y >= 0.0 {
+        -(x - y) * (x - y) / (2.0 * s2)
+    } else {
+        -x * (x - 2.0 * y) / (2.0 * s2)
+    }
+}
+
+fn weighted(gamma: f64, y: f64) -> Weighted {
+    let s2 = 1.0 - gamma * gamma;
+    let (lo, hi, log_max) = interval(s2, y);
+    let (m0, m1) = integrate_panels_pair(
+        |x| log_weight(s2, y, x).exp() * curvature_weight(x),
+        y,
+        lo,
+        hi,
+    );
     Weighted { log_max, m0, m1 }
 }
 
@@ -155,6 +172,15 @@ pub fn g_function(gamma: f64, y: f64) -> Result<f64> {
     Ok(w.log_max.exp() * w.m0 / (2.0 * PI * (1.0 - gamma * gamma)).sqrt())
 }
 
+/// ln G(γ, y) (eq:g_func), finite where G itself underflows (γ → 1 with y ≪ 0, e.g.
+/// G(0.99, −10) ≈ 1e−1112).
+///
+/// Errors: γ ∉ (0,1), y outside [`GAMMA_NU_RANGE`].
+pub fn log_g_function(gamma: f64, y: f64) -> Result<f64> {
+    check_args(gamma, y)?;
+    Ok(log_g_and_theta(gamma, y).0)
+}
+
 /// ln G(γ, y) and θ(y, γ) together (one pass; for the ν averages). Arguments pre-checked.
 pub(crate) fn log_g_and_theta(gamma: f64, y: f64) -> (f64, f64) {
     let w = weighted(gamma, y);
@@ -200,7 +226,11 @@ mod tests {
         }
     }
 
-    /// Halving the panels changes θ and G by < 1e-13: the fixed rule has converged.
+    /// 4× the panels changes the integrals by < 3e-13: the fixed rule has converged. The
+    /// slowest corner is γ → 1 with γν ≪ 0 (measured 1.0e-13 at γ = 0.99, γν = −10), where the
+    /// integrand ~ x⁸e^{−|γν|x/(1−γ²)} sits in the first few panels.
+    const PANEL_CONVERGENCE_TOL: f64 = 3e-13;
+
     #[test]
     fn curvature_integrals_converged() {
         for &(g, y) in &[
@@ -209,29 +239,24 @@ mod tests {
             (0.7, -3.0),
             (0.38, 40.0),
             (0.95, 1.0),
+            (0.95, -5.0),
+            (0.99, -10.0),
         ] {
             let w = weighted(g, y);
             let s2: f64 = 1.0 - g * g;
-            let span = (2.0 * LOG_WEIGHT_SPAN).sqrt() * s2.sqrt();
-            let (lo, hi) = if y >= 0.0 {
-                ((y - span).max(0.0), y + span)
-            } else {
-                (0.0, -y + (y * y + 2.0 * s2 * LOG_WEIGHT_SPAN).sqrt())
-            };
-            let lw = |x: f64| {
-                if y >= 0.0 {
-                    -(x - y) * (x - y) / (2.0 * s2)
-                } else {
-                    -x * (x - 2.0 * y) / (2.0 * s2)
-                }
-            };
+            let (lo, hi, _) = interval(s2, y);
+            let lw = |x: f64| log_weight(s2, y, x);
             let m0 = integrate_panels(
                 |x| lw(x).exp() * curvature_weight(x),
                 lo,
                 hi,
                 4 * CURVATURE_PANELS,
             );
-            assert!((w.m0 / m0 - 1.0).abs() < 1e-13, "gamma {g}, y {y}");
+            assert!(
+                (w.m0 / m0 - 1.0).abs() < PANEL_CONVERGENCE_TOL,
+                "gamma {g}, y {y}: {}",
+                w.m0 / m0 - 1.0
+            );
         }
     }
 }

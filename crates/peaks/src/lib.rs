@@ -30,7 +30,9 @@ mod spectrum;
 mod statistics;
 mod tabulated;
 
-pub use curvature::{GAMMA_NU_RANGE, curvature_weight, g_function, theta, theta_bbks_fit};
+pub use curvature::{
+    GAMMA_NU_RANGE, curvature_weight, g_function, log_g_function, theta, theta_bbks_fit,
+};
 pub use eisenstein_hu::{EhForm, EisensteinHu, T_CMB_KELVIN};
 pub use error::{PeaksError, Result};
 pub use mass::{
@@ -47,7 +49,7 @@ pub use spectrum::{
     RADIUS_LOW_K_FACTOR, SIGMA8_RADIUS, sigma_top_hat,
 };
 pub use statistics::{
-    DELTA_COLLAPSE_EDS, DELTA_COLLAPSE_OMEGA_EXPONENT, PeakAverages, linear_overdensity_today,
-    peak_averages, peak_number_density, threshold_height, total_peak_density,
+    PeakAverages, linear_overdensity_today, peak_averages, peak_number_density, threshold_height,
+    total_peak_density,
 };
 pub use tabulated::TabulatedSpectrum;

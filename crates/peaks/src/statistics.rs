@@ -10,11 +10,6 @@ use crate::solve::GrowthChoice;
 use cosmo::Cosmology;
 use std::f64::consts::PI;
 
-/// Linear collapse overdensity of Mo, van den Bosch & White (2010): 1.686 Ω_m(z_c)^0.0055.
-pub const DELTA_COLLAPSE_EDS: f64 = 1.686;
-/// Exponent of Ω_m(z_c) in the linear collapse overdensity fit.
-pub const DELTA_COLLAPSE_OMEGA_EXPONENT: f64 = 0.0055;
-
 /// ν-integrals run from ν_th to max(ν_th, 0) + this (the weight e^{−ν²/2} is < e^{−98} there).
 const NU_SPAN: f64 = 14.0;
 /// Panel width in ν for the averages (checked by halving in the tests).
@@ -33,11 +28,16 @@ pub fn total_peak_density(r_star: f64) -> f64 {
     (29.0 - 6.0 * 6f64.sqrt()) / (5f64.powf(1.5) * 2.0 * (2.0 * PI).powi(2) * r_star.powi(3))
 }
 
-/// δ̄_lin(z = 0 | z_c) = D(0)/D(z_c) · 1.686 Ω_m(z_c)^{0.0055} (App. B), with D from `growth`.
+/// δ̄_lin(z = 0 | z_c) = D(0)/D(z_c) · δ_c(z_c) (App. B), with D from `growth` and the exact
+/// linear collapse threshold δ_c(z_c) of the cosmology ([`cosmo::linear_collapse_threshold`],
+/// 1.68647 in E-dS). The paper's 1.686 Ω_m(z_c)^{0.0055} is a fit for flat cosmologies only
+/// (1.4% off for Ω_m = 0.3, Ω_Λ = 0); the exact value holds for every cosmology.
+///
+/// Errors: `z_c` not finite or ≤ −1; the cosmology's (no collapse at z_c, …).
 pub fn linear_overdensity_today(cosmo: &Cosmology, z_c: f64, growth: GrowthChoice) -> Result<f64> {
     check("z_c", z_c, "finite and > -1", |z| z > -1.0)?;
     let ratio = growth.growth(cosmo, 0.0)? / growth.growth(cosmo, z_c)?;
-    Ok(ratio * DELTA_COLLAPSE_EDS * cosmo.omega_m_at(z_c).powf(DELTA_COLLAPSE_OMEGA_EXPONENT))
+    Ok(ratio * cosmo::linear_collapse_threshold(cosmo, z_c)?)
 }
 
 /// ν_th(z_c) ≈ δ̄_lin(z=0|z_c)/σ_0(R_f) (App. B, BBKS's collapse threshold).

@@ -152,19 +152,40 @@ fn averages_lie_above_threshold() {
     }
 }
 
-/// ν_th = D(0)/D(z_c)·1.686 Ω_m(z_c)^0.0055/σ_0 (App. B), here recomputed by hand.
+/// ν_th = D(0)/D(z_c)·δ_c(z_c)/σ_0 (App. B) with the exact threshold δ_c, recomputed by hand.
 #[test]
 fn threshold_formula() {
     let c = cosmo::Cosmology::wmap7();
     let m = camb_moments(1e12);
     let z = 2.0;
-    let want =
-        c.growth_cpt(0.0) / c.growth_cpt(z) * 1.686 * c.omega_m_at(z).powf(0.0055) / m.sigma0;
+    let delta_c = cosmo::linear_collapse_threshold(&c, z).unwrap();
+    let want = c.growth_cpt(0.0) / c.growth_cpt(z) * delta_c / m.sigma0;
     let got = threshold_height(&c, z, &m, GrowthChoice::CarrollPressTurner).unwrap();
     assert!((got / want - 1.0).abs() < 1e-14);
     // CPT fit vs exact growth: the paper quotes the fit to ~2% for Ω_m > 0.1.
     let exact = threshold_height(&c, z, &m, GrowthChoice::Exact).unwrap();
     assert!((exact / got - 1.0).abs() < 0.02, "{exact} vs {got}");
+}
+
+/// Mo, van den Bosch & White's flat-universe fit 1.686 Ω_m(z)^0.0055 (the paper's App. B)
+/// against the exact δ_c: within FLAT_FIT_TOL for flat ΛCDM, but not for an open universe
+/// (Ω_m, Ω_Λ) = (0.3, 0), which is why ν_th uses the exact value.
+#[test]
+fn exact_threshold_vs_the_flat_fit() {
+    /// The fit's accuracy in flat ΛCDM (measured 3e-4 at z = 0 for WMAP7).
+    const FLAT_FIT_TOL: f64 = 1e-3;
+    let fit = |c: &cosmo::Cosmology, z: f64| 1.686 * c.omega_m_at(z).powf(0.0055);
+    let flat = cosmo::Cosmology::wmap7();
+    for z in [0.0, 1.0, 3.0] {
+        let exact = cosmo::linear_collapse_threshold(&flat, z).unwrap();
+        let dev = fit(&flat, z) / exact - 1.0;
+        assert!(dev.abs() < FLAT_FIT_TOL, "z = {z}: {dev}");
+    }
+    let open = cosmo::Cosmology::with_densities(0.3, 0.0).unwrap();
+    let exact = cosmo::linear_collapse_threshold(&open, 0.0).unwrap();
+    let dev = fit(&open, 0.0) / exact - 1.0;
+    println!("open (0.3, 0): exact δ_c = {exact}, flat fit off by {dev}");
+    assert!(dev.abs() > 0.01, "{dev}");
 }
 
 #[test]

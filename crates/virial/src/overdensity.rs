@@ -62,10 +62,9 @@ pub fn delta_c_top_hat(cosmo: &Cosmology, z_c: f64) -> Result<f64, VirialError> 
 /// # Errors
 /// [`VirialError::FitNotApplicable`] for curved cosmologies with Λ ≠ 0.
 pub fn delta_c_bryan_norman(cosmo: &Cosmology, z_c: f64) -> Result<f64, VirialError> {
-    const FLAT_TOL: f64 = 1e-9;
     let x = cosmo.omega_m_at(z_c) - 1.0;
     let base = 18.0 * PI * PI;
-    if cosmo.omega_k().abs() < FLAT_TOL {
+    if cosmo.is_flat() {
         Ok(base + 82.0 * x - 39.0 * x * x)
     } else if cosmo.omega_lambda() == 0.0 {
         Ok(base + 60.0 * x - 32.0 * x * x)
