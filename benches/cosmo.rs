@@ -1,6 +1,8 @@
 //! Criterion benchmarks for `cosmo`: the exact seed solve (eq:collapse_time = eq:friedmann),
 //! the collapse-time integral 𝓘 (eq:def_I), and the orbit's time ↔ angle maps that the
-//! collapse mapping and shell initial conditions call 10⁴–10⁵ times.
+//! collapse mapping and shell initial conditions call 10⁴–10⁵ times; and the two `collapse`
+//! computations built on them: the no-crossing limit (eq:t_ta_max) and one analytic
+//! turn-around mapping with its energies.
 
 use std::hint::black_box;
 
@@ -52,5 +54,20 @@ fn integral(c: &mut Criterion) {
     });
 }
 
-criterion_group!(benches, seed, integral);
+fn collapse_limit_and_mapping(c: &mut Criterion) {
+    let wmap7 = Cosmology::wmap7();
+    let d = seed_exact(&wmap7, 0.0).expect("seed at z_c = 0");
+    c.bench_function("collapse::max_central_ratio/wmap7/z_c=0", |b| {
+        b.iter(|| collapse::max_central_ratio(black_box(&wmap7), black_box(d)))
+    });
+    let profile = profiles::PowerLaw::new(1.0, 1.479).expect("valid power law");
+    c.bench_function("AnalyticCollapse::energies/wmap7/z_c=0/beta=1/C=1.479", |b| {
+        b.iter(|| {
+            collapse::AnalyticCollapse::new(black_box(&wmap7), &profile, black_box(d))
+                .and_then(|a| a.energies())
+        })
+    });
+}
+
+criterion_group!(benches, seed, integral, collapse_limit_and_mapping);
 criterion_main!(benches);
