@@ -61,12 +61,15 @@ fn collapse_limit_and_mapping(c: &mut Criterion) {
         b.iter(|| collapse::max_central_ratio(black_box(&wmap7), black_box(d)))
     });
     let profile = profiles::PowerLaw::new(1.0, 1.479).expect("valid power law");
-    c.bench_function("AnalyticCollapse::energies/wmap7/z_c=0/beta=1/C=1.479", |b| {
-        b.iter(|| {
-            collapse::AnalyticCollapse::new(black_box(&wmap7), &profile, black_box(d))
-                .and_then(|a| a.energies())
-        })
-    });
+    c.bench_function(
+        "AnalyticCollapse::energies/wmap7/z_c=0/beta=1/C=1.479",
+        |b| {
+            b.iter(|| {
+                collapse::AnalyticCollapse::new(black_box(&wmap7), &profile, black_box(d))
+                    .and_then(|a| a.energies())
+            })
+        },
+    );
 }
 
 criterion_group!(benches, seed, integral, collapse_limit_and_mapping);

@@ -23,7 +23,6 @@ mod limit;
 mod mapping;
 pub mod mapping_eds;
 mod mapping_gen;
-mod tanh_sinh;
 mod turnaround;
 
 pub use energies::TurnaroundEnergies;

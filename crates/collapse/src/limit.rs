@@ -18,7 +18,7 @@ pub const LIMIT_MARGIN: f64 = 1e-12;
 /// [`LIMIT_MARGIN`]), with `max` from [`max_central_ratio`]. Exactly when this is false the
 /// analytic mapping accepts the profile.
 pub fn crosses_before_turnaround(central_ratio: f64, max: f64) -> bool {
-    !(central_ratio <= max * (1.0 + LIMIT_MARGIN))
+    central_ratio.is_nan() || max.is_nan() || central_ratio > max * (1.0 + LIMIT_MARGIN)
 }
 
 /// Whether `central_ratio` is at the no-crossing limit `max` to within [`LIMIT_MARGIN`]: the
@@ -60,11 +60,12 @@ pub fn max_central_ratio(cosmo: &Cosmology, seed: f64) -> Result<f64, CollapseEr
             });
         }
     }
-    let mut convergency = roots::SimpleConvergency {
-        eps: LIMIT_TOL,
-        max_iter: 200,
+    let options = numerics::Brent {
+        x_relative: LIMIT_TOL,
+        f_absolute: LIMIT_TOL,
+        ..numerics::Brent::default()
     };
-    let root = roots::find_root_brent(1.0, upper, &mut excess, &mut convergency);
+    let root = numerics::brent(&mut excess, 1.0, upper, options);
     if let Some(e) = failure {
         return Err(e.into());
     }

@@ -12,12 +12,20 @@
 use crate::mapping::{Mapping, ShellAtTurnaround};
 use crate::mapping_eds::EdsMapping;
 use crate::mapping_gen::GeneralMapping;
-use crate::{CollapseError, TurnaroundEnergies, max_central_ratio, tanh_sinh};
+use crate::{CollapseError, TurnaroundEnergies, max_central_ratio};
 use cosmo::Cosmology;
 use profiles::InitialProfile;
 
-/// Relative tolerance of the tanh-sinh energy integrals.
-const ENERGY_TOL: f64 = 1e-12;
+/// The tanh-sinh rule of the energy integrals over x ∈ (0, 1): nodes to t = 6 (within 1e-275
+/// of x = 0, for the integrable x^{4−2β/3} end-point powers of profiles at the no-crossing
+/// limit, see `mapping_gen`), a relative change below 1e-12 of the largest energy, at most 9
+/// halvings (step 1/1024). Not converging by then is an error, never a result.
+const ENERGY_RULE: numerics::TanhSinh = numerics::TanhSinh {
+    t_max: 6.0,
+    tolerance: 1e-12,
+    min_level: 1,
+    max_level: 9,
+};
 
 /// The analytic collapse of one profile: its mapping and the quantities derived from it.
 #[derive(Debug)]
@@ -105,29 +113,24 @@ impl<'a> AnalyticCollapse<'a> {
     /// When a shell cannot be followed or the integrals do not converge.
     pub fn energies(&self) -> Result<TurnaroundEnergies, CollapseError> {
         let mapping = self.solution();
-        let (values, difference) = tanh_sinh::integrate::<3, CollapseError>(
-            |x| {
-                let s = mapping.shell(x)?;
-                if s.y == 0.0 {
-                    // The shell sits at the centre to double precision: its depth x^β
-                    // underflowed, x < 1e-44 for β = 7. Its share of the integrals, bounded by
-                    // ∫₀^x t^{4−2β/3} dt < 1e-14 for β < 7.5, is dropped.
-                    return Ok([0.0; 3]);
-                }
-                let x2 = x * x;
-                Ok([x2 * x2 * x / s.y, x2 * s.velocity_squared, x2 * s.y * s.y])
-            },
-            ENERGY_TOL,
-        )?;
-        if difference.is_nan()
-            || difference >= 1e3 * ENERGY_TOL
-            || values.iter().any(|v| !v.is_finite())
-        {
+        let estimate = ENERGY_RULE.integrate(0.0, 1.0, |x| {
+            let s = mapping.shell(x)?;
+            if s.y == 0.0 {
+                // The shell sits at the centre to double precision: its depth x^β
+                // underflowed, x < 1e-44 for β = 7. Its share of the integrals, bounded by
+                // ∫₀^x t^{4−2β/3} dt < 1e-14 for β < 7.5, is dropped.
+                return Ok::<_, CollapseError>([0.0; 3]);
+            }
+            let x2 = x * x;
+            Ok([x2 * x2 * x / s.y, x2 * s.velocity_squared, x2 * s.y * s.y])
+        })?;
+        if !estimate.converged {
             return Err(CollapseError::NoConvergence {
                 what: "turn-around energy",
-                difference,
+                difference: estimate.change,
             });
         }
+        let values = estimate.value;
         Ok(TurnaroundEnergies {
             potential: 5.0 * values[0],
             kinetic: 5.0 * values[1],
@@ -225,11 +228,16 @@ pub fn energy_identity(
 ) -> Result<f64, CollapseError> {
     let x_ta = cosmo::turnaround_radius(cosmo, seed)?;
     let curvature = cosmo.omega_k() / cosmo.omega_m();
-    let (values, _) = tanh_sinh::integrate::<1, CollapseError>(
-        |x| Ok([x.powi(4) * (5.0 / 3.0 * profile.shape(x) * seed - curvature)]),
-        ENERGY_TOL,
-    )?;
-    Ok(5.0 * x_ta * values[0])
+    let estimate = ENERGY_RULE.integrate(0.0, 1.0, |x| {
+        Ok::<_, CollapseError>(x.powi(4) * (5.0 / 3.0 * profile.shape(x) * seed - curvature))
+    })?;
+    if !estimate.converged {
+        return Err(CollapseError::NoConvergence {
+            what: "energy identity",
+            difference: estimate.change,
+        });
+    }
+    Ok(5.0 * x_ta * estimate.value)
 }
 
 fn check_seed(seed: f64) -> Result<(), CollapseError> {

@@ -15,8 +15,8 @@
 
 use crate::cosmology::{Cosmology, check_scale_factor};
 use crate::error::CosmoError;
-use crate::gauss::adaptive;
 use crate::orbit::ShellOrbit;
+use numerics::adaptive;
 
 /// Target relative accuracy of the adaptive age quadrature.
 const AGE_REL_TOL: f64 = 1e-15;

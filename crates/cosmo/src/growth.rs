@@ -14,7 +14,7 @@
 
 use crate::cosmology::{Cosmology, check_scale_factor, scale_factor_of_z};
 use crate::error::CosmoError;
-use crate::gauss::adaptive;
+use numerics::adaptive;
 
 /// Target relative accuracy of the adaptive growth quadrature.
 const GROWTH_REL_TOL: f64 = 1e-14;

@@ -6,9 +6,7 @@
 
 pub mod age;
 pub mod cosmology;
-pub mod cubic;
 pub mod error;
-pub mod gauss;
 pub mod growth;
 pub mod orbit;
 pub mod seed;

@@ -25,8 +25,8 @@ use std::f64::consts::PI;
 
 use crate::cosmology::Cosmology;
 use crate::error::CosmoError;
-use crate::gauss::{GaussLegendre, NODES, rule};
 use crate::seed::critical_seed;
+use numerics::gauss::{GaussLegendre, NODES, rule20 as rule};
 
 /// Most geometric panels towards ψ = π: π/4²⁶ ≈ 7e-16 resolves η (the distance of the branch
 /// point of the integrand from the real axis) down to round-off of ψ.
@@ -484,7 +484,7 @@ impl ShellOrbit {
 /// condition as d > eq:di_ai_cr); the trigonometric closed form is then polished by
 /// Newton steps kept inside that bracket. E-dS: 𝔵_TA = (5d/3)⁻¹ (eq:xta_eds). Existence is
 /// decided by the same inequality as eq:di_ai_cr rather than by a discriminant, and no
-/// allocation is needed; the general [`crate::cubic::smallest_positive_root`] is the
+/// allocation is needed; the general [`numerics::smallest_positive_root`] is the
 /// independent path in the tests (agreement ~1e-14, ~1e-11 within 1e-10 of the critical seed,
 /// where the root is ill-conditioned).
 ///

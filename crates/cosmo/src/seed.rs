@@ -10,8 +10,6 @@
 //! assert!((s / exact - 1.0).abs() < 1e-12);
 //! ```
 
-use roots::{Convergency, find_root_brent};
-
 use crate::cosmology::{Cosmology, check_redshift};
 use crate::error::CosmoError;
 use crate::growth::cpt_braces;
@@ -22,23 +20,6 @@ use crate::orbit::ShellOrbit;
 const MAX_BRACKET_STEPS: usize = 200;
 /// Brent iterations in [`seed_exact`].
 const MAX_BRENT_STEPS: usize = 200;
-
-/// Relative-tolerance convergence test for `roots::find_root_brent`.
-struct Relative {
-    max_iter: usize,
-}
-
-impl Convergency<f64> for Relative {
-    fn is_root_found(&mut self, y: f64) -> bool {
-        y == 0.0
-    }
-    fn is_converged(&mut self, x1: f64, x2: f64) -> bool {
-        (x1 - x2).abs() <= 4.0 * f64::EPSILON * x1.abs().max(x2.abs())
-    }
-    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
-        iter >= self.max_iter
-    }
-}
 
 /// The critical seed (δ̄_i/a_i)_cr = (3/(10Ω_m))[2Ω_k + 3(2Ω_ΛΩ_m²)^{1/3}] (eq:di_ai_cr):
 /// shells with a seed at or below it never turn around (eq:cubic_ta has no positive root).
@@ -117,10 +98,11 @@ pub fn seed_exact(cosmo: &Cosmology, z_c: f64) -> Result<f64, CosmoError> {
     // Every point of [lo, hi] lies above lo, which has an orbit, so `mismatch` is Some there;
     // the fallback only keeps the closure total.
     let f = |d: f64| mismatch(d).unwrap_or(f64::INFINITY);
-    let mut conv = Relative {
-        max_iter: MAX_BRENT_STEPS,
+    let options = numerics::Brent {
+        max_iterations: MAX_BRENT_STEPS,
+        ..numerics::Brent::default()
     };
-    find_root_brent(lo, hi, f, &mut conv).map_err(|e| CosmoError::NoConvergence {
+    numerics::brent(f, lo, hi, options).map_err(|e| CosmoError::NoConvergence {
         what: "seed_exact Brent solve",
         detail: format!("{e} in [{lo}, {hi}] for z_c = {z_c}"),
     })

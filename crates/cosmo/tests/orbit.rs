@@ -4,9 +4,9 @@
 use std::f64::consts::PI;
 
 use cosmo::{
-    CosmoError, Cosmology, ShellOrbit, collapse_time_integral, critical_seed, cubic,
-    turnaround_radius,
+    CosmoError, Cosmology, ShellOrbit, collapse_time_integral, critical_seed, turnaround_radius,
 };
+use numerics as cubic;
 use proptest::prelude::*;
 
 /// Round-off level of the ψ quadrature (20-point Gauss–Legendre panels, sums of O(1) terms).

@@ -4,8 +4,9 @@
 use std::f64::consts::PI;
 
 use cosmo::{
-    CosmoError, Cosmology, critical_seed, cubic, linear_collapse_threshold, seed_exact, seed_fit,
+    CosmoError, Cosmology, critical_seed, linear_collapse_threshold, seed_exact, seed_fit,
 };
+use numerics as cubic;
 use proptest::prelude::*;
 
 /// The requirement for the E-dS seed.

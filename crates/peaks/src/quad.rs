@@ -13,7 +13,7 @@ pub(crate) const GL_POINTS: usize = 8;
 pub(crate) fn gauss_legendre() -> &'static ([f64; GL_POINTS], [f64; GL_POINTS]) {
     static RULE: OnceLock<([f64; GL_POINTS], [f64; GL_POINTS])> = OnceLock::new();
     RULE.get_or_init(|| {
-        let rule = cosmo::gauss::GaussLegendre::<GL_POINTS>::compute();
+        let rule = numerics::GaussLegendre::<GL_POINTS>::compute();
         (rule.x, rule.w)
     })
 }

@@ -278,75 +278,15 @@ fn bracket(residual: &dyn Fn(f64) -> f64, gamma: f64, seed: f64) -> Result<(f64,
     }
 }
 
-/// Brent's method (inverse quadratic interpolation safeguarded by bisection) on a bracket.
-///
-/// Written here rather than `roots::find_root_brent` because that one re-evaluates f at both
-/// bracket ends every iteration (each evaluation is a θ integral), doubling the cost.
+/// Brent's method on the ν bracket ([`numerics::brent`]: one θ integral per iteration).
 fn brent(f: &dyn Fn(f64) -> f64, lo: f64, hi: f64) -> Result<f64> {
-    let (mut a, mut b) = (lo, hi);
-    let (mut fa, mut fb) = (f(a), f(b));
-    let mut c = a;
-    let mut fc = fa;
-    let mut d = b - a;
-    let mut e = d;
-    for _ in 0..NU_MAX_ITER {
-        if (fb > 0.0) == (fc > 0.0) {
-            c = a;
-            fc = fa;
-            d = b - a;
-            e = d;
-        }
-        if fc.abs() < fb.abs() {
-            a = b;
-            b = c;
-            c = a;
-            fa = fb;
-            fb = fc;
-            fc = fa;
-        }
-        let tol = 2.0 * f64::EPSILON * b.abs() + 1e-300;
-        let m = 0.5 * (c - b);
-        if fb.abs() <= NU_RESIDUAL_TOL || m.abs() <= tol {
-            return Ok(b);
-        }
-        if e.abs() >= tol && fa.abs() > fb.abs() {
-            let s = fb / fa;
-            let (mut p, mut q);
-            if a == c {
-                p = 2.0 * m * s;
-                q = 1.0 - s;
-            } else {
-                let qq = fa / fc;
-                let r = fb / fc;
-                p = s * (2.0 * m * qq * (qq - r) - (b - a) * (r - 1.0));
-                q = (qq - 1.0) * (r - 1.0) * (s - 1.0);
-            }
-            if p > 0.0 {
-                q = -q;
-            } else {
-                p = -p;
-            }
-            if 2.0 * p < (3.0 * m * q - (tol * q).abs()).min((e * q).abs()) {
-                e = d;
-                d = p / q;
-            } else {
-                d = m;
-                e = m;
-            }
-        } else {
-            d = m;
-            e = m;
-        }
-        a = b;
-        fa = fb;
-        b += if d.abs() > tol { d } else { tol.copysign(m) };
-        fb = f(b);
-        if !fb.is_finite() {
-            break;
-        }
-    }
-    Err(PeaksError::NoConvergence {
+    let options = numerics::Brent {
+        f_absolute: NU_RESIDUAL_TOL,
+        max_iterations: NU_MAX_ITER,
+        ..numerics::Brent::default()
+    };
+    numerics::brent(f, lo, hi, options).map_err(|e| PeaksError::NoConvergence {
         what: "nu solve (Brent)",
-        detail: format!("bracket [{lo}, {hi}], last nu = {b}, residual = {fb}"),
+        detail: format!("bracket [{lo}, {hi}]: {e}"),
     })
 }

@@ -6,8 +6,8 @@
 //! No closed form exists for the energies; they come from the default quadrature.
 
 use crate::error::check;
-use crate::gamma::regularized_lower_gamma;
 use crate::{FinalProfile, ProfileError};
+use numerics::regularized_lower_gamma;
 
 /// Einasto virialized profile with shape index α and concentration c = R_vir/r₋₂.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -28,14 +28,12 @@ mod einasto;
 mod hernquist;
 mod nfw;
 
-// Tables: CSV reading, validation, monotone interpolation.
-mod monotone_cubic;
+// Tables: CSV reading and validation (interpolated with `numerics::MonotoneCubic`).
 mod table;
 mod tabulated;
 
-// Numerics and errors.
+// Energies by quadrature and errors.
 mod error;
-mod gamma;
 pub mod quadrature;
 
 pub use einasto::Einasto;

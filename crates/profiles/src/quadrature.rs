@@ -7,25 +7,23 @@
 //! density cusp of NFW and Hernquist, the w^α kink of Einasto) and the panels resolve a scale
 //! radius down to w ≈ 1e-3.
 //!
-//! The rule is written here rather than taken from the `quadrature` crate: that crate forms
-//! its nodes as `c·t + d`, which loses the distance to the end point (it gives
-//! ∫₀¹ w^{−1/2} dw = 2 − 8e-9), and its stopping heuristic left 4.5e-14 on ∫₀¹ c/(1+cw)² dw at
-//! c = 500. Here the distance δ = 1 − tanh u = 2/(e^{2u}+1) to each end is formed directly.
+//! The rule is `numerics::TanhSinh` with the settings below; its nodes keep their distance
+//! to an end at 0 (the `quadrature` crate's `c·t + d` nodes give ∫₀¹ w^{−1/2} dw = 2 − 8e-9,
+//! and its stopping heuristic left 4.5e-14 on ∫₀¹ c/(1+cw)² dw at c = 500).
 
-use std::f64::consts::FRAC_PI_2;
+use numerics::TanhSinh;
 
 use crate::FinalProfile;
 
-/// Nodes run to t = 4, where the tanh-sinh weight is ~1e-37: nothing is truncated.
-const T_MAX: f64 = 4.0;
-
-/// Successive halvings stop once they change the sum by less than this (relative); the
-/// error after one more halving is then about its square (double-exponential convergence).
-const LEVEL_CHANGE: f64 = 1e-12;
-
-/// First level whose change is trusted (step 1/8) and last level (step 1/1024).
-const MIN_LEVEL: u32 = 3;
-const MAX_LEVEL: u32 = 10;
+/// The rule for halo profiles: nodes to t = 4, where the weight is ~1e-37 (nothing is
+/// truncated); a change below 1e-12 between halvings, trusted from level 3 (step 1/16), to
+/// level 10 (step 1/2048); the error after a converged level is about the change squared.
+const PROFILE_RULE: TanhSinh = TanhSinh {
+    t_max: 4.0,
+    tolerance: 1e-12,
+    min_level: 3,
+    max_level: 10,
+};
 
 /// Break points of the unit interval: a factor 4 apart down to 4⁻⁵ ≈ 1e-3, so a profile's
 /// scale radius 1/c lies well inside one panel for concentrations up to ~1000.
@@ -42,47 +40,15 @@ const BREAKS: [f64; 7] = [
 /// ∫_a^b f by tanh-sinh quadrature (one panel), to ~1e-15 relative for integrands analytic
 /// inside (a, b); integrable algebraic singularities at a or b are allowed.
 ///
-/// The nodes never reach a or b; a non-finite integrand value (an overflow next to a cusp)
-/// is dropped from the sum.
+/// The nodes never reach a or b; a non-finite integrand value (an overflow of a density's
+/// cusp at a node within ~1e-37 of w = 0, whose share of the integral is below that) counts
+/// as zero.
 pub fn integrate(f: impl Fn(f64) -> f64, a: f64, b: f64) -> f64 {
-    if a == b {
-        return 0.0;
-    }
-    let half = 0.5 * (b - a);
-    let finite = |v: f64| if v.is_finite() { v } else { 0.0 };
-    // Weight times the integrand at the symmetric pair of nodes ±t.
-    let pair = |t: f64| {
-        let u = FRAC_PI_2 * t.sinh();
-        let e = (2.0 * u).exp();
-        let delta = 2.0 / (e + 1.0);
-        let weight = FRAC_PI_2 * t.cosh() / u.cosh().powi(2);
-        weight * (finite(f(a + half * delta)) + finite(f(b - half * delta)))
-    };
-    let mut h = 0.5;
-    // Level 0: t = 0 and multiples of 1/2.
-    let mut sum = FRAC_PI_2 * finite(f(a + half));
-    let mut t = h;
-    while t <= T_MAX {
-        sum += pair(t);
-        t += h;
-    }
-    let mut estimate = h * sum;
-    for level in 1..=MAX_LEVEL {
-        h *= 0.5;
-        // New nodes at odd multiples of h.
-        let mut k = 1.0;
-        while k * h <= T_MAX {
-            sum += pair(k * h);
-            k += 2.0;
-        }
-        let next = h * sum;
-        let change = (next - estimate).abs();
-        estimate = next;
-        if level >= MIN_LEVEL && change <= LEVEL_CHANGE * estimate.abs() {
-            break;
-        }
-    }
-    half * estimate
+    let Ok(estimate) = PROFILE_RULE.integrate(a, b, |x| {
+        let v = f(x);
+        Ok::<_, std::convert::Infallible>(if v.is_finite() { v } else { 0.0 })
+    });
+    estimate.value
 }
 
 /// ∫_0^w f over the panels of the unit interval that lie below `w` (0 ≤ w ≤ 1).

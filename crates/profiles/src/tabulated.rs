@@ -1,15 +1,15 @@
 //! Profiles read from tables: an initial shape δ̄_i(x)/δ̄_i(R_i) and a final density ϱ(w).
 //!
-//! Both are interpolated with Steffen's monotone cubic ([`crate::monotone_cubic`]): C¹, no
+//! Both are interpolated with Steffen's monotone cubic ([`numerics::monotone_cubic`]): C¹, no
 //! spurious extrema, monotone wherever the table is. Tables come from a CSV file (two columns,
 //! `#` comment lines, an optional header line; see `table.rs`) or from points.
 
 use std::path::Path;
 
-use crate::monotone_cubic::MonotoneCubic;
 use crate::quadrature::integrate;
 use crate::table::{Source, check_columns, check_increasing, read_csv};
 use crate::{FinalProfile, InitialProfile, ProfileError};
+use numerics::MonotoneCubic;
 
 /// Fewest points a table may have (Steffen's end slopes use two intervals; four points give
 /// at least one interior node).

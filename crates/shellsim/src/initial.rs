@@ -125,14 +125,16 @@ fn bounce_time(
             inner_radius,
         });
     }
-    let mut convergency = roots::SimpleConvergency {
-        eps: 4.0 * f64::EPSILON * t_ta,
-        max_iter: 200,
+    let options = numerics::Brent {
+        x_relative: 0.0,
+        x_absolute: 4.0 * f64::EPSILON * t_ta,
+        f_absolute: 4.0 * f64::EPSILON * t_ta,
+        max_iterations: 200,
     };
-    let t0 = roots::find_root_brent(lo, hi, &f, &mut convergency).map_err(|e| {
+    let t0 = numerics::brent(&f, lo, hi, options).map_err(|e| {
         ShellError::Cosmo(cosmo::CosmoError::NoConvergence {
             what: "shellsim start time t0 (eq:t0_in = eq:t0_out)",
-            detail: format!("Brent on [{lo}, {hi}]: {e:?}"),
+            detail: format!("Brent on [{lo}, {hi}]: {e}"),
         })
     })?;
     if let Some(e) = failure.take() {

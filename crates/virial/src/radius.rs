@@ -58,7 +58,7 @@ pub fn radius_ratio_for_zeta(
         // eq:rvir_rta: the cubic degenerates to a linear equation.
         (binding > 0.0).then(|| virial.potential / (2.0 * binding))
     } else {
-        cosmo::cubic::smallest_positive_root(cubic, 0.0, -2.0 * binding, virial.potential)
+        numerics::smallest_positive_root(cubic, 0.0, -2.0 * binding, virial.potential)
     };
     root.filter(|r| r.is_finite()).ok_or_else(no_root)
 }

@@ -1,18 +1,19 @@
-//! Real roots of a cubic a₃x³ + a₂x² + a₁x + a₀ (eq:cubic_ta, and eq:cubic_gen downstream).
+//! Real roots of a cubic a₃x³ + a₂x² + a₁x + a₀ (eq:cubic_ta, eq:cubic_gen).
 //!
-//! The closed-form roots of the `roots` crate are polished by safeguarded Newton steps, which
-//! restores full precision when a₃ is small compared with the other coefficients (the
-//! Ω_Λ → 0 limit of eq:cubic_ta).
+//! The closed form (Cardano for one real root, Viète's trigonometric form for three, the
+//! cancellation-free quadratic formula when a₃ = 0) gives starting values that safeguarded
+//! Newton steps polish; the polish restores full precision when a₃ is small compared with
+//! the other coefficients (the Ω_Λ → 0 limit of eq:cubic_ta).
 //!
 //! ```
 //! // (x − 1)(x − 2)(x + 3) = x³ − 7x + 6
-//! let r = cosmo::cubic::real_roots(1.0, 0.0, -7.0, 6.0);
+//! let r = numerics::real_roots(1.0, 0.0, -7.0, 6.0);
 //! assert_eq!(r.len(), 3);
 //! assert!((r[0] + 3.0).abs() < 1e-14 && (r[2] - 2.0).abs() < 1e-14);
-//! assert_eq!(cosmo::cubic::smallest_positive_root(1.0, 0.0, -7.0, 6.0), Some(r[1]));
+//! assert_eq!(numerics::smallest_positive_root(1.0, 0.0, -7.0, 6.0), Some(r[1]));
 //! ```
 
-use roots::{Roots, find_roots_cubic};
+use std::f64::consts::PI;
 
 /// Newton polishing steps per root; quadratic convergence needs 2–3 from the closed form.
 const POLISH_STEPS: usize = 8;
@@ -50,12 +51,10 @@ pub fn real_roots(a3: f64, a2: f64, a1: f64, a0: f64) -> Vec<f64> {
     if ![a3, a2, a1, a0].iter().all(|c| c.is_finite()) {
         return Vec::new();
     }
-    let raw: Vec<f64> = match find_roots_cubic(a3, a2, a1, a0) {
-        Roots::No(r) => r.to_vec(),
-        Roots::One(r) => r.to_vec(),
-        Roots::Two(r) => r.to_vec(),
-        Roots::Three(r) => r.to_vec(),
-        Roots::Four(r) => r.to_vec(),
+    let raw = if a3 == 0.0 {
+        quadratic_roots(a2, a1, a0)
+    } else {
+        cubic_roots(a2 / a3, a1 / a3, a0 / a3)
     };
     let mut out: Vec<f64> = raw
         .into_iter()
@@ -65,6 +64,52 @@ pub fn real_roots(a3: f64, a2: f64, a1: f64, a0: f64) -> Vec<f64> {
     out.sort_by(f64::total_cmp);
     out.dedup();
     out
+}
+
+/// Roots of a₂x² + a₁x + a₀ (a₂ = 0: linear), without the cancellation of −a₁ ± √disc.
+fn quadratic_roots(a2: f64, a1: f64, a0: f64) -> Vec<f64> {
+    if a2 == 0.0 {
+        return if a1 == 0.0 {
+            Vec::new()
+        } else {
+            vec![-a0 / a1]
+        };
+    }
+    let disc = a1 * a1 - 4.0 * a2 * a0;
+    if disc < 0.0 {
+        return Vec::new();
+    }
+    let q = -0.5 * (a1 + disc.sqrt().copysign(a1));
+    if q == 0.0 {
+        // a₁ = a₀ = 0: the double root 0.
+        return vec![0.0];
+    }
+    vec![q / a2, a0 / q]
+}
+
+/// Roots of the monic x³ + bx² + cx + d: x = t − b/3 with t³ + pt + q = 0.
+fn cubic_roots(b: f64, c: f64, d: f64) -> Vec<f64> {
+    let shift = b / 3.0;
+    let p = c - b * shift;
+    let q = (2.0 * shift * shift - c) * shift + d;
+    let half_q = 0.5 * q;
+    let third_p = p / 3.0;
+    let disc = half_q * half_q + third_p * third_p * third_p;
+    if disc > 0.0 {
+        // One real root (Cardano), with the larger cube root formed without cancellation.
+        let u = (-half_q - disc.sqrt().copysign(half_q)).cbrt();
+        let t = if u == 0.0 { 0.0 } else { u - third_p / u };
+        vec![t - shift]
+    } else if p == 0.0 {
+        vec![-shift]
+    } else {
+        // Three real roots (Viète): t = 2√(−p/3) cos(φ/3 − 2πk/3).
+        let r = (-third_p).sqrt();
+        let phi = (-half_q / (r * r * r)).clamp(-1.0, 1.0).acos();
+        (0..3)
+            .map(|k| 2.0 * r * (phi / 3.0 - 2.0 * PI * f64::from(k) / 3.0).cos() - shift)
+            .collect()
+    }
 }
 
 /// The smallest strictly positive real root of a₃x³ + a₂x² + a₁x + a₀ = 0, if any.

@@ -1,4 +1,4 @@
-//! The regularised lower incomplete gamma function P(a, x), for the Einasto mass.
+//! The regularised lower incomplete gamma function P(a, x) (used for the Einasto mass).
 //!
 //! P(a, x) = γ(a, x)/Γ(a) = (1/Γ(a)) ∫₀^x t^{a−1} e^{−t} dt. For x < a + 1 the power series
 //! P = x^a e^{−x}/Γ(a+1) · Σₙ xⁿ/((a+1)…(a+n)) converges fast; otherwise the complement
@@ -17,7 +17,7 @@ fn prefactor(a: f64, x: f64) -> f64 {
 }
 
 /// Regularised lower incomplete gamma P(a, x) for a > 0, x ≥ 0 (0 at x = 0, → 1 as x → ∞).
-pub(crate) fn regularized_lower_gamma(a: f64, x: f64) -> f64 {
+pub fn regularized_lower_gamma(a: f64, x: f64) -> f64 {
     if x <= 0.0 {
         return 0.0;
     }
@@ -71,7 +71,7 @@ fn upper_continued_fraction(a: f64, x: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::quadrature::integrate;
+    use crate::TanhSinh;
 
     /// The elementary special cases are evaluated with libm to ~1 ulp; allow 1e-14 relative.
     const CLOSED_FORM_TOL: f64 = 1e-14;
@@ -128,7 +128,12 @@ mod tests {
             (0.6, 0.2),
         ] {
             let lg = libm::lgamma(a);
-            let quad = integrate(|t: f64| ((a - 1.0) * t.ln() - t - lg).exp(), 0.0, x);
+            let quad = TanhSinh::default()
+                .integrate(0.0, x, |t: f64| {
+                    Ok::<_, ()>(((a - 1.0) * t.ln() - t - lg).exp())
+                })
+                .unwrap()
+                .value;
             let got = regularized_lower_gamma(a, x);
             assert!(
                 (got / quad - 1.0).abs() < 1e-12,

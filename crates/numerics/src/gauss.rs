@@ -1,20 +1,15 @@
-//! Fixed Gauss–Legendre rules (also used by `peaks`) and a small adaptive driver built on them.
+//! Fixed Gauss–Legendre rules and a small adaptive driver built on them.
 //!
-//! Every integrand in this crate is made smooth by a substitution before it is integrated
-//! (λ = 𝔵_TA sin²(ψ/2) for eq:def_I, a = s² for eq:friedmann and the growth integral), so a
-//! fixed Gauss–Legendre rule converges geometrically; the adaptive driver only has to bisect
-//! where an integrand varies on a short scale.
-//!
-//! Why not the `quadrature` crate's tanh-sinh: after the substitutions the integrands are
-//! analytic on the interval, so one 20-node panel reaches ~1e-16 where tanh-sinh spent 385
-//! evaluations per half of 𝓘(0, 𝔵_TA) for ~1e-14 (measured in the reference tests, which use
-//! it as the independent path); and a fixed rule needs no allocation in the hot
-//! [`crate::ShellOrbit`] maps.
+//! For integrands made analytic on the interval by a substitution (as `cosmo` does for
+//! eq:def_I, eq:friedmann and the growth integral) a fixed rule converges geometrically: one
+//! 20-node panel reaches ~1e-16 where tanh-sinh spent 385 evaluations per half of
+//! 𝓘(0, 𝔵_TA) for ~1e-14, and a fixed rule needs no allocation in hot loops. The adaptive
+//! driver only has to bisect where an integrand varies on a short scale.
 
 use std::sync::OnceLock;
 
-/// Number of nodes of the crate's Gauss–Legendre rule: exact for polynomials of degree 39.
-pub(crate) const NODES: usize = 20;
+/// Number of nodes of the shared rule [`rule20`]: exact for polynomials of degree 39.
+pub const NODES: usize = 20;
 
 /// Nodes `x` on [−1, 1] and weights `w` of an `N`-point Gauss–Legendre rule.
 #[derive(Debug, Clone, Copy)]
@@ -82,8 +77,8 @@ fn legendre(n: usize, z: f64) -> (f64, f64) {
     (p1, dp)
 }
 
-/// The crate's shared 20-point rule, computed once.
-pub(crate) fn rule() -> &'static GaussLegendre<NODES> {
+/// The shared 20-point rule, computed once.
+pub fn rule20() -> &'static GaussLegendre<NODES> {
     static RULE: OnceLock<GaussLegendre<NODES>> = OnceLock::new();
     RULE.get_or_init(GaussLegendre::compute)
 }
@@ -97,8 +92,8 @@ const ROUNDOFF_ULPS: f64 = 16.0;
 /// ∫_a^b f by recursive bisection with the 20-point rule until a panel and its two halves
 /// agree to `abs_tol` (halved at each level). Returns `None` if a panel fails to settle at
 /// [`MAX_DEPTH`] or the integrand is not finite.
-pub(crate) fn adaptive(f: &impl Fn(f64) -> f64, a: f64, b: f64, rel_tol: f64) -> Option<f64> {
-    let gl = rule();
+pub fn adaptive(f: &impl Fn(f64) -> f64, a: f64, b: f64, rel_tol: f64) -> Option<f64> {
+    let gl = rule20();
     let whole = gl.integrate(a, b, f);
     if !whole.is_finite() {
         return None;
@@ -147,7 +142,7 @@ mod tests {
     #[test]
     fn weights_sum_to_two_and_rule_is_exact_to_degree_39() {
         // ∫_{-1}^{1} x^k dx = 2/(k+1) for even k, 0 for odd k: exact for k ≤ 2N − 1 = 39.
-        let gl = rule();
+        let gl = rule20();
         for k in 0..=39u32 {
             let exact = if k % 2 == 0 {
                 2.0 / (k as f64 + 1.0)

@@ -2,12 +2,12 @@
 //!
 //! M. Steffen, A&A 239, 443 (1990): the node slopes are limited so the interpolant is C¹,
 //! has no extrema between nodes (monotone wherever the data are), and stays within the
-//! range of the neighbouring data. Used for the tabulated initial shape and the log-log
-//! tabulated final density.
+//! range of the neighbouring data (`profiles` uses it for the tabulated initial shape and the
+//! log-log tabulated final density).
 
 /// A C¹ monotonicity-preserving cubic through (xₖ, yₖ), xₖ strictly increasing, ≥ 3 nodes.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) struct MonotoneCubic {
+pub struct MonotoneCubic {
     x: Vec<f64>,
     y: Vec<f64>,
     slope: Vec<f64>,
@@ -37,7 +37,7 @@ fn end_slope(h0: f64, h1: f64, s0: f64, s1: f64) -> f64 {
 
 impl MonotoneCubic {
     /// Builds the interpolant; the caller guarantees ≥ 3 finite nodes with increasing x.
-    pub(crate) fn new(x: Vec<f64>, y: Vec<f64>) -> Self {
+    pub fn new(x: Vec<f64>, y: Vec<f64>) -> Self {
         let n = x.len();
         let h: Vec<f64> = x.windows(2).map(|p| p[1] - p[0]).collect();
         let s: Vec<f64> = (0..n - 1).map(|k| (y[k + 1] - y[k]) / h[k]).collect();
@@ -66,7 +66,7 @@ impl MonotoneCubic {
     }
 
     /// Interpolated value.
-    pub(crate) fn value(&self, t: f64) -> f64 {
+    pub fn value(&self, t: f64) -> f64 {
         let (k, h, tau) = self.locate(t);
         let (y0, y1) = (self.y[k], self.y[k + 1]);
         let (m0, m1) = (self.slope[k] * h, self.slope[k + 1] * h);
@@ -79,7 +79,7 @@ impl MonotoneCubic {
     }
 
     /// Derivative of the interpolant (continuous: the interpolant is C¹).
-    pub(crate) fn derivative(&self, t: f64) -> f64 {
+    pub fn derivative(&self, t: f64) -> f64 {
         let (k, h, tau) = self.locate(t);
         let (y0, y1) = (self.y[k], self.y[k + 1]);
         let (m0, m1) = (self.slope[k] * h, self.slope[k + 1] * h);
@@ -91,7 +91,7 @@ impl MonotoneCubic {
     }
 
     /// Slope at the first node.
-    pub(crate) fn first_slope(&self) -> f64 {
+    pub fn first_slope(&self) -> f64 {
         self.slope[0]
     }
 }
