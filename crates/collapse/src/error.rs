@@ -41,6 +41,21 @@ pub enum CollapseError {
         /// H0·t at which the outer shell turns around.
         turnaround_time: f64,
     },
+    /// 𝒰_ta and 𝒦_ta are infinite: at the no-crossing limit the integrands behave as x^q near
+    /// the centre with q ≤ −1 (q = 4 − 2β/3 for a depth Δ ∝ x^β, so β ≥ 15/2; see
+    /// `mapping_gen`). Their combination 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ stays finite
+    /// ([`crate::energy_identity`]), but the energies themselves do not exist.
+    #[error(
+        "the turn-around energies diverge at the no-crossing limit: near the centre the \
+         integrands fall off as x^{exponent:.4} (≤ −1), as for a power law with β ≥ 7.5; \
+         use a central ratio below the limit ({central_ratio} is at it)"
+    )]
+    DivergentAtLimit {
+        /// The measured power q of the energy integrands at small x.
+        exponent: f64,
+        /// δ̄_i(0)/δ̄_i(R_i) of the profile.
+        central_ratio: f64,
+    },
     /// An energy integral did not converge to the requested tolerance.
     #[error("the {what} integral did not converge (last estimates differ by {difference:e})")]
     NoConvergence {

@@ -26,12 +26,23 @@ const ENERGY_RULE: numerics::TanhSinh = numerics::TanhSinh {
     min_level: 1,
     max_level: 9,
 };
+/// Below this x the energy integrands are continued as the power law x^q they follow there
+/// (q measured between TAIL_BELOW/2 and TAIL_BELOW). At the no-crossing limit q = 4 − 2β/3 for
+/// a depth ∝ x^β (module docs of `mapping_gen`), and the depth itself would underflow below
+/// x ~ 1e-44 for β = 7 although the integrand still matters there when β → 15/2; elsewhere
+/// the integrands are regular (q = 4, 2β/3 + 4, …) and the part below 1e-20 is < 1e-100.
+/// Corrections to the power law are of relative order Δ(x) ≲ x² < 1e-40 there.
+const TAIL_BELOW: f64 = 1e-20;
+/// An integrand exponent q within this of −1 counts as −1 (divergent): the exponent is
+/// measured to ~1e-14, and ∫ x^q ∝ 1/(q + 1) means nothing closer.
+const EXPONENT_MARGIN: f64 = 1e-6;
 
 /// The analytic collapse of one profile: its mapping and the quantities derived from it.
 #[derive(Debug)]
 pub struct AnalyticCollapse<'a> {
     mapping: Solution<'a>,
     x_ta: f64,
+    central_ratio: f64,
 }
 
 #[derive(Debug)]
@@ -57,6 +68,7 @@ impl<'a> AnalyticCollapse<'a> {
             return Ok(Self {
                 mapping: Solution::Eds(EdsMapping::new(profile)?),
                 x_ta,
+                central_ratio: profile.central_ratio(),
             });
         }
         Self::general(cosmo, profile, seed)
@@ -77,6 +89,7 @@ impl<'a> AnalyticCollapse<'a> {
         let mapping = GeneralMapping::new(cosmo, profile, seed, max)?;
         Ok(Self {
             x_ta: mapping.x_ta(),
+            central_ratio: profile.central_ratio(),
             mapping: Solution::General(Box::new(mapping)),
         })
     }
@@ -113,24 +126,38 @@ impl<'a> AnalyticCollapse<'a> {
     /// When a shell cannot be followed or the integrals do not converge.
     pub fn energies(&self) -> Result<TurnaroundEnergies, CollapseError> {
         let mapping = self.solution();
-        let estimate = ENERGY_RULE.integrate(0.0, 1.0, |x| {
+        let integrands = |x: f64| -> Result<[f64; 3], CollapseError> {
             let s = mapping.shell(x)?;
-            if s.y == 0.0 {
-                // The shell sits at the centre to double precision: its depth x^β
-                // underflowed, x < 1e-44 for β = 7. Its share of the integrals, bounded by
-                // ∫₀^x t^{4−2β/3} dt < 1e-14 for β < 7.5, is dropped.
-                return Ok::<_, CollapseError>([0.0; 3]);
-            }
             let x2 = x * x;
             Ok([x2 * x2 * x / s.y, x2 * s.velocity_squared, x2 * s.y * s.y])
-        })?;
+        };
+        // The power-law continuation below TAIL_BELOW: f(x) = f(x_t)(x/x_t)^q per component.
+        let at_tail = integrands(TAIL_BELOW)?;
+        let exponents = {
+            let half = integrands(0.5 * TAIL_BELOW)?;
+            let mut q = [0.0; 3];
+            for i in 0..3 {
+                q[i] = (at_tail[i] / half[i]).log2();
+            }
+            q
+        };
+        let steepest = exponents.iter().copied().fold(f64::INFINITY, f64::min);
+        if !(steepest > -1.0 + EXPONENT_MARGIN) {
+            return Err(CollapseError::DivergentAtLimit {
+                exponent: steepest,
+                central_ratio: self.central_ratio,
+            });
+        }
+        let estimate = ENERGY_RULE.integrate(TAIL_BELOW, 1.0, integrands)?;
         if !estimate.converged {
             return Err(CollapseError::NoConvergence {
                 what: "turn-around energy",
                 difference: estimate.change,
             });
         }
-        let values = estimate.value;
+        // ∫₀^{x_t} f(x_t)(x/x_t)^q dx = f(x_t) x_t/(q + 1).
+        let values =
+            [0, 1, 2].map(|i| estimate.value[i] + at_tail[i] * TAIL_BELOW / (exponents[i] + 1.0));
         Ok(TurnaroundEnergies {
             potential: 5.0 * values[0],
             kinetic: 5.0 * values[1],

@@ -394,3 +394,34 @@ fn coincident_limits_give_zero_time_even_at_panel_boundaries() {
         assert!((0.0..1e-7).contains(&t), "l = {l}: {t}");
     }
 }
+
+/// t_c(d) − t_c(d₀) without cancellation: in E-dS t_c = π(5d/3)^{-3/2} exactly
+/// (eq:eq_of_motion_param2 at Θ = 2π), so the change is t_c(d₀)·expm1(−(3/2) ln1p(δd/d₀));
+/// in ΛCDM it matches the plain difference where that difference keeps its digits.
+#[test]
+fn collapse_time_change_matches_closed_form_and_plain_difference() {
+    /// The GL rule and the closed form agree to rounding of the change itself.
+    const CHANGE_TOL: f64 = 1e-13;
+    let eds = Cosmology::eds();
+    let d0 = 2.0;
+    let reference = ShellOrbit::new(&eds, d0).unwrap();
+    for rel in [-1e-2, -1e-6, -1e-12, -1e-15] {
+        let dd = rel * d0;
+        let orbit = ShellOrbit::new(&eds, d0 + dd).unwrap();
+        let got = orbit.collapse_time_change(&reference, dd);
+        let exact = PI * (5.0 * d0 / 3.0).powf(-1.5) * (-1.5 * rel.ln_1p()).exp_m1();
+        assert!(
+            (got / exact - 1.0).abs() < CHANGE_TOL,
+            "δd/d {rel}: {got} vs {exact}"
+        );
+    }
+    let wmap7 = Cosmology::wmap7();
+    let d0 = 3.2;
+    let reference = ShellOrbit::new(&wmap7, d0).unwrap();
+    // At δd/d = −1e-3 the plain difference loses ~3 of 16 digits.
+    let dd = -1e-3 * d0;
+    let orbit = ShellOrbit::new(&wmap7, d0 + dd).unwrap();
+    let plain = orbit.collapse_time() - reference.collapse_time();
+    let got = orbit.collapse_time_change(&reference, dd);
+    assert!((got / plain - 1.0).abs() < 1e-11, "{got} vs {plain}");
+}
