@@ -142,7 +142,7 @@ impl<'a> AnalyticCollapse<'a> {
             q
         };
         let steepest = exponents.iter().copied().fold(f64::INFINITY, f64::min);
-        if !(steepest > -1.0 + EXPONENT_MARGIN) {
+        if steepest.is_nan() || steepest <= -1.0 + EXPONENT_MARGIN {
             return Err(CollapseError::DivergentAtLimit {
                 exponent: steepest,
                 central_ratio: self.central_ratio,
