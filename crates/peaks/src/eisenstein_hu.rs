@@ -78,10 +78,16 @@ impl EisensteinHu {
         let r_of = |z: f64| 31.5 * w_b / t4 / (z / 1e3);
         let r_d = r_of(z_d);
         let r_eq = r_of(z_eq);
-        // eq. 6: sound horizon (Mpc)
-        let s = 2.0 / (3.0 * k_eq)
-            * (6.0 / r_eq).sqrt()
-            * (((1.0 + r_d).sqrt() + (r_d + r_eq).sqrt()) / (1.0 + r_eq.sqrt())).ln();
+        // eq. 6: sound horizon (Mpc), s = 2/(3k_eq)·√(6/R_eq)·ln[(√(1+R_d) + √(R_d+R_eq))/(1+√R_eq)],
+        // written as a ln1p of small differences so that it has its limit
+        // 2√6/(3k_eq)·(√(1 + z_eq/z_d) − 1) as Ω_b → 0 (R ∝ ω_b) instead of 0·∞.
+        let s = if r_eq > 0.0 {
+            let (u, v, w) = (r_eq.sqrt(), (r_d + r_eq).sqrt(), (1.0 + r_d).sqrt());
+            let log = ((r_d / (w + 1.0) + r_d / (v + u)) / (1.0 + u)).ln_1p();
+            2.0 / (3.0 * k_eq) * 6f64.sqrt() * log / u
+        } else {
+            2.0 / (3.0 * k_eq) * 6f64.sqrt() * ((1.0 + z_eq / z_d).sqrt() - 1.0)
+        };
         // eq. 7
         let k_silk = 1.6 * w_b.powf(0.52) * w_m.powf(0.73) * (1.0 + (10.4 * w_m).powf(-0.95));
         // eq. 11

@@ -304,3 +304,41 @@ fn mass_radius_relations_match_the_paper() {
             && peaks::top_hat_radius(&c, f64::INFINITY).is_err()
     );
 }
+
+/// Ω_b = 0 (allowed by `Cosmology`): EH98's sound horizon (eq. 6) is 0·∞ as written; its
+/// limit 2√6/(3k_eq)(√(1 + z_eq/z_d) − 1) makes the full fit the pure-CDM T̃₀(q, 1, 1) (eq. 16
+/// with f_b = 0, α_c = β_c = 1, eq. 19–20), which this test evaluates by hand, and the
+/// spectrum is continuous in Ω_b there.
+#[test]
+fn eisenstein_hu_without_baryons() {
+    /// T̃₀ evaluated the same way up to rounding.
+    const CLOSED_FORM_TOL: f64 = 1e-13;
+    /// P is smooth in ω_b: a change of 1e-9 in Ω_b moves it by ~1e-9·(d ln P/dΩ_b ~ 10).
+    const CONTINUITY_TOL: f64 = 1e-7;
+    let params = |omega_b: f64| {
+        cosmo::Cosmology::new(cosmo::CosmologyParams {
+            omega_b,
+            ..cosmo::Cosmology::wmap7().params()
+        })
+        .unwrap()
+    };
+    let c0 = params(0.0);
+    let eh = EisensteinHu::new(&c0, EhForm::Wiggles).unwrap();
+    let nearly = EisensteinHu::new(&params(1e-9), EhForm::Wiggles).unwrap();
+    assert!(eh.sound_horizon_mpc().is_finite() && eh.sound_horizon_mpc() > 0.0);
+    let w_m = c0.omega_m() * c0.h() * c0.h();
+    let theta = peaks::T_CMB_KELVIN / 2.7;
+    let k_eq = 7.46e-2 * w_m / (theta * theta);
+    for k_h in [1e-3, 0.01, 0.1, 1.0, 10.0] {
+        let q = k_h * c0.h() / (13.41 * k_eq);
+        let l = (std::f64::consts::E + 1.8 * q).ln();
+        let t0 = l / (l + (14.2 + 386.0 / (1.0 + 69.9 * q.powf(1.08))) * q * q);
+        let t = eh.transfer(k_h);
+        assert!((t / t0 - 1.0).abs() < CLOSED_FORM_TOL, "k {k_h}: {t} vs {t0}");
+        let p = eh.power(k_h);
+        assert!((nearly.power(k_h) / p - 1.0).abs() < CONTINUITY_TOL, "k {k_h}");
+    }
+    // The other fits need no limit: both normalise to σ8.
+    assert!(EisensteinHu::new(&c0, EhForm::NoWiggle).is_ok());
+    assert!(Bbks::new(&c0).is_ok());
+}
