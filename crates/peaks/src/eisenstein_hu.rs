@@ -7,7 +7,8 @@
 
 use crate::error::Result;
 use crate::spectrum::{
-    ANALYTIC_K_RANGE, PowerSpectrum, analytic_power, check_k_max, sigma8_amplitude,
+    ANALYTIC_K_RANGE, PowerSpectrum, analytic_power, check_cut_keeps_sigma8, check_k_max,
+    sigma8_amplitude,
 };
 use cosmo::Cosmology;
 use std::f64::consts::E;
@@ -138,7 +139,9 @@ impl EisensteinHu {
 
     /// The same spectrum with all integrals stopping at `k_max` (h/Mpc), re-normalised to σ8.
     pub fn with_k_max(mut self, k_max: f64) -> Result<Self> {
-        self.k_max = Some(check_k_max(k_max, ANALYTIC_K_RANGE)?);
+        let k_max = check_k_max(k_max, ANALYTIC_K_RANGE)?;
+        check_cut_keeps_sigma8(&|k| self.shape(k), self.integration_limits(), k_max, &[])?;
+        self.k_max = Some(k_max);
         self.normalise()?;
         Ok(self)
     }

@@ -79,6 +79,31 @@ pub enum PeaksError {
         /// Highest k of the spectrum.
         k_hi: f64,
     },
+    /// The cut k ≤ k_max removes so much of σ(8 Mpc/h)² that normalising to σ8 would be
+    /// meaningless ([`crate::MAX_SIGMA8_CUT`]).
+    #[error(
+        "k_max = {k_max} h/Mpc keeps only {:.4}% of sigma(8 Mpc/h)^2: a cut must remove at most \
+         1% of it (only small-scale power), or the sigma8 normalisation rescales the whole \
+         spectrum; use k_max >= ~10 h/Mpc",
+        100.0 * retained
+    )]
+    CutRemovesSigma8 {
+        /// Requested cut (h/Mpc).
+        k_max: f64,
+        /// σ8² with the cut over σ8² without it.
+        retained: f64,
+    },
+    /// The smoothing mass is not below the halo mass.
+    #[error(
+        "smoothing_mass_msun_h = {smoothing_mass_msun_h:e} must be below the halo mass \
+         mass_msun_h = {mass_msun_h:e} M_sun/h (the ratio M_f/M must be < 1)"
+    )]
+    SmoothingNotBelowHalo {
+        /// M_f (M_⊙/h).
+        smoothing_mass_msun_h: f64,
+        /// M (M_⊙/h).
+        mass_msun_h: f64,
+    },
     /// A smoothing / top-hat radius for which the spectrum's k range does not cover the integrals.
     #[error("{what} = {radius} Mpc/h outside the spectrum's valid range [{min}, {max}] Mpc/h")]
     RadiusOutOfRange {

@@ -45,7 +45,7 @@ pub use solve::{
     GrowthChoice, LagrangianRadius, PeakRequest, PeakSolution, PeakSolver, SeedChoice, SolveOptions,
 };
 pub use spectrum::{
-    ANALYTIC_K_RANGE, Bbks, PowerLawSpectrum, PowerSpectrum, RADIUS_HIGH_K_FACTOR,
+    ANALYTIC_K_RANGE, Bbks, MAX_SIGMA8_CUT, PowerLawSpectrum, PowerSpectrum, RADIUS_HIGH_K_FACTOR,
     RADIUS_LOW_K_FACTOR, SIGMA8_RADIUS, sigma_top_hat,
 };
 pub use statistics::{

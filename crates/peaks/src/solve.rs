@@ -204,9 +204,19 @@ impl PeakSolver {
         Ok(r)
     }
 
-    /// Solves for ν and builds the profile. Errors: invalid or out-of-range masses, the
+    /// Solves for ν and builds the profile. Errors: a smoothing mass not below the halo
+    /// mass ([`PeaksError::SmoothingNotBelowHalo`]), invalid or out-of-range masses, the
     /// seed's errors, or no ν in [−10/γ, 1e4/γ] reproducing the seed.
     pub fn solve(&self, request: &PeakRequest) -> Result<PeakSolution> {
+        // The smoothing filter must be smaller than the halo (App. B): M_f < M, as for the
+        // ratio form M_f/M < 1.
+        let (m, m_f) = (request.mass_msun_h, request.smoothing_mass_msun_h);
+        if m.is_finite() && m > 0.0 && !(m_f < m) {
+            return Err(PeaksError::SmoothingNotBelowHalo {
+                smoothing_mass_msun_h: m_f,
+                mass_msun_h: m,
+            });
+        }
         let seed = self.options.seed.seed(&self.cosmo, request.z_c)?;
         let growth_today = self.options.growth.growth(&self.cosmo, 0.0)?;
         let moments = self

@@ -167,6 +167,35 @@ pub(crate) fn sigma8_amplitude(
     }
 }
 
+/// Largest share of the top-hat σ(8 Mpc/h)² a cut k ≤ k_max may remove: a cut is meant to
+/// drop small-scale power only (the paper's table stops at 1000 h/Mpc, which removes ~1e-12
+/// of σ8²). Beyond this share the σ8 normalisation would rescale the whole spectrum to make
+/// up for power removed at the scales σ8 measures, which has no meaning.
+pub const MAX_SIGMA8_CUT: f64 = 0.01;
+
+/// Refuses a cut `k_max` that removes more than [`MAX_SIGMA8_CUT`] of the top-hat σ8² of
+/// `shape` over `range`.
+pub(crate) fn check_cut_keeps_sigma8(
+    shape: &dyn Fn(f64) -> f64,
+    range: (f64, f64),
+    k_max: f64,
+    breakpoints: &[f64],
+) -> Result<()> {
+    let full = top_hat_variance(shape, range, SIGMA8_RADIUS, breakpoints);
+    let cut = top_hat_variance(
+        shape,
+        (range.0, k_max.min(range.1)),
+        SIGMA8_RADIUS,
+        breakpoints,
+    );
+    let retained = cut / full;
+    if retained >= 1.0 - MAX_SIGMA8_CUT {
+        Ok(())
+    } else {
+        Err(PeaksError::CutRemovesSigma8 { k_max, retained })
+    }
+}
+
 /// A·shape(k) inside the integration `limits`, 0 outside: the P(k) of an analytic spectrum.
 pub(crate) fn analytic_power(
     limits: (f64, f64),
@@ -276,7 +305,9 @@ impl Bbks {
     }
     /// The same spectrum with all integrals stopping at `k_max` (h/Mpc), re-normalised to σ8.
     pub fn with_k_max(mut self, k_max: f64) -> Result<Self> {
-        self.k_max = Some(check_k_max(k_max, ANALYTIC_K_RANGE)?);
+        let k_max = check_k_max(k_max, ANALYTIC_K_RANGE)?;
+        check_cut_keeps_sigma8(&|k| self.shape(k), self.integration_limits(), k_max, &[])?;
+        self.k_max = Some(k_max);
         self.normalise()?;
         Ok(self)
     }

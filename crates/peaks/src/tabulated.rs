@@ -9,7 +9,8 @@
 
 use crate::error::{PeaksError, Result};
 use crate::spectrum::{
-    PowerSpectrum, SIGMA8_RADIUS, check_k_max, sigma8_amplitude, top_hat_variance,
+    PowerSpectrum, SIGMA8_RADIUS, check_cut_keeps_sigma8, check_k_max, sigma8_amplitude,
+    top_hat_variance,
 };
 use std::path::Path;
 
@@ -110,7 +111,14 @@ impl TabulatedSpectrum {
     ///
     /// Errors: `k_max` outside (k_first, k_last].
     pub fn with_k_max(mut self, k_max: f64) -> Result<Self> {
-        self.k_max = Some(check_k_max(k_max, self.valid_k_range())?);
+        let k_max = check_k_max(k_max, self.valid_k_range())?;
+        check_cut_keeps_sigma8(
+            &|k| self.power(k),
+            self.integration_limits(),
+            k_max,
+            &self.ln_k,
+        )?;
+        self.k_max = Some(k_max);
         Ok(self)
     }
 

@@ -221,6 +221,43 @@ fn bad_requests_are_errors() {
     ));
     let m = SpectralMoments::new(s.spectrum()).smoothed(0.1).unwrap();
     assert!(PeakProfile::new(s.spectrum(), &m, 1.0, f64::INFINITY).is_err());
+    // A smoothing mass at or above the halo mass is refused like the ratio form M_f/M ≥ 1.
+    for m_f in [1e9, 1e12] {
+        assert!(matches!(
+            s.solve(&PeakRequest {
+                z_c: 0.0,
+                mass_msun_h: 1e9,
+                smoothing_mass_msun_h: m_f
+            }),
+            Err(PeaksError::SmoothingNotBelowHalo { .. })
+        ));
+    }
+}
+
+/// A cut k ≤ k_max that removes more than 1% of σ8² is refused (the σ8 renormalisation would
+/// be meaningless), one at the paper's 1000 h/Mpc is accepted and changes σ8² by < 1e-9.
+#[test]
+fn cuts_that_remove_sigma8_power_are_refused() {
+    let camb = peaks::TabulatedSpectrum::from_file(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/pk_wmap7_camb.dat"),
+    )
+    .unwrap();
+    let s8 = camb.sigma8();
+    let cut = camb.clone().with_k_max(1000.0).unwrap();
+    assert!(
+        (cut.sigma8() / s8 - 1.0).abs() < 1e-9,
+        "{}",
+        cut.sigma8() / s8
+    );
+    assert!(matches!(
+        camb.clone().with_k_max(1e-4),
+        Err(PeaksError::CutRemovesSigma8 { .. })
+    ));
+    let eh = peaks::EisensteinHu::new(&cosmo::Cosmology::wmap7(), peaks::EhForm::Wiggles).unwrap();
+    assert!(matches!(
+        eh.with_k_max(0.05),
+        Err(PeaksError::CutRemovesSigma8 { .. })
+    ));
 }
 
 proptest! {

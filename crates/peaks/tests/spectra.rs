@@ -334,9 +334,15 @@ fn eisenstein_hu_without_baryons() {
         let l = (std::f64::consts::E + 1.8 * q).ln();
         let t0 = l / (l + (14.2 + 386.0 / (1.0 + 69.9 * q.powf(1.08))) * q * q);
         let t = eh.transfer(k_h);
-        assert!((t / t0 - 1.0).abs() < CLOSED_FORM_TOL, "k {k_h}: {t} vs {t0}");
+        assert!(
+            (t / t0 - 1.0).abs() < CLOSED_FORM_TOL,
+            "k {k_h}: {t} vs {t0}"
+        );
         let p = eh.power(k_h);
-        assert!((nearly.power(k_h) / p - 1.0).abs() < CONTINUITY_TOL, "k {k_h}");
+        assert!(
+            (nearly.power(k_h) / p - 1.0).abs() < CONTINUITY_TOL,
+            "k {k_h}"
+        );
     }
     // The other fits need no limit: both normalise to σ8.
     assert!(EisensteinHu::new(&c0, EhForm::NoWiggle).is_ok());
