@@ -211,7 +211,7 @@ impl PeakSolver {
         // The smoothing filter must be smaller than the halo (App. B): M_f < M, as for the
         // ratio form M_f/M < 1.
         let (m, m_f) = (request.mass_msun_h, request.smoothing_mass_msun_h);
-        if m.is_finite() && m > 0.0 && !(m_f < m) {
+        if m.is_finite() && m > 0.0 && m_f >= m {
             return Err(PeaksError::SmoothingNotBelowHalo {
                 smoothing_mass_msun_h: m_f,
                 mass_msun_h: m,
