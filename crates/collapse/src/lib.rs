@@ -17,7 +17,6 @@
 //! assert!(e.kinetic > 0.0 && e.potential > 1.0);
 //! ```
 
-mod energies;
 mod error;
 mod limit;
 mod mapping;
@@ -25,7 +24,6 @@ pub mod mapping_eds;
 mod mapping_gen;
 mod turnaround;
 
-pub use energies::TurnaroundEnergies;
 pub use error::CollapseError;
 pub use limit::{
     LIMIT_MARGIN, at_limit, crosses_before_turnaround, max_central_ratio, max_central_ratio_at,
@@ -33,4 +31,6 @@ pub use limit::{
 pub use mapping::{Mapping, ShellAtTurnaround};
 pub use mapping_eds::{EDS_MAX_CENTRAL_RATIO, EdsMapping};
 pub use mapping_gen::GeneralMapping;
+/// Re-exported from `profiles`, its home (kept so that callers of `collapse` keep compiling).
+pub use profiles::TurnaroundEnergies;
 pub use turnaround::{AnalyticCollapse, TurnaroundSample, energy_identity, turnaround_energies};

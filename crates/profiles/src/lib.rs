@@ -32,11 +32,13 @@ mod nfw;
 mod table;
 mod tabulated;
 
-// Energies by quadrature and errors.
+// Energies (turn-around and virial), by quadrature, and errors.
+mod energies;
 mod error;
 pub mod quadrature;
 
 pub use einasto::Einasto;
+pub use energies::{TurnaroundEnergies, VirialEnergies};
 pub use error::ProfileError;
 pub use final_profile::FinalProfile;
 pub use hernquist::Hernquist;

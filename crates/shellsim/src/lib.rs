@@ -1,7 +1,7 @@
 //! The one-dimensional Lagrangian shell code of App. C (sec:simulation): equal-mass shells
 //! started from the non-linear theory and followed past shell crossing with a kick–drift–kick
 //! leapfrog up to the outer shell's turn-around, where they give the same
-//! [`collapse::TurnaroundEnergies`] as the analytic mapping.
+//! [`profiles::TurnaroundEnergies`] as the analytic mapping.
 //!
 //! [`simulate`] runs one configuration ([`ShellConfig`], paper defaults) and returns a
 //! [`ShellRun`] with the energies, the diagnostics (energy drift, steps, crossings,
@@ -35,10 +35,10 @@ mod stepper;
 mod sweep;
 mod system;
 
-pub use collapse::TurnaroundEnergies;
 pub use config::{ShellConfig, StartRule, StepScheme};
 pub use error::ShellError;
 pub use initial::{StartKind, StartState};
+pub use profiles::TurnaroundEnergies;
 pub use run::{EnergySample, FinalShells, ShellRun, ShellTrack, TrackPoint, simulate};
 pub use stepper::ShellIntegrator;
 pub use sweep::{SweepPoint, simulate_many};

@@ -1,8 +1,8 @@
 //! One simulation from the initial profile to the outer turn-around: [`simulate`].
 
-use collapse::TurnaroundEnergies;
 use cosmo::Cosmology;
 use profiles::InitialProfile;
+use profiles::TurnaroundEnergies;
 
 use crate::block::BlockRun;
 use crate::initial::StartState;

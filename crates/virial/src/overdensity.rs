@@ -1,8 +1,8 @@
 //! Δ_c and overdensities with an explicit reference density.
 
 use crate::{VirialEnergies, VirialError, radius_ratio};
-use collapse::TurnaroundEnergies;
 use cosmo::Cosmology;
+use profiles::TurnaroundEnergies;
 use std::f64::consts::PI;
 
 /// Δ_c(z_c) relative to the critical density at collapse (eq:delta_c_gen):

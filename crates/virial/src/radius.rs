@@ -9,8 +9,8 @@
 //! ρ = 𝒰_vir/[2(𝒰_ta − 𝒦_ta)].
 
 use crate::{VirialEnergies, VirialError};
-use collapse::TurnaroundEnergies;
 use cosmo::Cosmology;
+use profiles::TurnaroundEnergies;
 
 /// ζ = (Ω_Λ/Ω_m) 𝔛_ta³ for the outer seed δ̄_i(R_i)/a_i (eq:zeta_gen).
 ///

@@ -1,7 +1,7 @@
 //! Tests of R_vir/R_ta, Δ_c, the top-hat reference values and the mass-function rescaling.
 
-use collapse::TurnaroundEnergies;
 use cosmo::Cosmology;
+use profiles::TurnaroundEnergies;
 use proptest::prelude::*;
 use std::f64::consts::PI;
 use virial::{
@@ -140,13 +140,22 @@ proptest! {
     ) {
         let ta = TurnaroundEnergies { potential: u, kinetic: k, lambda_potential: ul };
         let vir = VirialEnergies { potential: uv, lambda_potential: ulv };
-        if let Ok(r) = radius_ratio_for_zeta(zeta, &ta, &vir) {
-            let b = u - k + zeta * ul;
+        // eq:cubic_gen has a positive root iff its minimum on ρ > 0 is not above zero: with
+        // b > 0, f(ρ) = 4ζ𝒰_vir^Λρ³ − 2bρ + 𝒰_vir is least at ρ_m = √(b/(6ζ𝒰_vir^Λ)), where
+        // f = 𝒰_vir − (4/3)bρ_m (for ζ = 0 it is linear with root 𝒰_vir/(2b)).
+        let b = u - k + zeta * ul;
+        let exists = b > 0.0 && (zeta == 0.0 || uv <= 4.0 / 3.0 * b * (b / (6.0 * zeta * ulv)).sqrt());
+        let result = radius_ratio_for_zeta(zeta, &ta, &vir);
+        prop_assert_eq!(result.is_ok(), exists, "{:?}", result);
+        if let Ok(r) = result {
             let residual = 4.0 * zeta * ulv * r.powi(3) - 2.0 * b * r + uv;
             prop_assert!(residual.abs() < 1e-12 * (uv + 2.0 * b * r));
             prop_assert!(r > 0.0);
-            // The smallest root is below the E-dS value ρ = 𝒰_vir/(2b) when Λ helps binding.
+            // The smallest root is above the E-dS value ρ = 𝒰_vir/(2b): Λ opposes binding.
             prop_assert!(r >= uv / (2.0 * b) * (1.0 - 1e-12));
+        } else {
+            let no_root = matches!(result, Err(VirialError::NoVirialRoot { .. }));
+            prop_assert!(no_root, "{:?}", result);
         }
     }
 }
