@@ -6,8 +6,9 @@ use profiles::PowerLaw;
 use proptest::prelude::*;
 
 /// Shell-by-shell energy conservation (see `collapse::energy_identity`) holds to the
-/// quadrature tolerance of the energies.
-const IDENTITY_TOL: f64 = 1e-10;
+/// quadrature tolerance of the energies, 1e-12 of the largest (measured ≤ 3e-15 in
+/// `limit_grid.rs`, the error after a converged tanh-sinh level being ~ its change squared).
+const IDENTITY_TOL: f64 = 1e-12;
 
 fn cosmology(index: usize) -> Cosmology {
     match index {
