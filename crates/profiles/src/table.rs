@@ -1,9 +1,10 @@
 //! Reading two-column profile tables and reporting errors at their source.
 //!
 //! Format: UTF-8 text, one `a, b` pair per line, comma-separated. Blank lines and lines whose
-//! first non-blank character is `#` are skipped; the first remaining line may be a header
-//! (a line whose two fields are not both numbers). Every other line must hold exactly two
-//! finite numbers.
+//! first non-blank character is `#` are skipped. The first remaining line may be a header:
+//! two comma-separated fields of which *neither* parses as a number (`x, shape`); a line with
+//! one number and one word (`x, 1.0`) is an error, not a header. Every other line must hold
+//! exactly two finite numbers.
 
 use std::path::Path;
 

@@ -9,8 +9,9 @@ pub enum StepScheme {
     #[default]
     Global,
     /// Individual power-of-two steps: each shell takes the largest Δt̃_max/2^k below its own
-    /// criteria (a hierarchical KDK leapfrog), see the `block` module; the global step is
-    /// taken instead while block steps would skip fewer than 90 % of the kicks.
+    /// criteria (a hierarchical KDK leapfrog), see the `block` module. The integrator
+    /// switches to block steps once the kicks they would take, Σ τ_min/τ_i over N, fall below
+    /// 0.25 (they skip more than 75 % of the kicks) and back to the global step above 0.5.
     Block,
 }
 
