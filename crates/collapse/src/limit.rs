@@ -8,6 +8,25 @@ use crate::CollapseError;
 use crate::mapping_eds::EDS_MAX_CENTRAL_RATIO;
 use cosmo::{Cosmology, ShellOrbit};
 
+/// The one margin of the no-crossing decision: a central ratio within this relative distance
+/// of the limit counts as *at* the limit (the rounding of the limit's root solve, ~1e-14,
+/// with room), above it shells cross before turn-around. Both the analytic path and any
+/// method choice must decide through [`crosses_before_turnaround`] so that they agree.
+pub const LIMIT_MARGIN: f64 = 1e-12;
+
+/// Whether shells cross before the outer turn-around: `central_ratio` > `max`·(1 +
+/// [`LIMIT_MARGIN`]), with `max` from [`max_central_ratio`]. Exactly when this is false the
+/// analytic mapping accepts the profile.
+pub fn crosses_before_turnaround(central_ratio: f64, max: f64) -> bool {
+    central_ratio.is_nan() || max.is_nan() || central_ratio > max * (1.0 + LIMIT_MARGIN)
+}
+
+/// Whether `central_ratio` is at the no-crossing limit `max` to within [`LIMIT_MARGIN`]: the
+/// innermost shell then reaches the centre exactly at the outer turn-around.
+pub fn at_limit(central_ratio: f64, max: f64) -> bool {
+    (central_ratio / max - 1.0).abs() <= LIMIT_MARGIN
+}
+
 /// Relative tolerance of the root in C: rounding of the orbit times (~1e-15) limits it.
 const LIMIT_TOL: f64 = 1e-14;
 
@@ -41,11 +60,12 @@ pub fn max_central_ratio(cosmo: &Cosmology, seed: f64) -> Result<f64, CollapseEr
             });
         }
     }
-    let mut convergency = roots::SimpleConvergency {
-        eps: LIMIT_TOL,
-        max_iter: 200,
+    let options = numerics::Brent {
+        x_relative: LIMIT_TOL,
+        f_absolute: LIMIT_TOL,
+        ..numerics::Brent::default()
     };
-    let root = roots::find_root_brent(1.0, upper, &mut excess, &mut convergency);
+    let root = numerics::brent(&mut excess, 1.0, upper, options);
     if let Some(e) = failure {
         return Err(e.into());
     }

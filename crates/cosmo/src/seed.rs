@@ -10,38 +10,16 @@
 //! assert!((s / exact - 1.0).abs() < 1e-12);
 //! ```
 
-use roots::{Convergency, find_root_brent};
-
 use crate::cosmology::{Cosmology, check_redshift};
 use crate::error::CosmoError;
 use crate::growth::cpt_braces;
 use crate::orbit::ShellOrbit;
 
-/// |Ω_k| below which a cosmology counts as flat for eq:fitting_di_ai (round-off of
-/// 1 − Ω_m − Ω_Λ for decimal inputs is ~1e-16).
-pub const FLAT_TOLERANCE: f64 = 1e-12;
 /// Steps of the bracket search in [`seed_exact`] (each doubles or halves the distance to the
 /// critical seed: 200 steps span any representable range).
 const MAX_BRACKET_STEPS: usize = 200;
 /// Brent iterations in [`seed_exact`].
 const MAX_BRENT_STEPS: usize = 200;
-
-/// Relative-tolerance convergence test for `roots::find_root_brent`.
-struct Relative {
-    max_iter: usize,
-}
-
-impl Convergency<f64> for Relative {
-    fn is_root_found(&mut self, y: f64) -> bool {
-        y == 0.0
-    }
-    fn is_converged(&mut self, x1: f64, x2: f64) -> bool {
-        (x1 - x2).abs() <= 4.0 * f64::EPSILON * x1.abs().max(x2.abs())
-    }
-    fn is_iteration_limit_reached(&mut self, iter: usize) -> bool {
-        iter >= self.max_iter
-    }
-}
 
 /// The critical seed (δ̄_i/a_i)_cr = (3/(10Ω_m))[2Ω_k + 3(2Ω_ΛΩ_m²)^{1/3}] (eq:di_ai_cr):
 /// shells with a seed at or below it never turn around (eq:cubic_ta has no positive root).
@@ -120,10 +98,11 @@ pub fn seed_exact(cosmo: &Cosmology, z_c: f64) -> Result<f64, CosmoError> {
     // Every point of [lo, hi] lies above lo, which has an orbit, so `mismatch` is Some there;
     // the fallback only keeps the closure total.
     let f = |d: f64| mismatch(d).unwrap_or(f64::INFINITY);
-    let mut conv = Relative {
-        max_iter: MAX_BRENT_STEPS,
+    let options = numerics::Brent {
+        max_iterations: MAX_BRENT_STEPS,
+        ..numerics::Brent::default()
     };
-    find_root_brent(lo, hi, f, &mut conv).map_err(|e| CosmoError::NoConvergence {
+    numerics::brent(f, lo, hi, options).map_err(|e| CosmoError::NoConvergence {
         what: "seed_exact Brent solve",
         detail: format!("{e} in [{lo}, {hi}] for z_c = {z_c}"),
     })
@@ -152,12 +131,13 @@ const FIT_AMPLITUDE: f64 = 0.674588;
 /// better at high z_c); the printed one does not. Validity: flat cosmologies.
 ///
 /// # Errors
-/// [`CosmoError::FitNeedsFlat`] unless |Ω_k| ≤ [`FLAT_TOLERANCE`];
+/// [`CosmoError::FitNeedsFlat`] unless [`Cosmology::is_flat`];
 /// [`CosmoError::InvalidParameter`] naming `z_c` unless finite and > −1.
 pub fn seed_fit(cosmo: &Cosmology, z_c: f64) -> Result<f64, CosmoError> {
-    let omega_k = cosmo.omega_k();
-    if omega_k.abs() > FLAT_TOLERANCE {
-        return Err(CosmoError::FitNeedsFlat { omega_k });
+    if !cosmo.is_flat() {
+        return Err(CosmoError::FitNeedsFlat {
+            omega_k: cosmo.omega_k(),
+        });
     }
     check_redshift("z_c", z_c)?;
     let (om, ol) = (cosmo.omega_m_at(z_c), cosmo.omega_lambda_at(z_c));

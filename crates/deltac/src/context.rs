@@ -144,7 +144,7 @@ impl CollapseContext {
     /// turn-around, so that the analytic mapping applies. The comparison allows the limit's
     /// own rounding, [`collapse::LIMIT_MARGIN`], exactly as the analytic mapping does.
     pub fn no_crossing(&self, central_ratio: f64) -> bool {
-        collapse::within_no_crossing_limit(central_ratio, self.max_central_ratio)
+        !collapse::crosses_before_turnaround(central_ratio, self.max_central_ratio)
     }
 
     /// R_vir/R_ta for the given energies (eq:cubic_gen with this context's ζ).

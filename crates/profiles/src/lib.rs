@@ -28,17 +28,17 @@ mod einasto;
 mod hernquist;
 mod nfw;
 
-// Tables: CSV reading, validation, monotone interpolation.
-mod monotone_cubic;
+// Tables: CSV reading and validation (interpolated with `numerics::MonotoneCubic`).
 mod table;
 mod tabulated;
 
-// Numerics and errors.
+// Energies (turn-around and virial), by quadrature, and errors.
+mod energies;
 mod error;
-mod gamma;
 pub mod quadrature;
 
 pub use einasto::Einasto;
+pub use energies::{TurnaroundEnergies, VirialEnergies};
 pub use error::ProfileError;
 pub use final_profile::FinalProfile;
 pub use hernquist::Hernquist;
