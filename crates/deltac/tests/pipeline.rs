@@ -96,8 +96,8 @@ fn lcdm_mean_reference_is_critical_over_omega_m_at_z() {
 
 #[test]
 fn auto_takes_the_analytic_path_up_to_the_limit_margin_and_shells_beyond() {
-    // One margin decides both (collapse::LIMIT_MARGIN): a central ratio at the limit takes
-    // the analytic mapping, which accepts it.
+    // One margin decides both (collapse::LIMIT_MARGIN = 1e-12): a central ratio 8e-13 above
+    // the limit counts as at the limit, and the analytic mapping accepts it (issue 12).
     let eval = Evaluator::new();
     let cosmo = Cosmology::wmap7();
     let context = eval.context(&cosmo, 0.0, SeedChoice::Exact).unwrap();
@@ -202,7 +202,7 @@ proptest::proptest! {
     /// final profiles share one turn-around state, so 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ agree bit for bit.
     #[test]
     fn final_profiles_share_the_turnaround_state(
-        beta in 0.05f64..4.0,
+        beta in 0.05f64..7.0,
         z_c in 0.0f64..5.0,
         c1 in 1.0f64..20.0,
         c2 in 1.0f64..20.0,
