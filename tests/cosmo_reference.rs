@@ -100,6 +100,9 @@ fn cpt_growth_within_two_percent_in_the_paper_cosmology() {
     let c = Cosmology::wmap7();
     for z in [0.0, 0.5, 1.0, 3.0, 10.0] {
         let exact = c.growth(1.0 / (1.0 + z)).unwrap();
-        assert!((c.growth_cpt(z) / exact - 1.0).abs() < 0.02, "z = {z}");
+        assert!(
+            (c.growth_cpt(1.0 / (1.0 + z)).unwrap() / exact - 1.0).abs() < 0.02,
+            "z = {z}"
+        );
     }
 }

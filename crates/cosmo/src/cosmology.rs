@@ -260,7 +260,10 @@ impl Cosmology {
     ///
     /// Defined for z > −1 in the expanding era (always for z ≥ 0); `z = ∞` gives ∞. Outside
     /// that domain (z ≤ −1, NaN, or a = 1/(1+z) past the recollapse a_max) there is no
-    /// expanding background and 0 is returned.
+    /// expanding background and 0 is returned. Why not a `Result`: these four are total
+    /// functions for plotting and for the fits, and every physics caller passes a collapse
+    /// redshift that `seed_exact` (or `check_redshift`) has already validated — a z_c past
+    /// the recollapse has no seed, so it errors there first.
     pub fn e_of_z(&self, z: f64) -> f64 {
         self.e2_of_a(scale_factor_of_z(z)).map_or(0.0, f64::sqrt)
     }

@@ -81,21 +81,27 @@ impl Cosmology {
         Ok((-(3.0 * om / a + 2.0 * ok) + 5.0 * om / d) / (2.0 * b))
     }
 
-    /// The Carroll, Press & Turner (1992) fit quoted in App. B, normalised D → a:
-    /// D = (5/2) Ω_m(z)/(1+z) · {Ω_m(z)^{4/7} − Ω_Λ(z) + [1 + Ω_m(z)/2][1 + Ω_Λ(z)/70]}⁻¹.
+    /// The Carroll, Press & Turner (1992) fit quoted in App. B at scale factor `a` (the same
+    /// argument as [`Cosmology::growth`]), normalised D → a:
+    /// D = (5/2) a Ω_m(a) · {Ω_m(a)^{4/7} − Ω_Λ(a) + [1 + Ω_m(a)/2][1 + Ω_Λ(a)/70]}⁻¹.
     ///
     /// Validity: within ~2% of [`Cosmology::growth`] for flat cosmologies with Ω_m > 0.1 (the
-    /// paper's claim, tested); also applied with curvature (Ω_m(z), Ω_Λ(z) include it).
-    /// Domain as [`Cosmology::e_of_z`]: 0 is returned where there is no expanding background
-    /// (z ≤ −1, NaN, past the recollapse), and at z = ∞.
+    /// paper's claim, tested); also applied with curvature (Ω_m(a), Ω_Λ(a) include it).
+    ///
+    /// # Errors
+    /// As [`Cosmology::growth`]: [`CosmoError::InvalidParameter`] for a non-finite or
+    /// non-positive a, [`CosmoError::NotExpanding`] past the recollapse.
     #[doc(alias = "D_CPT")]
-    pub fn growth_cpt(&self, z: f64) -> f64 {
-        let a = scale_factor_of_z(z);
-        let (om, ol) = (self.omega_m_at(z), self.omega_lambda_at(z));
-        if !(a > 0.0 && om > 0.0) {
-            return 0.0;
+    pub fn growth_cpt(&self, a: f64) -> Result<f64, CosmoError> {
+        check_scale_factor(a)?;
+        if let Some(a_max) = self.max_scale_factor()
+            && a >= a_max
+        {
+            return Err(CosmoError::NotExpanding { a, a_max });
         }
-        2.5 * om * a / cpt_braces(om, ol)
+        let z = 1.0 / a - 1.0;
+        let (om, ol) = (self.omega_m_at(z), self.omega_lambda_at(z));
+        Ok(2.5 * om * a / cpt_braces(om, ol))
     }
 }
 

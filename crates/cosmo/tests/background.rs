@@ -158,8 +158,7 @@ fn eds_growth_is_the_scale_factor() {
     for a in [1e-4, 0.3, 1.0, 5.0] {
         assert!((c.growth(a).unwrap() / a - 1.0).abs() < 1e-13, "a = {a}");
         assert!((c.growth_rate(a).unwrap() - 1.0).abs() < 1e-13, "a = {a}");
-        let z = 1.0 / a - 1.0;
-        assert!((c.growth_cpt(z) / a - 1.0).abs() < 1e-13);
+        assert!((c.growth_cpt(a).unwrap() / a - 1.0).abs() < 1e-13);
     }
 }
 
@@ -180,18 +179,28 @@ fn cpt_fit_is_within_two_percent_for_flat_omega_m_above_0_1() {
     for om in [0.12, 0.2, 0.27, 0.5, 0.8, 1.0] {
         let c = flat(om);
         for z in [0.0, 0.5, 1.0, 3.0, 10.0] {
-            let exact = c.growth(1.0 / (1.0 + z)).unwrap();
-            let fit = c.growth_cpt(z);
+            let a = 1.0 / (1.0 + z);
+            let exact = c.growth(a).unwrap();
+            let fit = c.growth_cpt(a).unwrap();
             assert!(
                 (fit / exact - 1.0).abs() < CPT_TOL,
                 "Ω_m {om}, z {z}: {fit} vs {exact}"
             );
         }
     }
-    // Outside the expanding domain the fit gives 0, never NaN.
-    assert_eq!(Cosmology::wmap7().growth_cpt(-1.0), 0.0);
-    assert_eq!(Cosmology::wmap7().growth_cpt(f64::NAN), 0.0);
-    assert_eq!(Cosmology::wmap7().growth_cpt(f64::INFINITY), 0.0);
+    // Outside the expanding domain the fit is an error naming the scale factor, as the exact
+    // growth is, never NaN or a silent 0.
+    for a in [0.0, -1.0, f64::NAN, f64::INFINITY] {
+        assert!(matches!(
+            Cosmology::wmap7().growth_cpt(a),
+            Err(cosmo::CosmoError::InvalidParameter { .. })
+        ));
+    }
+    let closed = Cosmology::with_densities(2.0, 0.0).unwrap();
+    assert!(matches!(
+        closed.growth_cpt(3.0),
+        Err(cosmo::CosmoError::NotExpanding { .. })
+    ));
 }
 
 #[test]

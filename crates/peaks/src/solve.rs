@@ -59,7 +59,7 @@ impl GrowthChoice {
     /// D(z). Errors: the cosmology's (z not reached, …).
     pub fn growth(self, cosmo: &Cosmology, z: f64) -> Result<f64> {
         Ok(match self {
-            GrowthChoice::CarrollPressTurner => cosmo.growth_cpt(z),
+            GrowthChoice::CarrollPressTurner => cosmo.growth_cpt(1.0 / (1.0 + z))?,
             GrowthChoice::Exact => cosmo.growth(1.0 / (1.0 + z))?,
         })
     }

@@ -159,7 +159,8 @@ fn threshold_formula() {
     let m = camb_moments(1e12);
     let z = 2.0;
     let delta_c = cosmo::linear_collapse_threshold(&c, z).unwrap();
-    let want = c.growth_cpt(0.0) / c.growth_cpt(z) * delta_c / m.sigma0;
+    let want =
+        c.growth_cpt(1.0).unwrap() / c.growth_cpt(1.0 / (1.0 + z)).unwrap() * delta_c / m.sigma0;
     let got = threshold_height(&c, z, &m, GrowthChoice::CarrollPressTurner).unwrap();
     assert!((got / want - 1.0).abs() < 1e-14);
     // CPT fit vs exact growth: the paper quotes the fit to ~2% for Ω_m > 0.1.
