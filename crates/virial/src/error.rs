@@ -29,6 +29,24 @@ pub enum VirialError {
         /// 𝒰_vir^Λ.
         lambda_potential: f64,
     },
+    /// The virialized sphere would be no denser than the mean background at collapse
+    /// (Δ_c ≤ Ω_m(z_c), i.e. Δ relative to the mean ≤ 1): the energies balance only at a
+    /// radius R_vir/R_ta so large (an extremely concentrated final profile, such as Einasto
+    /// α = 1 at c = 1000 with R_vir/R_ta ≈ 245) that there is no collapsed halo. R_vir/R_ta > 1
+    /// itself is allowed: concentrated halos virialize beyond R_ta and stay overdense.
+    #[error(
+        "not a halo: the virial balance gives R_vir/R_ta = {radius_ratio:.4} and Δ_c = \
+         {delta_c:e}, no denser than the mean background (Ω_m(z_c) = {omega_m_at_collapse}); \
+         the final profile is too concentrated for this initial profile"
+    )]
+    NotOverdense {
+        /// R_vir/R_ta from eq:cubic_gen.
+        radius_ratio: f64,
+        /// Δ_c relative to critical (eq:delta_c_gen).
+        delta_c: f64,
+        /// Ω_m(z_c): Δ_c below it is below the mean density.
+        omega_m_at_collapse: f64,
+    },
     /// A fit used outside the cosmologies it was made for.
     #[error(
         "{fit} applies only to {valid}; this cosmology has Ω_k = {omega_k}, Ω_Λ = {omega_lambda}"

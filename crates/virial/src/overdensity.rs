@@ -11,7 +11,9 @@ use std::f64::consts::PI;
 /// In E-dS this is eq:delta_c, (3π/2)² (R_ta/R_vir)³ = 18π² for a top-hat.
 ///
 /// # Errors
-/// When the seed gives no turn-around or the arguments are out of range.
+/// When the seed gives no turn-around or the arguments are out of range;
+/// [`VirialError::NotOverdense`] when Δ_c ≤ Ω_m(z_c) (no denser than the mean background: not
+/// a halo).
 #[doc(alias = "Delta_c")]
 pub fn delta_c(
     cosmo: &Cosmology,
@@ -35,7 +37,16 @@ pub fn delta_c(
     }
     let a_c = 1.0 / (1.0 + z_c);
     let x_ta = cosmo::turnaround_radius(cosmo, seed)?;
-    Ok((a_c / (x_ta * radius_ratio)).powi(3) * cosmo.omega_m_at(z_c))
+    let omega_m_at_collapse = cosmo.omega_m_at(z_c);
+    let delta_c = (a_c / (x_ta * radius_ratio)).powi(3) * omega_m_at_collapse;
+    if delta_c <= omega_m_at_collapse {
+        return Err(VirialError::NotOverdense {
+            radius_ratio,
+            delta_c,
+            omega_m_at_collapse,
+        });
+    }
+    Ok(delta_c)
 }
 
 /// The standard top-hat Δ_c(z_c), relative to critical, for any (Ω_m, Ω_Λ, Ω_k): the exact

@@ -180,3 +180,26 @@ fn redshifts_without_a_collapse_are_errors() {
         })
     ));
 }
+
+/// What is physical at high concentration (issue 12): NFW at c = 30 virializes beyond its
+/// turn-around radius (R_vir/R_ta > 1) and is still a dense halo; Einasto α = 1 at c = 1000
+/// would balance at R_vir/R_ta ≈ 245, no denser than the background, and is refused.
+#[test]
+fn concentrated_final_profiles_beyond_turnaround_and_not_halos() {
+    let cosmo = Cosmology::wmap7();
+    let seed = cosmo::seed_exact(&cosmo, 0.0).unwrap();
+    let nfw = VirialEnergies::of(&profiles::Nfw::new(30.0).unwrap());
+    let ratio = radius_ratio(&cosmo, seed, &TurnaroundEnergies::TOP_HAT, &nfw).unwrap();
+    assert!(ratio > 1.0, "{ratio}");
+    let d = delta_c(&cosmo, 0.0, seed, ratio).unwrap();
+    assert!(d > cosmo.omega_m_at(0.0), "{d}");
+    let einasto = VirialEnergies::of(&profiles::Einasto::new(1.0, 1000.0).unwrap());
+    let ratio = radius_ratio(&cosmo, seed, &TurnaroundEnergies::TOP_HAT, &einasto).unwrap();
+    // Δ_c = (a_c/(𝔛_ta ρ))³ Ω_m(z_c) (eq:delta_c_gen) falls below Ω_m(z_c) once ρ > 1/𝔛_ta.
+    let x_ta = cosmo::turnaround_radius(&cosmo, seed).unwrap();
+    assert!(ratio * x_ta > 1.0, "{ratio}");
+    assert!(matches!(
+        delta_c(&cosmo, 0.0, seed, ratio),
+        Err(VirialError::NotOverdense { .. })
+    ));
+}
