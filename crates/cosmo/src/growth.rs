@@ -12,7 +12,7 @@
 //! assert!((c.growth(0.5).unwrap() - 0.5).abs() < 1e-14); // D = a in E-dS
 //! ```
 
-use crate::cosmology::{Cosmology, check_scale_factor, scale_factor_of_z};
+use crate::cosmology::{Cosmology, check_scale_factor};
 use crate::error::CosmoError;
 use numerics::adaptive;
 
