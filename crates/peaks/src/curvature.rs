@@ -11,8 +11,9 @@ use std::f64::consts::PI;
 
 /// Below this x, f(x) comes from its Taylor series (the closed form cancels: f ~ 0.0756 x⁸).
 const F_SERIES_BELOW: f64 = 0.6;
-/// Taylor coefficients of f(x) in x⁸, x¹⁰, …, x³⁸ (derived symbolically from eq. A15;
-/// the first omitted term is < 1e-15 of the sum for x < 0.6).
+/// Taylor coefficients of f(x) in x⁸, x¹⁰, …, x³⁸ (80-digit mpmath Taylor expansion of
+/// eq. A15, `scripts/curvature_series.py`; the first omitted term is < 1e-15 of the sum for
+/// x < 0.6).
 const F_SERIES: [f64; 16] = [
     0.07560375282943697,
     -0.04725234551839811,

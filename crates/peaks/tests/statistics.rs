@@ -21,7 +21,8 @@ const TOTAL_DENSITY_TOL: f64 = 1e-10;
 
 #[test]
 fn theta_matches_mpmath_reference_values() {
-    // (γ, γν, θ) from mpmath.quad at 25 digits
+    // (γ, γν, θ) from mpmath.quad at 25 digits; `stats(γ, γν)` in
+    // scripts/peak_curvature_reference.py reproduces them (40 digits).
     let cases = [
         (0.38, 0.5, 1.887_155_819_144_752_8),
         (0.7, 6.0, 0.262_236_838_645_305_2),
