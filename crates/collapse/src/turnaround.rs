@@ -148,16 +148,23 @@ impl<'a> AnalyticCollapse<'a> {
                 central_ratio: self.central_ratio,
             });
         }
-        let estimate = ENERGY_RULE.integrate(TAIL_BELOW, 1.0, integrands)?;
+        // Over (0, 1), with the power law below TAIL_BELOW: the rule then sees the x^q end-point
+        // behaviour at 0, where tanh-sinh converges fastest (on [TAIL_BELOW, 1] the branch
+        // point 1e-20 outside the end would slow it down).
+        let estimate = ENERGY_RULE.integrate(0.0, 1.0, |x| {
+            if x >= TAIL_BELOW {
+                return integrands(x);
+            }
+            let r = x / TAIL_BELOW;
+            Ok([0, 1, 2].map(|i| at_tail[i] * r.powf(exponents[i])))
+        })?;
         if !estimate.converged {
             return Err(CollapseError::NoConvergence {
                 what: "turn-around energy",
                 difference: estimate.change,
             });
         }
-        // ∫₀^{x_t} f(x_t)(x/x_t)^q dx = f(x_t) x_t/(q + 1).
-        let values =
-            [0, 1, 2].map(|i| estimate.value[i] + at_tail[i] * TAIL_BELOW / (exponents[i] + 1.0));
+        let values = estimate.value;
         Ok(TurnaroundEnergies {
             potential: 5.0 * values[0],
             kinetic: 5.0 * values[1],
