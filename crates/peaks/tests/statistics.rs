@@ -21,7 +21,8 @@ const TOTAL_DENSITY_TOL: f64 = 1e-10;
 
 #[test]
 fn theta_matches_mpmath_reference_values() {
-    // (γ, γν, θ) from mpmath.quad at 25 digits
+    // (γ, γν, θ) from mpmath.quad at 25 digits; `stats(γ, γν)` in
+    // scripts/peak_curvature_reference.py reproduces them (40 digits).
     let cases = [
         (0.38, 0.5, 1.887_155_819_144_752_8),
         (0.7, 6.0, 0.262_236_838_645_305_2),
@@ -159,7 +160,8 @@ fn threshold_formula() {
     let m = camb_moments(1e12);
     let z = 2.0;
     let delta_c = cosmo::linear_collapse_threshold(&c, z).unwrap();
-    let want = c.growth_cpt(0.0) / c.growth_cpt(z) * delta_c / m.sigma0;
+    let want =
+        c.growth_cpt(1.0).unwrap() / c.growth_cpt(1.0 / (1.0 + z)).unwrap() * delta_c / m.sigma0;
     let got = threshold_height(&c, z, &m, GrowthChoice::CarrollPressTurner).unwrap();
     assert!((got / want - 1.0).abs() < 1e-14);
     // CPT fit vs exact growth: the paper quotes the fit to ~2% for Ω_m > 0.1.
