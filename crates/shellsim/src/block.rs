@@ -321,27 +321,19 @@ impl BlockSystem {
         (f64::from_bits(speed), level)
     }
 
-    /// Drift of the shells of rank lo..hi by `delta`, with reflection at r̃_in.
-    ///
-    /// The drift itself is a plain vectorised loop; the rare reflections are counted there
-    /// and fixed afterwards.
+    /// Drift of the shells of rank lo..hi by `delta`, with the inner sphere
+    /// ([`Dynamics::reflect`]): one branch-free, vectorised loop.
     fn drift(&mut self, lo: usize, hi: usize, delta: f64) {
-        let rin = self.dynamics.inner_radius;
-        let mut below = 0u64;
+        let d = self.dynamics;
+        let mut hits = 0u64;
         let (radius, velocity) = (&mut self.radius[lo..hi], &mut self.velocity[lo..hi]);
-        for (r, &v) in radius.iter_mut().zip(velocity.iter()) {
-            *r += v * delta;
-            below += u64::from(*r < rin);
+        for (r, v) in radius.iter_mut().zip(velocity.iter_mut()) {
+            let (x, u, hit) = d.reflect(*r, *r + *v * delta, *v);
+            *r = x;
+            *v = u;
+            hits += u64::from(hit);
         }
-        if below > 0 {
-            for (r, v) in radius.iter_mut().zip(velocity.iter_mut()) {
-                if *r < rin {
-                    *r = 2.0 * rin - *r;
-                    *v = -*v;
-                }
-            }
-            self.counts.reflections += below;
-        }
+        self.counts.reflections += hits;
     }
 
     /// Restores the radius order of the ranks below `hi`; each adjacent exchange is a

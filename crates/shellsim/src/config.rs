@@ -56,7 +56,16 @@ pub struct ShellConfig {
     /// ε, the floor added to |ṽ| and |ã| in Δt̃_v and Δt̃_a (paper units; not given in the
     /// paper, 10⁻¹⁰ here: far below every |ṽ|, |ã| of a collapsing sphere).
     pub epsilon: f64,
-    /// r̃_in = r_in/R₀, the reflecting inner sphere (paper: 0.01). In (0, 1).
+    /// f = R_in/𝔛_c, the reflecting inner sphere (paper: 0.01) as a fraction of 𝔛_c, the
+    /// outer shell's radius when the centre collapses (the orbit with seed central_ratio·seed;
+    /// at t_ta where that comes later). In (0, 1).
+    ///
+    /// App. C puts the sphere at 0.01 R₀, R₀ the outer radius at its start t₀, which depends
+    /// on the start and on N; 𝔛_c is what R₀ tends to as the innermost shell nears the centre
+    /// (𝔛(t₀) = 𝔛_c within 2 % on the central-ratio-3 power law at N = 10⁴), so the default
+    /// reproduces the paper's runs, and the same sphere is used from an early start and for
+    /// every N. The sphere reflects shells that fall onto it; a shell inside it (at an early
+    /// start all shells may be) moves out freely and is turned back where it would move in.
     pub inner_radius: f64,
     /// Global (paper) or block time steps.
     pub steps: StepScheme,
@@ -75,12 +84,13 @@ pub struct ShellConfig {
     /// Initial shell indices (0 = innermost, N − 1 = outermost) whose radius, velocity and
     /// enclosed mass are recorded at every energy sample (fig:example).
     pub record_shells: Vec<usize>,
-    /// w, the thickness of every shell in r̃ = r/R₀ for the thick-shell softening of App. C
+    /// w, the thickness of every shell in units of 𝔛_c (as `inner_radius`) for the
+    /// thick-shell softening of App. C
     /// ("soften", after Lu et al. 2006): each shell's mass is spread uniformly over a width w,
     /// so crossing shells overlap gradually and the force changes smoothly. A fixed width
     /// (not a fraction of r̃) keeps the pair energy symmetric in the two shells, see the
-    /// `soften` module. 0 (default, the paper's results): thin shells. In [0, r̃_in], so
-    /// that w ≪ r̃ everywhere; global steps only.
+    /// `soften` module. 0 (default, the paper's results): thin shells. In [0, inner_radius],
+    /// so that w ≪ r̃ everywhere; global steps only.
     pub softening: f64,
     /// n_cross, the steps per overlap of a crossing pair with softening: the step is also
     /// at most Δt̃_cross = 2w/(n_cross max|Δu|) over overlapping and adjacent pairs (the
@@ -125,8 +135,8 @@ impl ShellConfig {
     ///
     /// # Errors
     /// [`ShellError::InvalidConfig`] for a shell count below 2 or above 2³¹ − 1, a safety
-    /// factor, ε, tolerance, n_cross or interval that is not finite and positive, r̃_in outside
-    /// (0, 1), a softening outside [0, r̃_in] or softening with block steps;
+    /// factor, ε, tolerance, n_cross or interval that is not finite and positive, `inner_radius`
+    /// outside (0, 1), a softening outside [0, `inner_radius`] or softening with block steps;
     /// [`ShellError::RecordedShellOutOfRange`] for a recorded
     /// index ≥ N.
     pub fn validate(&self) -> Result<(), ShellError> {
@@ -158,14 +168,14 @@ impl ShellConfig {
             return Err(ShellError::InvalidConfig {
                 name: "inner_radius",
                 value: self.inner_radius,
-                allowed: "0 < r_in < 1 (units of the outer radius R0)",
+                allowed: "0 < r_in < 1 (units of the outer radius at the centre's collapse)",
             });
         }
         if !(self.softening >= 0.0 && self.softening <= self.inner_radius) {
             return Err(ShellError::InvalidConfig {
                 name: "softening",
                 value: self.softening,
-                allowed: "0 <= w <= inner_radius (units of R0)",
+                allowed: "0 <= w <= inner_radius",
             });
         }
         if self.softening > 0.0 && self.steps == StepScheme::Block {

@@ -28,15 +28,29 @@ pub enum ShellError {
     /// The paper's start time t₀ (eq:t0_in with eq:t0_out) does not exist: the innermost shell
     /// is still outside the inner sphere when the outer shell turns around.
     #[error(
-        "no start time t0: the innermost shell (x = {x_inner}) is at r/R0 = {radius_at_turnaround} > r_in = {inner_radius} when the outer shell turns around (no crossing before turn-around; use an early start)"
+        "no start time t0: the innermost shell (x = {x_inner}) is at X = {radius_at_turnaround} > R_in = {sphere_radius} when the outer shell turns around (no crossing before turn-around; use an early start)"
     )]
     NoCrossingStart {
         /// Initial coordinate x of the innermost shell, N^{-1/3} (eq:initial_z).
         x_inner: f64,
-        /// Its radius in units of the outer shell's at the outer turn-around.
+        /// Its radius at the outer turn-around (or at its own collapse), units of 𝔛.
         radius_at_turnaround: f64,
-        /// r̃_in.
-        inner_radius: f64,
+        /// R_in, the inner sphere in units of 𝔛.
+        sphere_radius: f64,
+    },
+    /// The paper's start time t₀ does not exist because the innermost shell turns around
+    /// inside the inner sphere (its turn-around radius x_0·𝔵_TA ≤ R_in): more shells or a
+    /// smaller [`crate::ShellConfig::inner_radius`] give one, an early start runs anyway.
+    #[error(
+        "no start time t0: the innermost shell (x = {x_inner}) turns around at X = {turnaround_radius}, inside the inner sphere R_in = {sphere_radius} (use a smaller inner_radius or an early start)"
+    )]
+    TurnsAroundInsideSphere {
+        /// Initial coordinate x of the innermost shell, N^{-1/3} (eq:initial_z).
+        x_inner: f64,
+        /// Its turn-around radius, units of 𝔛.
+        turnaround_radius: f64,
+        /// R_in, the inner sphere in units of 𝔛.
+        sphere_radius: f64,
     },
     /// The requested start time lies outside the window where the non-linear theory holds.
     #[error(

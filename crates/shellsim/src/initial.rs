@@ -10,13 +10,22 @@
 //! velocity ±(x_j/𝔛_0)√(d𝔵/dt̃)² (eq:v0_initial, with the curvature term kept; + before the
 //! shell's own turn-around, − after).
 //!
-//! Start time ([`StartRule`]): the paper's t₀ solves eq:t0_in = eq:t0_out, i.e. the innermost
-//! shell, falling in after its turn-around, is at r̃ = r̃_in while the outer shell is at 𝔛_0;
-//! its velocity is then reflected (it bounces off the inner sphere). t₀ exists iff the
-//! innermost shell is inside r̃_in (or collapsed) by the outer turn-around t_ta. Otherwise
-//! (no crossing before turn-around) the run starts when the background has scale factor
-//! a_start (default 10⁻³), where every shell is still expanding and the same orbits give the
-//! state.
+//! The inner sphere ([`crate::ShellConfig::inner_radius`]) has a fixed radius R_in = f·𝔛_c in
+//! the units of 𝔛 (r = 𝔛 R_i/a_i), whatever the start: 𝔛_c is the outer shell's radius at
+//! t_c, the collapse time of the centre (the orbit with seed central_ratio·seed), or at t_ta
+//! where the centre collapses later (no crossing). App. C sets r̃_in = 0.01 in units of R₀,
+//! the outer radius at its t₀; that t₀ depends on N (through x_0) and tends to t_c as x_0
+//! falls, and 𝔛(t₀) = 𝔛_c within 2 % for the central-ratio-3 power law at N = 10⁴ (9 % for a
+//! 10⁹ M_⊙/h peak, 24 % for a 10¹⁵ M_⊙/h one). In code units r̃_in = R_in/𝔛_0.
+//!
+//! Start time ([`StartRule`]): the paper's t₀ solves eq:t0_in = eq:t0_out with the fixed
+//! R_in, i.e. the innermost shell, falling in after its turn-around, is at R_in while the
+//! outer shell is at 𝔛_0; its velocity is then reflected (it bounces off the inner sphere).
+//! t₀ exists iff the innermost shell turns around outside R_in and is back inside it (or
+//! collapsed) by the outer turn-around t_ta. Otherwise the run starts when the background
+//! has scale factor a_start (default 10⁻³), where every shell is still expanding and the
+//! same orbits give the state; shells may then start inside the inner sphere, which only
+//! stops inward motion (see [`crate::ShellConfig::inner_radius`]).
 
 use cosmo::{Cosmology, ShellOrbit};
 use profiles::InitialProfile;
@@ -49,6 +58,9 @@ pub struct StartState {
     /// 𝔛_ta, the outer shell's turn-around radius (eq:cubic_ta).
     #[doc(alias = "X_ta")]
     pub turnaround_radius: f64,
+    /// r̃_in = R_in/𝔛_0, the reflecting inner sphere in code units (r/R₀); may exceed the
+    /// innermost shells' radii at an early start.
+    pub inner_radius: f64,
 }
 
 /// The initial state: radii r̃ (ascending), velocities u = dr̃/dt̃ and the start.
@@ -84,16 +96,35 @@ fn orbit_radius(orbit: &ShellOrbit, t: f64) -> Result<(f64, bool), ShellError> {
     Ok((orbit.radius_at_angle(psi), psi > std::f64::consts::PI))
 }
 
+/// 𝔛_c, the outer orbit's radius at min(t_c(centre), t_ta): the unit of the inner sphere.
+pub(crate) fn collapse_radius(
+    cosmo: &Cosmology,
+    profile: &dyn InitialProfile,
+    seed: f64,
+    outer: &ShellOrbit,
+) -> Result<f64, ShellError> {
+    let ratio = profile.central_ratio();
+    if !(ratio.is_finite() && ratio > 0.0) {
+        return Err(ShellError::BadProfile {
+            x: 0.0,
+            shape: ratio,
+        });
+    }
+    let centre = ShellOrbit::new(cosmo, ratio * seed)?;
+    let t = centre.collapse_time().min(outer.turnaround_time());
+    Ok(orbit_radius(outer, t)?.0)
+}
+
 /// Solves eq:t0_in with eq:t0_out for (t₀, 𝔛_0), or says why there is no solution.
 ///
-/// With the innermost orbit at x_0 and the outer orbit, f(t) = 𝔵_in(t)·x_0 − r̃_in·𝔛(t)
-/// decreases on the innermost shell's infall (𝔵_in falls, the outer 𝔛 grows until t_ta), so
-/// t₀ is bracketed by [t_TA,in, min(t_c,in, t_ta)] and found by Brent's method.
+/// With the innermost orbit at x_0 and the inner sphere at R_in (units of 𝔛), f(t) =
+/// 𝔵_in(t)·x_0 − R_in decreases on the innermost shell's infall, so t₀ is bracketed by
+/// [t_TA,in, min(t_c,in, t_ta)] and found by Brent's method.
 fn bounce_time(
     inner: &ShellOrbit,
     outer: &ShellOrbit,
     x_inner: f64,
-    inner_radius: f64,
+    sphere: f64,
 ) -> Result<(f64, f64), ShellError> {
     let t_ta = outer.turnaround_time();
     let lo = inner.turnaround_time();
@@ -102,8 +133,7 @@ fn bounce_time(
     let f = |t: f64| -> f64 {
         let value = (|| -> Result<f64, ShellError> {
             let (x_in, _) = orbit_radius(inner, t)?;
-            let (x_out, _) = orbit_radius(outer, t)?;
-            Ok(x_in * x_inner - inner_radius * x_out)
+            Ok(x_in * x_inner - sphere)
         })();
         match value {
             Ok(v) => v,
@@ -117,12 +147,19 @@ fn bounce_time(
     if let Some(e) = failure.take() {
         return Err(e);
     }
+    let apex = inner.turnaround_radius() * x_inner;
+    if lo < hi && apex <= sphere {
+        return Err(ShellError::TurnsAroundInsideSphere {
+            x_inner,
+            turnaround_radius: apex,
+            sphere_radius: sphere,
+        });
+    }
     if lo >= hi || at_hi > 0.0 {
-        let (x_out, _) = orbit_radius(outer, hi)?;
         return Err(ShellError::NoCrossingStart {
             x_inner,
-            radius_at_turnaround: (at_hi + inner_radius * x_out) / x_out,
-            inner_radius,
+            radius_at_turnaround: at_hi + sphere,
+            sphere_radius: sphere,
         });
     }
     let mut convergency = roots::SimpleConvergency {
@@ -148,11 +185,12 @@ pub(crate) fn initial_state(
     profile: &dyn InitialProfile,
     seed: f64,
     count: usize,
-    inner_radius: f64,
+    inner_fraction: f64,
     rule: StartRule,
 ) -> Result<InitialState, ShellError> {
     let outer = ShellOrbit::new(cosmo, seed)?;
     let t_ta = outer.turnaround_time();
+    let sphere = inner_fraction * collapse_radius(cosmo, profile, seed, &outer)?;
     let x_first = shell_coordinate(0, count);
     let inner = shell_orbit(cosmo, profile, seed, x_first)?;
     let early = |t: f64| -> Result<(StartKind, f64, f64), ShellError> {
@@ -168,13 +206,15 @@ pub(crate) fn initial_state(
     };
     let (kind, t0, x0) = match rule {
         StartRule::Paper => {
-            let (t, x) = bounce_time(&inner, &outer, x_first, inner_radius)?;
+            let (t, x) = bounce_time(&inner, &outer, x_first, sphere)?;
             (StartKind::Bounce, t, x)
         }
         StartRule::Auto { early_scale_factor } => {
-            match bounce_time(&inner, &outer, x_first, inner_radius) {
+            match bounce_time(&inner, &outer, x_first, sphere) {
                 Ok((t, x)) => (StartKind::Bounce, t, x),
-                Err(ShellError::NoCrossingStart { .. }) => early(cosmo.age(early_scale_factor)?)?,
+                Err(
+                    ShellError::NoCrossingStart { .. } | ShellError::TurnsAroundInsideSphere { .. },
+                ) => early(cosmo.age(early_scale_factor)?)?,
                 Err(e) => return Err(e),
             }
         }
@@ -203,17 +243,20 @@ pub(crate) fn initial_state(
         })
         .collect::<Result<_, _>>()?;
     let (mut radius, mut velocity): (Vec<f64>, Vec<f64>) = states.into_iter().unzip();
+    let inner_radius = sphere / x0;
     if kind == StartKind::Bounce {
         // eq:t0_in puts the innermost shell on the inner sphere, just bouncing (App. C).
         radius[0] = radius[0].max(inner_radius);
         velocity[0] = velocity[0].abs();
     }
-    if let Some(j) = radius.iter().position(|&r| r < inner_radius) {
+    // Shells inside the sphere at an early start are still expanding; one falling there has
+    // passed its turn-around inside it, after the innermost shell's arrival.
+    if let Some(j) = (0..count).find(|&j| radius[j] < inner_radius && velocity[j] < 0.0) {
         return Err(ShellError::InvalidStart {
             h0_t: t0,
             turnaround_time: t_ta,
             reason: format!(
-                "shell {j} is inside the inner sphere (r/R0 = {} < {inner_radius})",
+                "shell {j} is falling inside the inner sphere (r/R0 = {} < {inner_radius})",
                 radius[j]
             ),
         });
@@ -235,6 +278,7 @@ pub(crate) fn initial_state(
             outer_radius: x0,
             turnaround_time: t_ta,
             turnaround_radius: outer.turnaround_radius(),
+            inner_radius,
         },
     })
 }

@@ -30,7 +30,7 @@ pub(crate) struct Dynamics {
     pub grav: f64,
     /// Ω_Λ: the outward Λ acceleration Ω_Λ r̃.
     pub lambda: f64,
-    /// r̃_in, the radius of the reflecting inner sphere.
+    /// r̃_in, the radius of the reflecting inner sphere (see [`Dynamics::reflect`]).
     pub inner_radius: f64,
     /// Δm̃ = 1/N.
     pub shell_mass: f64,
@@ -46,6 +46,21 @@ impl Dynamics {
     pub(crate) fn gravity(&self, count: f64, r: f64) -> (f64, f64) {
         let inv = 1.0 / r;
         (self.grav * count * inv * inv, inv)
+    }
+
+    /// The drift r̃ → `x` with velocity `u` (sign only) from `r`, with the inner sphere:
+    /// the new radius and velocity and whether the shell was reflected. A shell that would
+    /// end inside r̃_in moving inward is mirrored: about r̃_in when it came from outside (a
+    /// bounce, App. C), about its old radius when it was already inside (an early start puts
+    /// shells there: they move out freely but are never let fall in). Branch-free.
+    #[inline(always)]
+    pub(crate) fn reflect(&self, r: f64, x: f64, u: f64) -> (f64, f64, bool) {
+        let rin = self.inner_radius;
+        let hit = x < rin && u < 0.0;
+        let pivot = r.min(rin);
+        let x = if hit { 2.0 * pivot - x } else { x };
+        let u = if hit { -u } else { u };
+        (x, u, hit)
     }
 
     /// Acceleration du/dt̃ of the shell of rank `rank` at radius `r` (eq:eom_appendix).
@@ -256,7 +271,6 @@ impl ShellArrays {
         events: &mut EventCounts,
     ) -> StepMaxima {
         let half = 0.5 * dt;
-        let rin = dynamics.inner_radius;
         for ((r, v), &g) in self
             .radius
             .iter_mut()
@@ -264,15 +278,10 @@ impl ShellArrays {
             .zip(&self.accel)
         {
             let vh = *v + g * half;
-            let x = *r + vh * dt;
-            if x < rin {
-                *r = 2.0 * rin - x;
-                *v = -vh;
-                events.reflections += 1;
-            } else {
-                *r = x;
-                *v = vh;
-            }
+            let (x, vh, hit) = dynamics.reflect(*r, *r + vh * dt, vh);
+            *r = x;
+            *v = vh;
+            events.reflections += u64::from(hit);
         }
         self.descents.scan_all(&self.radius, BLOCK);
         let mut payload = (&mut self.velocity[..], &mut self.id[..]);
@@ -367,8 +376,6 @@ fn kdk_block(
     half: f64,
     d: &Dynamics,
 ) -> PassStats {
-    let two_rin = 2.0 * d.inner_radius;
-    let rin = d.inner_radius;
     let lam = d.lambda;
     // Maxima of non-negative floats as the maxima of their bit patterns, as in `max_abs`
     // (a NaN would win and propagate).
@@ -383,10 +390,7 @@ fn kdk_block(
         .zip(first..)
     {
         let vh = *v + *g * half;
-        let x = *r + vh * dt;
-        let hit = x < rin;
-        let x = if hit { two_rin - x } else { x };
-        let vh = if hit { -vh } else { vh };
+        let (x, vh, hit) = d.reflect(*r, *r + vh * dt, vh);
         reflections += u64::from(hit);
         let (gg, inv) = d.gravity(f64::from(count), x);
         let gn = lam * x - gg;

@@ -8,7 +8,8 @@
 //! reflections) and chosen shell histories; [`simulate_many`] runs a sweep on all cores;
 //! [`ShellIntegrator`] exposes the global-step integrator for stepping by hand;
 //! [`ShellConfig::softening`] gives the shells a thickness that smooths crossings (App. C,
-//! "soften").
+//! "soften"); [`simulate_with_estimate`] and [`refine`] add companion runs and a Richardson
+//! estimate of the converged energies and of the run's error (the `convergence` module).
 //!
 //! ```
 //! use shellsim::{ShellConfig, StartKind, StartRule, simulate};
@@ -25,6 +26,7 @@
 
 mod block;
 mod config;
+mod convergence;
 mod error;
 mod initial;
 mod integrator;
@@ -37,6 +39,10 @@ mod system;
 
 pub use collapse::TurnaroundEnergies;
 pub use config::{ShellConfig, StartRule, StepScheme};
+pub use convergence::{
+    ConvergenceEstimate, Estimate, EstimatedRun, Orders, RefineOptions, RefineStop, Refined,
+    Resolution, Sample, companion_configs, refine, simulate_with_estimate,
+};
 pub use error::ShellError;
 pub use initial::{StartKind, StartState};
 pub use run::{EnergySample, FinalShells, ShellRun, ShellTrack, TrackPoint, simulate};

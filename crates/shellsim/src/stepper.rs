@@ -62,7 +62,9 @@ impl ShellIntegrator {
     ///
     /// # Errors
     /// [`ShellError::InvalidConfig`] for bad settings, fewer than 2 shells, lengths that
-    /// differ, a non-finite value, a radius inside r̃_in or a start not before the end.
+    /// differ, a non-finite value, a radius not above 0 or a start not before the end. The inner
+    /// sphere is `start.inner_radius`, the softening width `config.softening` in units of
+    /// `start.inner_radius / config.inner_radius` (r̃ per unit of 𝔛_c).
     pub fn from_state(
         cosmo: &Cosmology,
         start: StartState,
@@ -85,17 +87,17 @@ impl ShellIntegrator {
         if velocity.len() != radius.len() {
             return bad("velocity.len", velocity.len() as f64, "the number of radii");
         }
-        if let Some(&r) = radius
-            .iter()
-            .find(|r| !(r.is_finite() && **r >= config.inner_radius))
-        {
-            return bad("radius", r, "finite and >= inner_radius");
+        if let Some(&r) = radius.iter().find(|r| !(r.is_finite() && **r > 0.0)) {
+            return bad("radius", r, "finite and > 0");
         }
         if let Some(&v) = velocity.iter().find(|v| !v.is_finite()) {
             return bad("velocity", v, "finite");
         }
         if !(start.outer_radius.is_finite() && start.outer_radius > 0.0) {
             return bad("start.outer_radius", start.outer_radius, "finite and > 0");
+        }
+        if !(start.inner_radius.is_finite() && start.inner_radius > 0.0) {
+            return bad("start.inner_radius", start.inner_radius, "finite and > 0");
         }
         if start.time.partial_cmp(&start.turnaround_time) != Some(std::cmp::Ordering::Less) {
             return bad("start.time", start.time, "before start.turnaround_time");
@@ -122,9 +124,10 @@ impl ShellIntegrator {
         let dynamics = Dynamics {
             grav: om / (2.0 * start.outer_radius.powi(3) * n as f64),
             lambda: cosmo.omega_lambda(),
-            inner_radius: config.inner_radius,
+            inner_radius: start.inner_radius,
             shell_mass: 1.0 / n as f64,
-            softening: config.softening,
+            // w is in units of 𝔛_c like the sphere's fraction: r̃_in/f = 𝔛_c/𝔛_0.
+            softening: config.softening * start.inner_radius / config.inner_radius,
         };
         let rule = StepRule {
             dyn_factor: config.safety_dyn * std::f64::consts::FRAC_PI_2,
@@ -132,7 +135,8 @@ impl ShellIntegrator {
             safety_a: config.safety_a,
             epsilon: config.epsilon * 0.5 * om,
             crossing: if config.softening > 0.0 {
-                2.0 * config.softening / config.crossing_steps
+                2.0 * config.softening * start.inner_radius
+                    / (config.inner_radius * config.crossing_steps)
             } else {
                 0.0
             },

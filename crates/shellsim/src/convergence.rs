@@ -1,0 +1,531 @@
+//! Convergence estimates of a shell run (issue 13): from companion runs at half the shells
+//! and at twice the safety factor, a Richardson estimate of the converged turn-around
+//! energies 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ and of the run's own error, per resolution parameter.
+//!
+//! A run at N shells and safety factor c (all three of c_dyn, c_v, c_a) has errors that go as
+//! a_N/N^p (the equal-mass binning of eq:m0_initial, p = 1: the right-end sums of eq:u_ta_sim)
+//! and a_c·c^q (the KDK leapfrog, q = 2). Varying each alone, N → N' < N and c → c' > c,
+//!
+//! ```text
+//! E_N = (Q(N') − Q(N)) / ((N/N')^p − 1),   E_c = (Q(c') − Q(c)) / ((c'/c)^q − 1),
+//! Q∞ ≈ Q − E_N − E_c,   |Q − Q∞| ≲ |E_N| + |E_c|.
+//! ```
+//!
+//! [`ConvergenceEstimate::combine`] is the pure combination of three results ([`Sample`]s),
+//! so the runs may be made anywhere (separate keyed points of a sweep);
+//! [`simulate_with_estimate`] makes the two companions itself (on the rayon pool) and
+//! [`refine`] doubles the resolution that dominates the error until a tolerance or a cap.
+//! Any function of the energies (R_vir/R_ta, Δ_c) gets its estimate from
+//! [`ConvergenceEstimate::quantity`], which applies the same combination to its values on the
+//! three runs.
+//!
+//! ```
+//! use shellsim::{ConvergenceEstimate, Sample, TurnaroundEnergies};
+//! let e = |u: f64| TurnaroundEnergies { potential: u, kinetic: 0.1, lambda_potential: 0.9 };
+//! // 𝒰 = 2 + 1/N + 10c²: runs at (1000, 0.01), (500, 0.01) and (1000, 0.02).
+//! let q = |n: f64, c: f64| 2.0 + 1.0 / n + 10.0 * c * c;
+//! let est = ConvergenceEstimate::combine(
+//!     Sample { energies: e(q(1000.0, 0.01)), count: 1000, safety: 0.01 },
+//!     Sample { energies: e(q(500.0, 0.01)), count: 500, safety: 0.01 },
+//!     Sample { energies: e(q(1000.0, 0.02)), count: 1000, safety: 0.02 },
+//!     Default::default(),
+//! )
+//! .unwrap();
+//! let u = est.potential();
+//! assert!((u.extrapolated() - 2.0).abs() < 1e-12);
+//! assert!((u.shells_error - 1e-3).abs() < 1e-12 && (u.step_error - 1e-3).abs() < 1e-12);
+//! ```
+
+use collapse::TurnaroundEnergies;
+use cosmo::Cosmology;
+use profiles::InitialProfile;
+use rayon::prelude::*;
+
+use crate::{ShellConfig, ShellError, ShellRun, simulate};
+
+/// The resolution parameters whose error is estimated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Resolution {
+    /// N_shells, the mass binning.
+    Shells,
+    /// The safety factors c_dyn = c_v = c_a, the time step.
+    Step,
+}
+
+/// Orders of the error in each resolution parameter: error ∝ N^{−shells} and ∝ c^{step}.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Orders {
+    /// p: the mass binning is first order in 1/N (the right-end sums over equal-mass shells;
+    /// measured 1.0 in the no-crossing regime, see the crate's tests).
+    pub shells: f64,
+    /// q: the KDK leapfrog is second order in the safety factor (measured 2.0 without
+    /// crossings).
+    pub step: f64,
+}
+
+impl Default for Orders {
+    fn default() -> Self {
+        Orders {
+            shells: 1.0,
+            step: 2.0,
+        }
+    }
+}
+
+/// The result of one run as the estimate needs it: its energies and its resolution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sample {
+    /// 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ of the run.
+    pub energies: TurnaroundEnergies,
+    /// N_shells of the run.
+    pub count: usize,
+    /// Its safety factor c (c_dyn = c_v = c_a).
+    pub safety: f64,
+}
+
+impl Sample {
+    /// The sample of a finished run made with `config` (its c_dyn stands for all three
+    /// safety factors, which the companions scale together).
+    pub fn of(run: &ShellRun, config: &ShellConfig) -> Sample {
+        Sample {
+            energies: run.energies,
+            count: config.count,
+            safety: config.safety_dyn,
+        }
+    }
+}
+
+/// The estimate for one quantity Q of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Estimate {
+    /// Q of the run itself.
+    pub value: f64,
+    /// E_N, the signed error of Q from the mass binning (Q − Q(N → ∞)).
+    pub shells_error: f64,
+    /// E_c, the signed error of Q from the time step (Q − Q(c → 0)).
+    pub step_error: f64,
+}
+
+impl Estimate {
+    /// Q∞ = Q − E_N − E_c, the Richardson estimate of the converged value.
+    pub fn extrapolated(&self) -> f64 {
+        self.value - self.shells_error - self.step_error
+    }
+
+    /// |E_N| + |E_c|, the estimated error of the run (a bound when the two have opposite
+    /// signs).
+    pub fn error(&self) -> f64 {
+        self.shells_error.abs() + self.step_error.abs()
+    }
+
+    /// [`Estimate::error`] over |Q∞| (infinite where Q∞ = 0).
+    pub fn relative_error(&self) -> f64 {
+        self.error() / self.extrapolated().abs()
+    }
+
+    /// The parameter with the larger error (the step on a tie).
+    pub fn dominant(&self) -> Resolution {
+        if self.shells_error.abs() > self.step_error.abs() {
+            Resolution::Shells
+        } else {
+            Resolution::Step
+        }
+    }
+}
+
+/// The convergence estimate of a run: its result and its two companions'.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConvergenceEstimate {
+    /// The run at (N, c).
+    pub run: Sample,
+    /// The companion with fewer shells, (N' < N, c).
+    pub fewer_shells: Sample,
+    /// The companion with a larger safety factor, (N, c' > c).
+    pub larger_step: Sample,
+    /// The orders assumed.
+    pub orders: Orders,
+}
+
+impl ConvergenceEstimate {
+    /// Combines a run with its two companions (see the module documentation).
+    ///
+    /// # Errors
+    /// [`ShellError::InvalidConfig`] naming the companion when `fewer_shells` does not have
+    /// fewer shells at the same safety factor, `larger_step` the same shells at a larger
+    /// safety factor, an order is not finite and positive, or an energy is not finite.
+    pub fn combine(
+        run: Sample,
+        fewer_shells: Sample,
+        larger_step: Sample,
+        orders: Orders,
+    ) -> Result<ConvergenceEstimate, ShellError> {
+        let bad = |name: &'static str, value: f64, allowed: &'static str| {
+            Err(ShellError::InvalidConfig {
+                name,
+                value,
+                allowed,
+            })
+        };
+        if !(fewer_shells.count >= 2 && fewer_shells.count < run.count) {
+            return bad(
+                "fewer_shells.count",
+                fewer_shells.count as f64,
+                "in [2, count of the run)",
+            );
+        }
+        if fewer_shells.safety != run.safety {
+            return bad(
+                "fewer_shells.safety",
+                fewer_shells.safety,
+                "the safety factor of the run",
+            );
+        }
+        if larger_step.count != run.count {
+            return bad(
+                "larger_step.count",
+                larger_step.count as f64,
+                "the shell count of the run",
+            );
+        }
+        if !(run.safety > 0.0 && larger_step.safety > run.safety) {
+            return bad(
+                "larger_step.safety",
+                larger_step.safety,
+                "above the (positive) safety factor of the run",
+            );
+        }
+        for (name, value) in [("orders.shells", orders.shells), ("orders.step", orders.step)] {
+            if !(value.is_finite() && value > 0.0) {
+                return bad(name, value, "finite and > 0");
+            }
+        }
+        for (name, s) in [
+            ("run.energies", run),
+            ("fewer_shells.energies", fewer_shells),
+            ("larger_step.energies", larger_step),
+        ] {
+            let e = s.energies;
+            if let Some(v) = [e.potential, e.kinetic, e.lambda_potential]
+                .into_iter()
+                .find(|v| !v.is_finite())
+            {
+                return bad(name, v, "finite");
+            }
+        }
+        Ok(ConvergenceEstimate {
+            run,
+            fewer_shells,
+            larger_step,
+            orders,
+        })
+    }
+
+    /// The estimate of Q = `f`(energies) from its values on the three runs (first order in
+    /// the errors, like the Richardson step itself): R_vir/R_ta or Δ_c through `virial`.
+    ///
+    /// # Errors
+    /// Whatever `f` returns on one of the three runs.
+    pub fn quantity<E>(
+        &self,
+        f: impl Fn(&TurnaroundEnergies) -> Result<f64, E>,
+    ) -> Result<Estimate, E> {
+        let q = f(&self.run.energies)?;
+        let q_shells = f(&self.fewer_shells.energies)?;
+        let q_step = f(&self.larger_step.energies)?;
+        let shells_ratio = self.run.count as f64 / self.fewer_shells.count as f64;
+        let step_ratio = self.larger_step.safety / self.run.safety;
+        Ok(Estimate {
+            value: q,
+            shells_error: (q_shells - q) / (shells_ratio.powf(self.orders.shells) - 1.0),
+            step_error: (q_step - q) / (step_ratio.powf(self.orders.step) - 1.0),
+        })
+    }
+
+    fn component(&self, f: fn(&TurnaroundEnergies) -> f64) -> Estimate {
+        match self.quantity(|e| Ok::<f64, std::convert::Infallible>(f(e))) {
+            Ok(e) => e,
+            Err(never) => match never {},
+        }
+    }
+
+    /// The estimate of 𝒰_ta.
+    pub fn potential(&self) -> Estimate {
+        self.component(|e| e.potential)
+    }
+
+    /// The estimate of 𝒦_ta.
+    pub fn kinetic(&self) -> Estimate {
+        self.component(|e| e.kinetic)
+    }
+
+    /// The estimate of 𝒰_ta^Λ.
+    pub fn lambda_potential(&self) -> Estimate {
+        self.component(|e| e.lambda_potential)
+    }
+
+    /// The extrapolated energies (𝒰∞, 𝒦∞, 𝒰^Λ∞).
+    pub fn extrapolated(&self) -> TurnaroundEnergies {
+        TurnaroundEnergies {
+            potential: self.potential().extrapolated(),
+            kinetic: self.kinetic().extrapolated(),
+            lambda_potential: self.lambda_potential().extrapolated(),
+        }
+    }
+}
+
+/// The companions of a run made with `config`: (⌊N/2⌋ shells, c) and (N shells, 2c), each
+/// safety factor doubled.
+///
+/// # Errors
+/// [`ShellError::InvalidConfig`] for a run with fewer than 4 shells (the companion needs 2).
+pub fn companion_configs(config: &ShellConfig) -> Result<[ShellConfig; 2], ShellError> {
+    if config.count < 4 {
+        return Err(ShellError::InvalidConfig {
+            name: "count",
+            value: config.count as f64,
+            allowed: ">= 4 for a convergence estimate (the companion has half the shells)",
+        });
+    }
+    Ok([
+        ShellConfig {
+            count: config.count / 2,
+            ..config.clone()
+        },
+        coarser_step(config),
+    ])
+}
+
+fn coarser_step(config: &ShellConfig) -> ShellConfig {
+    ShellConfig {
+        safety_dyn: 2.0 * config.safety_dyn,
+        safety_v: 2.0 * config.safety_v,
+        safety_a: 2.0 * config.safety_a,
+        ..config.clone()
+    }
+}
+
+/// A run with its companions and their estimate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EstimatedRun {
+    /// The run itself.
+    pub run: ShellRun,
+    /// The configuration of the run.
+    pub config: ShellConfig,
+    /// The companion with half the shells.
+    pub fewer_shells: ShellRun,
+    /// The companion with twice the safety factors.
+    pub larger_step: ShellRun,
+    /// The estimate from the three.
+    pub estimate: ConvergenceEstimate,
+}
+
+/// Runs `configs` with [`simulate`] on the rayon pool, results in order.
+fn simulate_all<const K: usize>(
+    cosmo: &Cosmology,
+    profile: &dyn InitialProfile,
+    seed: f64,
+    configs: [&ShellConfig; K],
+) -> Result<[ShellRun; K], ShellError> {
+    let runs: Vec<ShellRun> = configs
+        .par_iter()
+        .map(|c| simulate(cosmo, profile, seed, c))
+        .collect::<Result<_, _>>()?;
+    Ok(runs
+        .try_into()
+        .unwrap_or_else(|_| unreachable!("one run per configuration")))
+}
+
+fn assemble(
+    config: &ShellConfig,
+    run: ShellRun,
+    fewer_shells: (ShellRun, &ShellConfig),
+    larger_step: (ShellRun, &ShellConfig),
+    orders: Orders,
+) -> Result<EstimatedRun, ShellError> {
+    let estimate = ConvergenceEstimate::combine(
+        Sample::of(&run, config),
+        Sample::of(&fewer_shells.0, fewer_shells.1),
+        Sample::of(&larger_step.0, larger_step.1),
+        orders,
+    )?;
+    Ok(EstimatedRun {
+        run,
+        config: config.clone(),
+        fewer_shells: fewer_shells.0,
+        larger_step: larger_step.0,
+        estimate,
+    })
+}
+
+/// [`simulate`] with its two companions ([`companion_configs`], run in parallel on the
+/// rayon pool) and their [`ConvergenceEstimate`]. Deterministic: each run is sequential, so
+/// the results are bit-identical whatever the number of threads.
+///
+/// # Errors
+/// As [`simulate`] for any of the three runs; [`companion_configs`].
+pub fn simulate_with_estimate(
+    cosmo: &Cosmology,
+    profile: &dyn InitialProfile,
+    seed: f64,
+    config: &ShellConfig,
+    orders: Orders,
+) -> Result<EstimatedRun, ShellError> {
+    let [shells, step] = companion_configs(config)?;
+    let [run, a, b] = simulate_all(cosmo, profile, seed, [config, &shells, &step])?;
+    assemble(config, run, (a, &shells), (b, &step), orders)
+}
+
+/// Settings of [`refine`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RefineOptions {
+    /// Relative error of the target quantity to reach (issue 13: 10⁻³ in Δ_c).
+    pub tolerance: f64,
+    /// The largest shell count a refinement may use.
+    pub max_shells: usize,
+    /// The smallest safety factor a refinement may use.
+    pub min_safety: f64,
+    /// The orders of the estimate.
+    pub orders: Orders,
+}
+
+impl Default for RefineOptions {
+    /// Tolerance 10⁻³, at most 10⁵ shells, safety factors down to 10⁻⁵.
+    fn default() -> Self {
+        RefineOptions {
+            tolerance: 1e-3,
+            max_shells: 100_000,
+            min_safety: 1e-5,
+            orders: Orders::default(),
+        }
+    }
+}
+
+/// Why [`refine`] stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RefineStop {
+    /// The target's estimated relative error is within the tolerance.
+    Converged,
+    /// The shells dominate the error and doubling them would pass `max_shells`.
+    ShellCap,
+    /// The step dominates the error and halving it would pass `min_safety`.
+    SafetyCap,
+}
+
+/// The outcome of [`refine`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refined {
+    /// The last run, its companions and their estimate.
+    pub estimated: EstimatedRun,
+    /// The estimate of the target quantity for that run.
+    pub target: Estimate,
+    /// Why the refinement stopped.
+    pub stop: RefineStop,
+    /// The resolutions doubled on the way, in order.
+    pub refinements: Vec<Resolution>,
+}
+
+/// Refines a run until the target quantity (e.g. Δ_c from the energies) has an estimated
+/// relative error within `options.tolerance`: at each round the resolution that dominates
+/// the target's error is doubled (N → 2N or c → c/2), until the tolerance is met or the
+/// dominant resolution's cap is reached. A refined run reuses the previous one as one of its
+/// companions ((N, c) is the fewer-shells companion of (2N, c) and the larger-step one of
+/// (N, c/2)), so a round costs two new runs.
+///
+/// # Errors
+/// [`ShellError::InvalidConfig`] for a tolerance, `min_safety` that is not finite and
+/// positive or a `max_shells` below the starting count; as [`simulate_with_estimate`]; and
+/// whatever `target` returns.
+pub fn refine<E: From<ShellError>>(
+    cosmo: &Cosmology,
+    profile: &dyn InitialProfile,
+    seed: f64,
+    config: &ShellConfig,
+    options: &RefineOptions,
+    target: impl Fn(&TurnaroundEnergies) -> Result<f64, E>,
+) -> Result<Refined, E> {
+    for (name, value) in [
+        ("tolerance", options.tolerance),
+        ("min_safety", options.min_safety),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(ShellError::InvalidConfig {
+                name,
+                value,
+                allowed: "finite and > 0",
+            }
+            .into());
+        }
+    }
+    if options.max_shells < config.count {
+        return Err(ShellError::InvalidConfig {
+            name: "max_shells",
+            value: options.max_shells as f64,
+            allowed: ">= the starting shell count",
+        }
+        .into());
+    }
+    let mut current = simulate_with_estimate(cosmo, profile, seed, config, options.orders)?;
+    let mut refinements = Vec::new();
+    loop {
+        let estimate = current.estimate.quantity(&target)?;
+        let stop = if estimate.relative_error() <= options.tolerance {
+            Some(RefineStop::Converged)
+        } else {
+            match estimate.dominant() {
+                Resolution::Shells if 2 * current.config.count > options.max_shells => {
+                    Some(RefineStop::ShellCap)
+                }
+                Resolution::Step if 0.5 * current.config.safety_dyn < options.min_safety => {
+                    Some(RefineStop::SafetyCap)
+                }
+                _ => None,
+            }
+        };
+        if let Some(stop) = stop {
+            return Ok(Refined {
+                estimated: current,
+                target: estimate,
+                stop,
+                refinements,
+            });
+        }
+        let dominant = estimate.dominant();
+        refinements.push(dominant);
+        current = refined(cosmo, profile, seed, current, dominant, options.orders)?;
+    }
+}
+
+/// The next run of [`refine`]: the old run becomes a companion of the refined one.
+fn refined(
+    cosmo: &Cosmology,
+    profile: &dyn InitialProfile,
+    seed: f64,
+    old: EstimatedRun,
+    which: Resolution,
+    orders: Orders,
+) -> Result<EstimatedRun, ShellError> {
+    let base = old.config;
+    let finer = match which {
+        Resolution::Shells => ShellConfig {
+            count: 2 * base.count,
+            ..base.clone()
+        },
+        Resolution::Step => ShellConfig {
+            safety_dyn: 0.5 * base.safety_dyn,
+            safety_v: 0.5 * base.safety_v,
+            safety_a: 0.5 * base.safety_a,
+            ..base.clone()
+        },
+    };
+    let [shells, step] = companion_configs(&finer)?;
+    // The companion that is the old run is not run again.
+    let new = match which {
+        Resolution::Shells => &step,
+        Resolution::Step => &shells,
+    };
+    let [run, other] = simulate_all(cosmo, profile, seed, [&finer, new])?;
+    match which {
+        Resolution::Shells => assemble(&finer, run, (old.run, &base), (other, &step), orders),
+        Resolution::Step => assemble(&finer, run, (other, &shells), (old.run, &base), orders),
+    }
+}
