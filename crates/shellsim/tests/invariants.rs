@@ -38,6 +38,7 @@ proptest! {
             outer_radius: 0.05,
             turnaround_time: 10.0,
             turnaround_radius: 0.5,
+            inner_radius: 0.01,
         };
         let config = ShellConfig::with_resolution(n, 1e-3);
         let mut s = ShellIntegrator::from_state(&cosmo, start, radius, velocity, &config)
@@ -46,7 +47,7 @@ proptest! {
         s.advance(200);
         let r = s.radius();
         prop_assert!(r.windows(2).all(|w| w[0] <= w[1]), "radius order");
-        prop_assert!(r.iter().all(|&x| x >= config.inner_radius), "inner sphere");
+        prop_assert!(r.iter().all(|&x| x >= start.inner_radius), "inner sphere");
         prop_assert_eq!(r.len(), n);
         let e1 = s.energies().total();
         prop_assert!(((e1 - e0) / e0).abs() < SHORT_RUN_DRIFT, "{} → {}", e0, e1);

@@ -241,7 +241,7 @@ fn crossing_case_starts_at_the_bounce_and_conserves_energy() {
     // eq:t0_in: the innermost shell starts on the inner sphere, moving out.
     let inner = &run.tracks[0].points[0];
     assert!(
-        (inner.radius - 0.01).abs() < 1e-9 && inner.velocity > 0.0,
+        (inner.radius - run.start.inner_radius).abs() < 1e-9 && inner.velocity > 0.0,
         "{inner:?}"
     );
 }
@@ -411,10 +411,10 @@ fn bad_settings_are_typed_errors() {
     match simulate(&cosmo, &mild, seed, &paper) {
         Err(ShellError::NoCrossingStart {
             radius_at_turnaround,
-            inner_radius,
+            sphere_radius,
             ..
         }) => {
-            assert!(radius_at_turnaround > inner_radius)
+            assert!(radius_at_turnaround > sphere_radius)
         }
         other => panic!("expected NoCrossingStart, got {other:?}"),
     }
