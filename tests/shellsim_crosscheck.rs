@@ -10,12 +10,23 @@
 use collapse::TurnaroundEnergies;
 use cosmo::Cosmology;
 use profiles::PowerLaw;
-use shellsim::{ShellConfig, ShellRun, StartRule, StepScheme, simulate};
+use shellsim::{
+    Estimate, Orders, ShellConfig, ShellRun, StartRule, StepScheme, simulate,
+    simulate_with_estimate,
+};
 
 /// Issue 5: with 10⁴ shells the energies agree with the analytic mapping to 10⁻³ relative.
 const ANALYTIC_TOL: f64 = 1e-3;
 /// Issue 5: |ΔE/E| ≤ 10⁻⁵ for the no-crossing case at c = 10⁻⁴.
 const ENERGY_DRIFT_TOL: f64 = 1e-5;
+/// The inner sphere (units of 𝔛_c = 𝔛_ta here) of the cross-checks: the analytic mapping has
+/// none, and at the default 0.01 the innermost shells of this near-limit profile just reach
+/// it at t_ta (1–4 crossings at N = 10⁴); at 10⁻³ none does.
+const SPHERE_FREE: f64 = 1e-3;
+/// The extrapolated value must sit well inside the error band, not just at its edge:
+/// |Q∞ − Q_analytic| ≤ this fraction of the estimated error (seen ≤ 0.37 over the issue-13
+/// grid N ∈ {10³, 10⁴, 10⁵} × c ∈ {10⁻², 10⁻³, 10⁻⁴}; an order assumed wrong by one gives > 1).
+const BRACKET_SHARPNESS: f64 = 0.5;
 
 fn lcdm() -> (Cosmology, f64) {
     let cosmo = Cosmology::with_densities(0.27, 0.73).expect("ΛCDM (0.27, 0.73)");
@@ -28,6 +39,7 @@ fn no_crossing(n: usize, c: f64, a_start: f64) -> (ShellRun, TurnaroundEnergies)
     let profile = PowerLaw::new(1.0, 1.479).expect("profile");
     let config = ShellConfig {
         start: StartRule::ScaleFactor(a_start),
+        inner_radius: SPHERE_FREE,
         ..ShellConfig::with_resolution(n, c)
     };
     let run = simulate(&cosmo, &profile, seed, &config).expect("shell run");
@@ -100,4 +112,43 @@ fn crossing_case_block_steps_agree_with_global_steps() {
     let d = differences(b.energies, g.energies);
     // The run's energy tolerance (10⁻³) bounds how well either run knows its energies.
     assert!(d.iter().all(|x| x.abs() < 1e-3), "{d:?}");
+}
+
+#[test]
+fn convergence_estimate_brackets_the_true_error_without_crossings() {
+    // Issue 13: where no shell crosses, the analytic mapping is the truth. For each energy the
+    // truth lies inside the estimate's band around the extrapolated value, and the band is
+    // sharp: the extrapolation removes most of the run's error. The CI-sized corner of the
+    // grid (the full table is the `estimate` subcommand of shellsim's example).
+    let (cosmo, seed) = lcdm();
+    let profile = PowerLaw::new(1.0, 1.479).expect("profile");
+    let analytic = collapse::turnaround_energies(&cosmo, &profile, seed).expect("analytic");
+    for (n, c) in [(1_000, 1e-2), (1_000, 1e-3), (10_000, 1e-2), (10_000, 1e-3)] {
+        let config = ShellConfig {
+            start: StartRule::ScaleFactor(1e-3),
+            inner_radius: SPHERE_FREE,
+            ..ShellConfig::with_resolution(n, c)
+        };
+        let run = simulate_with_estimate(&cosmo, &profile, seed, &config, Orders::default())
+            .expect("estimated run");
+        assert_eq!(run.run.crossings, 0);
+        let e = run.estimate;
+        let parts: [(Estimate, f64); 3] = [
+            (e.potential(), analytic.potential),
+            (e.kinetic(), analytic.kinetic),
+            (e.lambda_potential(), analytic.lambda_potential),
+        ];
+        for (k, (q, truth)) in parts.into_iter().enumerate() {
+            let miss = (q.extrapolated() - truth).abs();
+            assert!(
+                miss <= BRACKET_SHARPNESS * q.error(),
+                "N = {n}, c = {c}, component {k}: {q:?} vs analytic {truth}"
+            );
+            // Not vacuous: the band is no wider than a few times the run's true error.
+            assert!(
+                q.error() < 4.0 * (q.value - truth).abs(),
+                "N = {n}, c = {c}, component {k}: {q:?} vs analytic {truth}"
+            );
+        }
+    }
 }
