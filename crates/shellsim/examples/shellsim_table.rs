@@ -6,8 +6,9 @@
 //! `block` (both runs with global and block steps), `one N c ratio scheme start [stop]`,
 //! `soft w [N c]` (the crossing case with thick shells of width w), `peak N c scheme [M M_f]`
 //! (a BBKS peak, default M = 10⁹ M_⊙/h, M_f = 10⁵ M_⊙/h, z_c = 0, Eisenstein–Hu spectrum,
-//! WMAP7), `rin PROFILE N c scheme` (energies and Δ_c against the inner sphere), `estimate N c`
-//! (the convergence estimate against the analytic mapping without crossings), `starts
+//! WMAP7), `rin PROFILE N c scheme` (energies and Δ_c against the inner sphere), `estimate N c [r_in]`
+//! (the convergence estimate against the analytic mapping without crossings; r_in 10⁻³,
+//! where no shell reaches the sphere), `starts
 //! PROFILE N c` (the paper's start against an early one, with estimates) or `check PROFILE N c`
 //! (the estimate of a crossing run against a run at 4× the resolution). PROFILE is `pl:RATIO`
 //! (β = 1 power law, ΛCDM 0.27/0.73) or `peak:M:M_f` (WMAP7 BBKS peak); Δ_c is for an NFW
@@ -155,16 +156,17 @@ fn main() {
             let case = named_case(&args[1]);
             let base = resolution(&args[2], &args[3], &args[4]);
             for f in [0.03, 0.01, 0.003, 0.001] {
+                // The paper's t₀ where it exists, else (innermost shell turning around
+                // inside the sphere) the early start.
                 let config = ShellConfig {
                     inner_radius: f,
-                    start: StartRule::Paper,
                     ..base.clone()
                 };
                 let t = Instant::now();
                 let r = simulate(&case.cosmo, &*case.profile, case.seed, &config).expect("run");
                 let e = r.energies;
                 println!(
-                    "{} r_in={f:.0e} N={} c={:.0e} {:?} | U={:.6} K={:.6} UL={:.6} Delta_c={:.4} | t0={:.5} X0={:.5} r_in/R0={:.3e} steps={} cross={} refl={} dE={:.1e} wall={:.1}s",
+                    "{} r_in={f:.0e} N={} c={:.0e} {:?} | U={:.6} K={:.6} UL={:.6} Delta_c={:.4} | {:?} t0={:.5} X0={:.5} r_in/R0={:.3e} steps={} cross={} refl={} dE={:.1e} wall={:.1}s",
                     args[1],
                     config.count,
                     config.safety_dyn,
@@ -173,6 +175,7 @@ fn main() {
                     e.kinetic,
                     e.lambda_potential,
                     case.delta_c(&e).expect("Delta_c"),
+                    r.start.kind,
                     r.start.time,
                     r.start.outer_radius,
                     r.start.inner_radius,
@@ -188,6 +191,7 @@ fn main() {
             let case = named_case("pl:1.479");
             let config = ShellConfig {
                 start: StartRule::ScaleFactor(1e-3),
+                inner_radius: args.get(3).map_or(1e-3, |a| a.parse().expect("r_in")),
                 ..resolution(&args[1], &args[2], "global")
             };
             let t = Instant::now();
@@ -284,7 +288,7 @@ fn main() {
             }
         }
         _ => eprintln!(
-            "usage: shellsim_table convergence|crossing|early|block|one N c ratio global|block paper|a|soft w [N c]|peak N c global|block [M M_f]|rin PROFILE N c global|block|estimate N c|starts PROFILE N c|check PROFILE N c"
+            "usage: shellsim_table convergence|crossing|early|block|one N c ratio global|block paper|a|soft w [N c]|peak N c global|block [M M_f]|rin PROFILE N c global|block|estimate N c [r_in]|starts PROFILE N c|check PROFILE N c"
         ),
     }
 }

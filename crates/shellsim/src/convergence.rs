@@ -19,6 +19,15 @@
 //! [`ConvergenceEstimate::quantity`], which applies the same combination to its values on the
 //! three runs.
 //!
+//! Where no shell crosses, the orders are measured (p = 1.0, q = 2.0) and the estimate
+//! brackets the error against the analytic mapping (the crate's and the workspace's tests).
+//! After crossings 𝒰_ta and 𝒦_ta each carry a chaotic part, the phase of the multistream
+//! core's oscillation at t_ta (1–3 % on the central-ratio-3 power law for N ≤ 1.6·10⁴, not
+//! monotone in N or c), which no Richardson step captures; their difference, the binding
+//! energy 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ that alone fixes R_vir/R_ta and Δ_c (eq:cubic_gen), is the
+//! conserved energy and converges at the orders above. So judge a crossing run by the
+//! estimate of Δ_c or of [`ConvergenceEstimate::binding`], not of 𝒰_ta alone.
+//!
 //! ```
 //! use shellsim::{ConvergenceEstimate, Sample, TurnaroundEnergies};
 //! let e = |u: f64| TurnaroundEnergies { potential: u, kinetic: 0.1, lambda_potential: 0.9 };
@@ -241,7 +250,8 @@ impl ConvergenceEstimate {
         })
     }
 
-    fn component(&self, f: fn(&TurnaroundEnergies) -> f64) -> Estimate {
+    /// [`ConvergenceEstimate::quantity`] of a function that cannot fail.
+    fn exact(&self, f: impl Fn(&TurnaroundEnergies) -> f64) -> Estimate {
         match self.quantity(|e| Ok::<f64, std::convert::Infallible>(f(e))) {
             Ok(e) => e,
             Err(never) => match never {},
@@ -250,17 +260,23 @@ impl ConvergenceEstimate {
 
     /// The estimate of 𝒰_ta.
     pub fn potential(&self) -> Estimate {
-        self.component(|e| e.potential)
+        self.exact(|e| e.potential)
     }
 
     /// The estimate of 𝒦_ta.
     pub fn kinetic(&self) -> Estimate {
-        self.component(|e| e.kinetic)
+        self.exact(|e| e.kinetic)
     }
 
     /// The estimate of 𝒰_ta^Λ.
     pub fn lambda_potential(&self) -> Estimate {
-        self.component(|e| e.lambda_potential)
+        self.exact(|e| e.lambda_potential)
+    }
+
+    /// The estimate of the binding energy 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ (eq:cubic_gen) for
+    /// ζ = (Ω_Λ/Ω_m)𝔛_ta³ (eq:zeta_gen): the combination Δ_c depends on.
+    pub fn binding(&self, zeta: f64) -> Estimate {
+        self.exact(|e| e.potential - e.kinetic + zeta * e.lambda_potential)
     }
 
     /// The extrapolated energies (𝒰∞, 𝒦∞, 𝒰^Λ∞).

@@ -306,51 +306,93 @@ fn runs_are_bit_identical_and_thread_count_independent() {
     assert_eq!(run_with(1), run_with(2));
 }
 
+/// 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ, the binding energy at turn-around that alone sets R_vir/R_ta and
+/// Δ_c (eq:cubic_gen), with ζ of eq:zeta_gen.
+fn binding(cosmo: &Cosmology, seed: f64, run: &ShellRun) -> f64 {
+    let zeta = virial::zeta(cosmo, seed).expect("ζ");
+    let e = run.energies;
+    e.potential - e.kinetic + zeta * e.lambda_potential
+}
+
 #[test]
 fn block_steps_match_global_steps() {
-    // Both integrate the same equations to the same criteria; the block run's shells each take
-    // at most their own step, so it is at least as fine per shell as its criteria say. Agree
-    // to the run's energy tolerance (10⁻³) in the no-crossing case, where both are converged.
-    const AGREE: f64 = 1e-3;
-    // The crossing case at N = 10³, c = 10⁻³: the crossings make the shell orbits chaotic
-    // and the global run itself moves by 3e-3 in 𝒰_ta towards finer steps; block and global
-    // differ by 8e-3 (seen), so 2·10⁻² bounds the spread of unconverged chaotic runs.
+    // Two runs where block steps are really taken (most kicks skipped), each against the
+    // global step: the paper's crossing run and issue 5's WMAP7 peak (M = 10⁹, M_f = 10⁵
+    // M_⊙/h), N = 10³, c = 10⁻³. After crossings 𝒰_ta and 𝒦_ta each carry the chaotic phase
+    // of the multistream core (the global run itself moves by 1.5 % in 𝒰_ta as c goes from
+    // 4·10⁻³ to 2.5·10⁻⁴), but their difference, the binding energy that Δ_c depends on, is
+    // the conserved energy up to the Λ term and moves by only 4e-5 there: block and global
+    // must agree on it to 2·10⁻⁴ (seen 3e-5 and 1e-5) and on 𝒰^Λ to 10⁻³ (seen 1.5e-4).
+    const BINDING_AGREE: f64 = 2e-4;
+    const LAMBDA_AGREE: f64 = 1e-3;
+    // 𝒰_ta and 𝒦_ta alone: the chaotic spread (block and global differ by 8e-3, seen).
     const AGREE_CROSSING: f64 = 2e-2;
+    let check = |cosmo: &Cosmology, seed: f64, g: ShellRun, b: ShellRun| {
+        // After crossings most shells are over-resolved by the global step: block phases
+        // skip most kicks (seen: 4.6·10³ and 2.8·10³ shell-steps per shell against 3.4·10⁴
+        // and 5.2·10⁴ global steps).
+        assert!(
+            b.shell_steps * 4 < g.shell_steps,
+            "{} vs {}",
+            b.shell_steps,
+            g.shell_steps
+        );
+        assert!(b.energy_within_tolerance(), "dE = {:e}", b.energy_error);
+        let (bb, bg) = (binding(cosmo, seed, &b), binding(cosmo, seed, &g));
+        assert!(rel(bb, bg) < BINDING_AGREE, "binding {bb} vs {bg}");
+        let (e, f) = (b.energies, g.energies);
+        assert!(rel(e.lambda_potential, f.lambda_potential) < LAMBDA_AGREE);
+        assert!(rel(e.potential, f.potential) < AGREE_CROSSING);
+        assert!(rel(e.kinetic, f.kinetic) < AGREE_CROSSING);
+    };
     let cosmo = lcdm();
     let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
-    let profile = PowerLaw::new(1.0, 1.479).expect("profile");
-    let run = |steps| {
-        let config = ShellConfig {
-            start: StartRule::ScaleFactor(5e-2),
-            steps,
-            ..ShellConfig::with_resolution(1000, 1e-3)
-        };
-        simulate(&cosmo, &profile, seed, &config).expect("run")
-    };
-    let (g, b) = (run(StepScheme::Global), run(StepScheme::Block));
-    assert!(rel(b.energies.potential, g.energies.potential) < AGREE);
-    assert!(rel(b.energies.kinetic, g.energies.kinetic) < AGREE);
-    assert!(rel(b.energies.lambda_potential, g.energies.lambda_potential) < AGREE);
-    assert!(b.energy_within_tolerance(), "dE = {:e}", b.energy_error);
-    // No crossing: all shells need about the same step, block steps would skip few kicks, so
-    // the block scheme takes the global step throughout (N shell-steps per step).
-    assert_eq!(b.shell_steps, b.steps * 1000);
-    let (g, b) = (
+    check(
+        &cosmo,
+        seed,
         crossing_run(1000, 1e-3, StepScheme::Global),
         crossing_run(1000, 1e-3, StepScheme::Block),
     );
-    // After crossings most shells are over-resolved by the global step: block phases skip
-    // most kicks (seen: 4.6·10³ shell-steps per shell against 3.3·10⁴ global steps).
-    assert!(
-        b.shell_steps * 4 < g.shell_steps,
-        "{} vs {}",
-        b.shell_steps,
-        g.shell_steps
+    let wmap7 = Cosmology::wmap7();
+    let spectrum = peaks::EisensteinHu::new(&wmap7, peaks::EhForm::Wiggles).expect("spectrum");
+    let solver = peaks::PeakSolver::new(
+        wmap7.clone(),
+        std::sync::Arc::new(spectrum),
+        peaks::SolveOptions::default(),
     );
-    assert!(b.energy_within_tolerance(), "dE = {:e}", b.energy_error);
-    assert!(rel(b.energies.potential, g.energies.potential) < AGREE_CROSSING);
-    assert!(rel(b.energies.kinetic, g.energies.kinetic) < AGREE_CROSSING);
-    assert!(rel(b.energies.lambda_potential, g.energies.lambda_potential) < AGREE_CROSSING);
+    let peak = solver
+        .solve(&peaks::PeakRequest::with_ratio(0.0, 1e9, 1e-4))
+        .expect("peak");
+    let run = |steps| {
+        let config = ShellConfig {
+            steps,
+            ..ShellConfig::with_resolution(1000, 1e-3)
+        };
+        simulate(&wmap7, &peak.profile, peak.seed, &config).expect("peak run")
+    };
+    check(
+        &wmap7,
+        peak.seed,
+        run(StepScheme::Global),
+        run(StepScheme::Block),
+    );
+}
+
+#[test]
+fn the_hybrid_keeps_the_global_step_without_crossings() {
+    // No crossing: all shells need about the same step, block steps would skip few kicks
+    // (Σ τ_min/τ_i / N stays above the switch, see the block module), so the block scheme
+    // takes the global step throughout: N shell-steps per step.
+    let cosmo = lcdm();
+    let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
+    let profile = PowerLaw::new(1.0, 1.479).expect("profile");
+    let config = ShellConfig {
+        start: StartRule::ScaleFactor(5e-2),
+        steps: StepScheme::Block,
+        ..ShellConfig::with_resolution(1000, 1e-3)
+    };
+    let b = simulate(&cosmo, &profile, seed, &config).expect("run");
+    assert_eq!(b.shell_steps, b.steps * 1000);
 }
 
 #[test]
