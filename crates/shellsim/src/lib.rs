@@ -27,6 +27,7 @@
 mod block;
 mod config;
 mod convergence;
+mod cost;
 mod error;
 mod initial;
 mod integrator;
@@ -39,6 +40,7 @@ mod system;
 
 pub use collapse::TurnaroundEnergies;
 pub use config::{ShellConfig, StartRule, StepScheme};
+pub use cost::{CostEstimate, SPHERE_EXPONENT, expected_cost};
 pub use convergence::{
     ConvergenceEstimate, Estimate, EstimatedRun, Orders, RefineOptions, RefineStop, Refined,
     Resolution, Sample, companion_configs, refine, simulate_with_estimate,

@@ -1,0 +1,55 @@
+//! The cost estimate (`shellsim::expected_cost`) against measured runs: its fit must hold
+//! on runs it was fitted to and rank runs by their cost.
+
+use cosmo::Cosmology;
+use profiles::PowerLaw;
+use shellsim::{ShellConfig, StartKind, StartRule, expected_cost, simulate};
+
+/// The fits of the `cost` module hold to 15 % (steps from t₀), 25 % (steps from an early
+/// start) and 15 % (crossings) on their calibration runs; 1.35× leaves room for the N and
+/// r̃_in dependence they leave out.
+const FIT_FACTOR: f64 = 1.35;
+
+fn within(estimate: f64, measured: f64) -> bool {
+    let ratio = estimate / measured;
+    (1.0 / FIT_FACTOR..FIT_FACTOR).contains(&ratio)
+}
+
+#[test]
+fn expected_cost_matches_measured_runs_and_ranks_them() {
+    let cosmo = Cosmology::with_densities(0.27, 0.73).expect("ΛCDM (0.27, 0.73)");
+    let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
+    let mut previous = 0.0;
+    for (ratio, start, kind) in [
+        // Measured: 0.07 s, 0.34 s and 0.84 s on the development machine.
+        (3.0, StartRule::Paper, StartKind::Bounce),
+        (1.3, StartRule::ScaleFactor(1e-3), StartKind::Early),
+        (10.0, StartRule::Paper, StartKind::Bounce),
+    ] {
+        let config = ShellConfig {
+            start,
+            ..ShellConfig::with_resolution(1000, 1e-3)
+        };
+        let profile = PowerLaw::new(1.0, ratio).expect("profile");
+        let run = simulate(&cosmo, &profile, seed, &config).expect("run");
+        let cost = expected_cost(&config, ratio, kind);
+        assert!(
+            within(cost.steps, run.steps as f64),
+            "ratio {ratio}: {cost:?} vs {} steps",
+            run.steps
+        );
+        if run.crossings > 0 {
+            assert!(
+                within(cost.crossings, run.crossings as f64),
+                "ratio {ratio}: {cost:?} vs {} crossings",
+                run.crossings
+            );
+        } else {
+            assert_eq!(cost.crossings, 0.0);
+        }
+        assert_eq!(cost.shell_steps, cost.steps * 1000.0);
+        // Ranked like the runs: the list is in the order of their measured cost.
+        assert!(cost.seconds > previous, "ratio {ratio}: {cost:?}");
+        previous = cost.seconds;
+    }
+}
