@@ -275,8 +275,16 @@ fn main() {
                 r.steps,
                 t.elapsed().as_secs_f64()
             );
-            let fine_q = [e.potential, e.kinetic, e.lambda_potential, case.delta_c(&e).expect("Delta_c")];
-            for (name, (q, f)) in ["U", "K", "UL", "Dc"].into_iter().zip(estimates(&case, &est).into_iter().zip(fine_q)) {
+            let fine_q = [
+                e.potential,
+                e.kinetic,
+                e.lambda_potential,
+                case.delta_c(&e).expect("Delta_c"),
+            ];
+            for (name, (q, f)) in ["U", "K", "UL", "Dc"]
+                .into_iter()
+                .zip(estimates(&case, &est).into_iter().zip(fine_q))
+            {
                 println!(
                     "  {name:<2} run-4x={:+.3e} est={:+.3e} (N {:+.3e} c {:+.3e}) Qinf-4x={:+.3e}",
                     (q.value - f) / f,
@@ -316,7 +324,7 @@ fn peak_case(mass: f64, smoothing: f64) -> Case {
     let cosmo = Cosmology::wmap7();
     let spectrum = peaks::EisensteinHu::new(&cosmo, peaks::EhForm::Wiggles).expect("spectrum");
     let solver = peaks::PeakSolver::new(
-        cosmo.clone(),
+        cosmo,
         std::sync::Arc::new(spectrum),
         peaks::SolveOptions::default(),
     );

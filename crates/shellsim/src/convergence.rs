@@ -203,7 +203,10 @@ impl ConvergenceEstimate {
                 "above the (positive) safety factor of the run",
             );
         }
-        for (name, value) in [("orders.shells", orders.shells), ("orders.step", orders.step)] {
+        for (name, value) in [
+            ("orders.shells", orders.shells),
+            ("orders.step", orders.step),
+        ] {
             if !(value.is_finite() && value > 0.0) {
                 return bad(name, value, "finite and > 0");
             }

@@ -40,11 +40,11 @@ mod system;
 
 pub use collapse::TurnaroundEnergies;
 pub use config::{ShellConfig, StartRule, StepScheme};
-pub use cost::{CostEstimate, SPHERE_EXPONENT, expected_cost};
 pub use convergence::{
     ConvergenceEstimate, Estimate, EstimatedRun, Orders, RefineOptions, RefineStop, Refined,
     Resolution, Sample, companion_configs, refine, simulate_with_estimate,
 };
+pub use cost::{CostEstimate, SPHERE_EXPONENT, expected_cost};
 pub use error::ShellError;
 pub use initial::{StartKind, StartState};
 pub use run::{EnergySample, FinalShells, ShellRun, ShellTrack, TrackPoint, simulate};

@@ -57,7 +57,10 @@ fn combine_recovers_a_known_error_model() {
     let parts = [est.potential(), est.kinetic(), est.lambda_potential()];
     for (k, q) in parts.iter().enumerate() {
         assert!((q.extrapolated() - truth[k]).abs() < ROUNDING, "{k}: {q:?}");
-        assert!((q.shells_error - a[k] / n as f64).abs() < ROUNDING, "{k}: {q:?}");
+        assert!(
+            (q.shells_error - a[k] / n as f64).abs() < ROUNDING,
+            "{k}: {q:?}"
+        );
         assert!((q.step_error - b[k] * c * c).abs() < ROUNDING, "{k}: {q:?}");
     }
     assert_eq!(est.potential().dominant(), Resolution::Step);
@@ -202,7 +205,7 @@ fn paper_and_early_starts_agree_on_a_peak() {
     let cosmo = Cosmology::wmap7();
     let spectrum = peaks::EisensteinHu::new(&cosmo, peaks::EhForm::Wiggles).expect("spectrum");
     let solver = peaks::PeakSolver::new(
-        cosmo.clone(),
+        cosmo,
         std::sync::Arc::new(spectrum),
         peaks::SolveOptions::default(),
     );
@@ -253,7 +256,11 @@ fn refine_stops_at_its_tolerance_or_its_cap() {
     };
     let done = refine(&cosmo, &profile, seed, &config, &options, potential).expect("refine");
     assert_eq!(done.stop, RefineStop::Converged);
-    assert!(done.target.relative_error() <= TOLERANCE, "{:?}", done.target);
+    assert!(
+        done.target.relative_error() <= TOLERANCE,
+        "{:?}",
+        done.target
+    );
     assert_eq!(done.refinements.first(), Some(&Resolution::Step));
     assert!(done.refinements.contains(&Resolution::Shells), "{done:?}");
     // The refined run is the configuration the refinements say, and its estimate is that of
@@ -266,8 +273,8 @@ fn refine_stops_at_its_tolerance_or_its_cap() {
         .count();
     assert_eq!(c.safety_dyn, 1e-2 / f64::from(1u32 << halvings));
     assert_eq!(c.count, 500 << (done.refinements.len() - halvings));
-    let fresh = simulate_with_estimate(&cosmo, &profile, seed, &c, Orders::default())
-        .expect("fresh");
+    let fresh =
+        simulate_with_estimate(&cosmo, &profile, seed, &c, Orders::default()).expect("fresh");
     assert_eq!(fresh.estimate, done.estimated.estimate);
     // The caps: with no room for the step or the shells, the stop says which.
     let capped = |options: RefineOptions| {

@@ -356,7 +356,7 @@ fn block_steps_match_global_steps() {
     let wmap7 = Cosmology::wmap7();
     let spectrum = peaks::EisensteinHu::new(&wmap7, peaks::EhForm::Wiggles).expect("spectrum");
     let solver = peaks::PeakSolver::new(
-        wmap7.clone(),
+        wmap7,
         std::sync::Arc::new(spectrum),
         peaks::SolveOptions::default(),
     );
