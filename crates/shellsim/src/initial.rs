@@ -110,8 +110,15 @@ pub(crate) fn collapse_radius(
             shape: ratio,
         });
     }
-    let centre = ShellOrbit::new(cosmo, ratio * seed)?;
-    let t = centre.collapse_time().min(outer.turnaround_time());
+    let t_ta = outer.turnaround_time();
+    // A centre no denser than the edge collapses after t_ta (or never).
+    let t = if ratio > 1.0 {
+        ShellOrbit::new(cosmo, ratio * seed)?
+            .collapse_time()
+            .min(t_ta)
+    } else {
+        t_ta
+    };
     Ok(orbit_radius(outer, t)?.0)
 }
 

@@ -5,8 +5,8 @@
 use cosmo::{Cosmology, ShellOrbit};
 use profiles::{InitialProfile, PowerLaw, TopHat};
 use shellsim::{
-    ShellConfig, ShellError, ShellRun, StartKind, StartRule, StepScheme, SweepPoint, simulate,
-    simulate_many,
+    ShellConfig, ShellError, ShellIntegrator, ShellRun, StartKind, StartRule, StepScheme,
+    SweepPoint, simulate, simulate_many,
 };
 
 /// Leapfrog radius error at the outer turn-around with c = 10⁻³ from a = 0.1 (~3·10³ steps):
@@ -217,6 +217,50 @@ fn crossing_run(n: usize, c: f64, steps: StepScheme) -> ShellRun {
         ..ShellConfig::with_resolution(n, c)
     };
     simulate(&cosmo, &profile, seed, &config).expect("crossing run")
+}
+
+#[test]
+fn the_inner_sphere_is_fixed_whatever_the_start() {
+    // R_in = f·𝔛_c with 𝔛_c the outer radius when the centre collapses (ShellConfig::
+    // inner_radius): in E-dS the centre of a β = 1, central-ratio-3 power law collapses at
+    // Θ = 2π of eq:eq_of_motion_param2 with seed 3d, and the outer radius then follows from
+    // eq:eq_of_motion_param1 (the bisection `eds_orbit`, an independent path). The paper's
+    // t₀, an early start and another N must all put the sphere there (r̃_in 𝔛_0 = R_in).
+    // Bisection to 2⁻²⁰⁰ and Brent to 4ε: 1e-12 is rounding.
+    const SAME_SPHERE: f64 = 1e-12;
+    let cosmo = Cosmology::eds();
+    let seed = eds_seed();
+    let profile = PowerLaw::new(1.0, 3.0).expect("profile");
+    let k = 5.0 * 3.0 * seed / 3.0;
+    let t_c = std::f64::consts::PI / k.powf(1.5);
+    let sphere = 0.01 * eds_orbit(seed, t_c).0;
+    for (n, start) in [
+        (1000, StartRule::Paper),
+        (4000, StartRule::Paper),
+        (1000, StartRule::ScaleFactor(1e-3)),
+    ] {
+        let config = ShellConfig {
+            start,
+            ..ShellConfig::with_resolution(n, 1e-3)
+        };
+        let s = ShellIntegrator::new(&cosmo, &profile, seed, &config)
+            .expect("start")
+            .start();
+        let r_in = s.inner_radius * s.outer_radius;
+        assert!(
+            rel(r_in, sphere) < SAME_SPHERE,
+            "{start:?}: {r_in} vs {sphere}"
+        );
+    }
+    // A top-hat never collapses before t_ta: the unit is then 𝔛_ta (eq:xta_eds).
+    let config = ShellConfig {
+        start: EARLY,
+        ..ShellConfig::with_resolution(100, 1e-3)
+    };
+    let s = ShellIntegrator::new(&cosmo, &TopHat, seed, &config)
+        .expect("start")
+        .start();
+    assert!(rel(s.inner_radius * s.outer_radius, 0.01 * 3.0 / (5.0 * seed)) < SAME_SPHERE);
 }
 
 #[test]
