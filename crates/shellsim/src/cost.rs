@@ -9,8 +9,8 @@
 //!   (within 15 % for ratios 2–20; BBKS peaks of the same ratio take 0.3–0.45× as many, so
 //!   the estimate ranks peaks among themselves but overestimates them); from an early start
 //!   (a = 10⁻³), c·steps = 299 max(1, ratio/1.479)^{0.93} (within 25 %);
-//! - the steps scale as (r̃_in/0.01)^{−s} with the inner sphere, whose dynamical time sets the
-//!   step after the core has formed (s = [`SPHERE_EXPONENT`], measured on the paper's run);
+//! - the steps scale as (r̃_in/0.01)^{−s} with the inner sphere, where the bouncing shells
+//!   set the step after the core has formed (s = [`SPHERE_EXPONENT`] = 1, measured);
 //! - crossings ≈ κ N² with κ = 0.133 (ratio − 1.479)^{1.31} for power laws above the
 //!   z_c = 0 no-crossing limit 1.479 (within 15 % for ratios 3–20; independent of c);
 //! - seconds ≈ 1.1 ns per shell-step + 40 ns per crossing on the 2-core development machine
@@ -18,7 +18,9 @@
 
 use crate::{ShellConfig, StartKind};
 
-/// The exponent s of the steps' dependence (r̃_in/0.01)^{−s} on the inner sphere.
+/// The exponent s of the steps' dependence (r̃_in/0.01)^{−s} on the inner sphere: measured
+/// on the paper's run (central ratio 3, N = 10⁴, c = 10⁻⁴), 3.30·10⁵, 1.07·10⁶ and 3.53·10⁶
+/// steps at r̃_in = 0.01, 0.003 and 0.001 (×3.25 and ×3.29 per factor 3.33).
 pub const SPHERE_EXPONENT: f64 = 1.0;
 
 /// The expected cost of one run ([`expected_cost`]).
