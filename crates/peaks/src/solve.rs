@@ -26,13 +26,17 @@ const NU_RESIDUAL_TOL: f64 = 1e-14;
 const NU_MAX_ITER: usize = 200;
 
 /// Which collapse seed δ̄_i(R_i)/a_i(z_c).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum SeedChoice {
-    /// eq:fitting_di_ai (flat cosmologies only) — the paper's stated choice in App. B.
+    /// The exact seed, 2𝓘(0, X_ta, d) = H₀t(a_c) (eq:collapse_time, eq:friedmann): the
+    /// default everywhere (library, run files, Python).
     #[default]
-    Fit,
-    /// The exact seed, 2𝓘(0, X_ta, d) = H₀t(a_c) (eq:collapse_time, eq:friedmann).
     Exact,
+    /// eq:fitting_di_ai (flat cosmologies only) — the paper's stated choice in App. B
+    /// ([`SolveOptions::paper`]).
+    Fit,
 }
 
 impl SeedChoice {
@@ -46,7 +50,9 @@ impl SeedChoice {
 }
 
 /// Which linear growth factor D(z) (normalised D → a at early times).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum GrowthChoice {
     /// Carroll, Press & Turner 1992 fit, as printed in App. B — the paper's choice.
     #[default]
@@ -78,7 +84,8 @@ pub enum LagrangianRadius {
     },
 }
 
-/// The options of the ν solve; `Default` is the paper's prescription.
+/// The options of the ν solve. `Default` takes the exact seed; [`SolveOptions::paper`] is
+/// the paper's prescription (App. B: the fitted seed).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SolveOptions {
     /// Which seed.
@@ -87,6 +94,17 @@ pub struct SolveOptions {
     pub growth: GrowthChoice,
     /// How M sets R_i,co.
     pub lagrangian: LagrangianRadius,
+}
+
+impl SolveOptions {
+    /// The paper's prescription (App. B): the fitted seed eq:fitting_di_ai, the
+    /// Carroll–Press–Turner growth factor and the unperturbed Lagrangian radius.
+    pub fn paper() -> SolveOptions {
+        SolveOptions {
+            seed: SeedChoice::Fit,
+            ..SolveOptions::default()
+        }
+    }
 }
 
 /// What to solve for: collapse redshift, halo mass and smoothing mass (M_⊙/h).

@@ -326,7 +326,7 @@ fn peak_case(mass: f64, smoothing: f64) -> Case {
     let solver = peaks::PeakSolver::new(
         cosmo,
         std::sync::Arc::new(spectrum),
-        peaks::SolveOptions::default(),
+        peaks::SolveOptions::paper(),
     );
     let peak = solver
         .solve(&peaks::PeakRequest::with_ratio(0.0, mass, smoothing / mass))

@@ -402,7 +402,7 @@ fn block_steps_match_global_steps() {
     let solver = peaks::PeakSolver::new(
         wmap7,
         std::sync::Arc::new(spectrum),
-        peaks::SolveOptions::default(),
+        peaks::SolveOptions::paper(),
     );
     let peak = solver
         .solve(&peaks::PeakRequest::with_ratio(0.0, 1e9, 1e-4))
