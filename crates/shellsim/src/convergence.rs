@@ -45,12 +45,11 @@
 //! assert!((u.shells_error - 1e-3).abs() < 1e-12 && (u.step_error - 1e-3).abs() < 1e-12);
 //! ```
 
-use collapse::TurnaroundEnergies;
 use cosmo::Cosmology;
 use profiles::InitialProfile;
 use rayon::prelude::*;
 
-use crate::{ShellConfig, ShellError, ShellRun, simulate};
+use crate::{ShellConfig, ShellError, ShellRun, TurnaroundEnergies, simulate};
 
 /// The resolution parameters whose error is estimated.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
