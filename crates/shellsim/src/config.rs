@@ -68,6 +68,11 @@ pub struct ShellConfig {
     /// reproduces the paper's runs, and the same sphere is used from an early start and for
     /// every N. The sphere reflects shells that fall onto it; a shell inside it (at an early
     /// start all shells may be) moves out freely and is turned back where it would move in.
+    ///
+    /// Measured (issue 13): Δ_c (NFW, c = 4) moves by < 10⁻⁵ for f from 0.001 to 0.03 on the
+    /// central-ratio-3 power law (N = 10⁴, c = 10⁻⁴) and by < 4·10⁻⁴ from 0.003 to 0.03 on a
+    /// 10¹⁵ M_⊙/h peak (N = 2000, c = 3·10⁻⁴), while 𝒰_ta and 𝒦_ta alone move by up to 10 %;
+    /// the steps grow as 1/f.
     pub inner_radius: f64,
     /// Global (paper) or block time steps.
     pub steps: StepScheme,
