@@ -1,0 +1,60 @@
+//! In-memory tables (`TableProfile(x, shape)`, `TableHalo(w, density)`): built with the
+//! profiles crate's own checks, and put in place of the placeholder profile (a top-hat) that
+//! the Python layer writes into the run-file table, so every other key keeps the CLI's
+//! validation. The point's input columns are then recomputed: `initial_profile = "table"`.
+
+use std::sync::Arc;
+
+use deltac::{FinalSpec, InitialSpec};
+use deltac_cli::run::Planned;
+use deltac_cli::{output, points};
+use profiles::{TabulatedFinal, TabulatedInitial};
+
+use crate::errors::Failure;
+
+/// The tables of one call.
+#[derive(Debug, Default)]
+pub(crate) struct Tables {
+    initial: Option<Arc<TabulatedInitial>>,
+    final_: Option<Arc<TabulatedFinal>>,
+}
+
+impl Tables {
+    /// Builds the tables given as (x, shape) and (w, density) columns.
+    pub(crate) fn new(
+        initial: Option<(Vec<f64>, Vec<f64>)>,
+        final_: Option<(Vec<f64>, Vec<f64>)>,
+    ) -> Result<Tables, Failure> {
+        let fail = |what: &str, e: profiles::ProfileError| {
+            Failure::Value(format!("{what}: {}", e.to_string().replace('\n', " ")))
+        };
+        Ok(Tables {
+            initial: initial
+                .map(|(x, s)| TabulatedInitial::from_points(x, s))
+                .transpose()
+                .map_err(|e| fail("TableProfile(x, shape)", e))?
+                .map(Arc::new),
+            final_: final_
+                .map(|(w, d)| TabulatedFinal::from_points(w, d))
+                .transpose()
+                .map_err(|e| fail("TableHalo(w, density)", e))?
+                .map(Arc::new),
+        })
+    }
+
+    /// `p` with the tables in place of its placeholders, its inputs and key recomputed.
+    pub(crate) fn apply(&self, mut p: Planned) -> Planned {
+        if self.initial.is_none() && self.final_.is_none() {
+            return p;
+        }
+        if let Some(t) = &self.initial {
+            p.point.initial = InitialSpec::Table(t.clone());
+        }
+        if let (Some(t), Some(f)) = (&self.final_, p.point.final_.as_mut()) {
+            *f = FinalSpec::Table(t.clone());
+        }
+        p.inputs = output::inputs(&p.point);
+        p.key = points::key(&p.inputs);
+        p
+    }
+}
