@@ -1,0 +1,73 @@
+"""Shared fixtures: the `deltac` binary the Python results are compared against, the
+repository root, and bit-for-bit comparison of results.json points."""
+
+import json
+import math
+import os
+import pathlib
+import subprocess
+
+import pytest
+
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+
+
+@pytest.fixture(scope="session")
+def repo() -> pathlib.Path:
+    return ROOT
+
+
+@pytest.fixture(scope="session")
+def cli() -> str:
+    """The CLI binary: $DELTAC_CLI (set by scripts/test-all.sh), else target/release/deltac."""
+    path = os.environ.get("DELTAC_CLI") or str(ROOT / "target" / "release" / "deltac")
+    if not os.path.isfile(path):
+        pytest.fail(f"no deltac binary at {path}: run `cargo build --release -p deltac-cli` "
+                    "or set DELTAC_CLI (scripts/test-all.sh does)")
+    return path
+
+
+def run_cli(cli: str, run_file: pathlib.Path, out: pathlib.Path, *flags: str):
+    """`deltac run FILE --out OUT --no-plots --quiet`; the points of its results.json."""
+    done = subprocess.run([cli, "run", str(run_file), "--out", str(out), "--no-plots",
+                           "--quiet", *flags], capture_output=True, text=True, check=False,
+                          stdin=subprocess.DEVNULL)
+    assert done.returncode == 0, done.stderr
+    with open(out / "results.json", encoding="utf-8") as f:
+        return json.load(f)["points"]
+
+
+def same_bits(a, b) -> bool:
+    """Equal as results.json values: floats bit for bit (float.hex), the rest by ==."""
+    if isinstance(a, float) or isinstance(b, float):
+        return (isinstance(a, float) and isinstance(b, float)
+                and (a.hex() == b.hex() or (math.isnan(a) and math.isnan(b))))
+    return type(a) is type(b) and a == b
+
+
+def assert_same_points(got, want) -> None:
+    """Two lists of results.json points: the same keys (results.json writes them sorted,
+    the package in the output contract's order), values bit for bit."""
+    assert len(got) == len(want)
+    for i, (g, w) in enumerate(zip(got, want)):
+        assert sorted(g) == sorted(w), f"point {i}: columns differ"
+        bad = [(k, g[k], w[k]) for k in w if not same_bits(g[k], w[k])]
+        assert not bad, f"point {i}: {bad}"
+
+
+def toml_text(table) -> str:
+    """A run-file table (dict of sections of scalars and lists) as TOML text."""
+    def value(v):
+        if isinstance(v, bool):
+            return "true" if v else "false"
+        if isinstance(v, str):
+            return json.dumps(v)
+        if isinstance(v, (list, tuple)):
+            return "[" + ", ".join(value(x) for x in v) + "]"
+        return repr(v)
+    lines = []
+    for section, keys in table.items():
+        lines.append(f"[{section}]")
+        lines += [f"{k} = {value(v)}" for k, v in keys.items()]
+        lines.append("")
+    return "\n".join(lines)

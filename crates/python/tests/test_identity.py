@@ -1,0 +1,122 @@
+"""Python results equal `deltac run` results bit for bit (issue 10): a mixed run file with
+analytic points, shell-code points (reduced resolution: 300 shells, safety 3e-3, as the CLI's
+own end-to-end tests) and a peak, through every entry point of the package."""
+
+import json
+
+import numpy as np
+import pytest
+
+import deltac
+from conftest import assert_same_points, run_cli, toml_text
+
+#: Reduced shell resolution of the CLI's end-to-end tests (crates/cli/tests/common).
+SHELLS = {"count": 300, "safety": 3e-3}
+
+MIXED = {
+    "cosmology": {"preset": "wmap7"},
+    "collapse": {"z_c": [0.0, 1.0], "seed": "exact", "method": "auto"},
+    "initial": {
+        "profile": ["power-law", "peak"],
+        # 1.2 is below the no-crossing limit (analytic), 2.5 above it (shell code).
+        "beta": [1.0, 3.0],
+        "central_ratio": [1.2, 2.5],
+        "mass_msun_h": 1e12,
+        "smoothing_mass_ratio": 1e-5,
+        "power_spectrum": "eisenstein-hu",
+    },
+    "final": {"profile": ["nfw", "einasto"], "concentration": 5.0, "alpha": 0.18},
+    "shells": dict(SHELLS),
+}
+
+
+@pytest.fixture(scope="module")
+def mixed(tmp_path_factory, cli):
+    d = tmp_path_factory.mktemp("mixed")
+    f = d / "mixed.toml"
+    f.write_text(toml_text(MIXED), encoding="utf-8")
+    return f, run_cli(cli, f, d / "cli")
+
+
+def test_the_mixed_file_has_analytic_shell_and_peak_points(mixed):
+    _, points = mixed
+    methods = {(p["initial_profile"], p["method"]) for p in points}
+    assert ("power-law", "analytic") in methods
+    assert ("power-law", "shells") in methods
+    assert any(p["initial_profile"] == "peak" and p["nu"] is not None for p in points)
+    assert len(points) == 2 * (4 + 1) * 2
+
+
+def test_run_of_the_file_is_bit_identical(mixed):
+    f, points = mixed
+    assert_same_points(deltac.run(str(f)), points)
+
+
+def test_run_of_the_dict_is_bit_identical(mixed):
+    _, points = mixed
+    assert_same_points(deltac.run(MIXED), points)
+
+
+def test_run_with_out_writes_the_cli_run_directory(mixed, tmp_path):
+    f, points = mixed
+    got = deltac.run(MIXED, out=tmp_path / "py")
+    assert_same_points(got, points)
+    for name in ("resolved.toml", "results.json", "results.csv"):
+        assert (tmp_path / "py" / name).is_file(), name
+    # The CSV is the CLI's byte for byte (its run section names no directory).
+    cli_csv = (f.parent / "cli" / "results.csv").read_bytes()
+    assert (tmp_path / "py" / "results.csv").read_bytes() == cli_csv
+
+
+def _objects(p):
+    """The Python objects of one results.json point."""
+    cosmo = deltac.Cosmology(preset=p["preset"])
+    if p["initial_profile"] == "power-law":
+        initial = deltac.PowerLaw(p["beta"], p["central_ratio"])
+    else:
+        initial = deltac.Peak(p["mass_msun_h"], smoothing_ratio=p["smoothing_mass_ratio"],
+                              power_spectrum=p["power_spectrum"], growth=p["growth"])
+    if p["final_profile"] == "nfw":
+        final = deltac.NFW(p["concentration"])
+    else:
+        final = deltac.Einasto(p["alpha"], p["concentration"])
+    return cosmo, initial, final
+
+
+def test_collapse_and_delta_c_are_bit_identical(mixed):
+    _, points = mixed
+    for p in points:
+        cosmo, initial, final = _objects(p)
+        got = deltac.collapse(cosmo, p["z_c"], initial, final, shells=SHELLS).as_dict()
+        assert_same_points([got], [p])
+        dc = deltac.delta_c(cosmo, p["z_c"], initial, final, shells=SHELLS)
+        assert dc.hex() == p["delta_c"].hex()
+        mean = deltac.delta_c(cosmo, p["z_c"], initial, final, shells=SHELLS,
+                              reference="mean")
+        assert mean.hex() == p["delta_c_mean"].hex()
+
+
+def test_array_z_c_broadcasts_and_matches_scalars(mixed):
+    _, points = mixed
+    p = next(q for q in points if q["method"] == "analytic")
+    cosmo, initial, final = _objects(p)
+    z = np.array([[1.0, 0.0, 1.0], [0.0, 0.0, 1.0]])
+    got = deltac.delta_c(cosmo, z, initial, final)
+    assert got.shape == z.shape
+    by_z = {q["z_c"]: q["delta_c"] for q in points
+            if all(q[k] == p[k] for k in ("initial_profile", "beta", "central_ratio",
+                                             "final_profile"))}
+    for zz, v in zip(z.ravel(), got.ravel()):
+        assert float(v).hex() == by_z[zz].hex()
+    assert deltac.delta_c(cosmo, np.zeros((0, 2)), initial, final).shape == (0, 2)
+
+
+def test_the_paper_nu_table_is_bit_identical(repo, cli, tmp_path):
+    """runs/tab_nu_table.toml (96 ν solves on the CAMB spectrum) through Python and the CLI."""
+    f = repo / "runs" / "tab_nu_table.toml"
+    assert_same_points(deltac.run(f), run_cli(cli, f, tmp_path / "cli"))
+
+
+def test_results_are_json_serialisable(mixed):
+    _, points = mixed
+    assert json.loads(json.dumps(deltac.run(MIXED))) == points
