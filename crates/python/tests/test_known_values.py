@@ -9,9 +9,9 @@ import deltac
 
 #: 18π² is closed form (eq:delta_c); deltac's analytic path agrees to a few ulps.
 CLOSED_FORM_TOL = 1e-12
-#: The independent ΛCDM top-hat below integrates with scipy's quad at 1e-12 relative and
-#: solves two roots to 1e-14; 1e-8 leaves room for the propagation through t_ta(R_ta).
-INDEPENDENT_TOL = 1e-8
+#: The independent paths below integrate with scipy's quad at 1e-12 relative and solve roots
+#: to 1e-14 (observed agreement: 1e-15); 1e-10 leaves room for quad's error estimate.
+INDEPENDENT_TOL = 1e-10
 #: The paper quotes (δ̄_i(0)/δ̄_i(R_i))_max = 1.479450 for (0.27, 0.73) at z_c = 0 (sec.
 #: mapping_gen); 5e-5 is its last quoted digit with rounding.
 PAPER_LIMIT_TOL = 5e-5

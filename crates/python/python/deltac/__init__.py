@@ -233,7 +233,8 @@ class PowerLaw(_Initial):
     """
 
     def __init__(self, beta: float, central_ratio: Union[float, str] = "max") -> None:
-        ratio: Any = central_ratio if central_ratio == "max" else _number(
+        # A string other than "max" is refused by the run-file reader, with its message.
+        ratio: Any = central_ratio if isinstance(central_ratio, str) else _number(
             "central_ratio", central_ratio)
         self._section = {"profile": "power-law", "beta": _number("beta", beta),
                          "central_ratio": ratio}
