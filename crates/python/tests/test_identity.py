@@ -120,3 +120,28 @@ def test_the_paper_nu_table_is_bit_identical(repo, cli, tmp_path):
 def test_results_are_json_serialisable(mixed):
     _, points = mixed
     assert json.loads(json.dumps(deltac.run(MIXED))) == points
+
+
+def test_in_memory_tables_equal_the_cli_reading_csv_files(cli, tmp_path):
+    """TableProfile/TableHalo built from arrays give the CLI's numbers for the same points
+    read from CSV files (only the file-name columns differ: the arrays have none)."""
+    x = np.linspace(0.0, 1.0, 21)
+    shape = 1.0 + 0.3 * (1.0 - x ** 2)
+    w = np.geomspace(1e-3, 1.0, 40)
+    density = 1.0 / (5.0 * w * (1.0 + 5.0 * w) ** 2)
+    for name, (a, b) in {"initial.csv": (x, shape), "final.csv": (w, density)}.items():
+        rows = "\n".join(f"{p!r},{q!r}" for p, q in zip(a.tolist(), b.tolist()))
+        (tmp_path / name).write_text("a,b\n" + rows + "\n")
+    f = tmp_path / "tables.toml"
+    f.write_text(toml_text({
+        "collapse": {"z_c": [0.0, 2.0], "method": "analytic"},
+        "initial": {"profile": "table", "file": "initial.csv"},
+        "final": {"profile": "table", "file": "final.csv"},
+    }))
+    want = run_cli(cli, f, tmp_path / "cli")
+    for p in want:
+        assert p.pop("initial_file") == "initial.csv" and p.pop("final_file") == "final.csv"
+        got = deltac.collapse(deltac.Cosmology(), p["z_c"], deltac.TableProfile(x, shape),
+                              deltac.TableHalo(w, density), method="analytic").as_dict()
+        assert got.pop("initial_file") is None and got.pop("final_file") is None
+        assert_same_points([got], [p])
