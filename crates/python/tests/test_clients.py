@@ -1,0 +1,92 @@
+"""A real client: hmf and Colossus, installed from the package registry into the test
+environment, take deltac's Δ_c as their spherical-overdensity definition; hmf's Watson
+mass-function ratio f_Δ/f_178m must equal deltac.watson_rescaling.
+
+Skipped, with the reason, when the registry cannot be reached or the install fails."""
+
+import importlib
+import subprocess
+import sys
+import warnings
+
+import numpy as np
+import pytest
+
+import deltac
+
+#: At z = 0, Ω_m(z) = Ω_m in both codes (astropy's radiation enters only at z > 0), so the
+#: Watson formula and the Δ_c → Δ_m conversion are the same arithmetic: observed 4e-16.
+SAME_ARITHMETIC_TOL = 1e-12
+#: Colossus's mass-definition strings ("…c") take integers, so Δ_c is handed over rounded;
+#: its ρ_Δ and our Δ·ρ_c then differ by the order of the operations only.
+STRING_ROUND_TRIP_TOL = 1e-12
+
+
+@pytest.fixture(scope="module")
+def clients():
+    """hmf and colossus, installed with pip into this interpreter if missing."""
+    missing = [m for m in ("hmf", "colossus") if importlib.util.find_spec(m) is None]
+    if missing:
+        try:
+            done = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", *missing],
+                                  capture_output=True, text=True, timeout=900,
+                                  stdin=subprocess.DEVNULL)
+        except subprocess.TimeoutExpired:
+            pytest.skip(f"pip install {' '.join(missing)} timed out: registry unreachable?")
+        if done.returncode != 0:
+            pytest.skip(f"pip install {' '.join(missing)} failed (registry unreachable?): "
+                        + done.stderr.strip().splitlines()[-1:][0] if done.stderr.strip()
+                        else "no message")
+        importlib.invalidate_caches()
+    warnings.simplefilter("ignore")
+    return importlib.import_module("hmf"), importlib.import_module("colossus")
+
+
+def _colossus_wmap7():
+    from colossus.cosmology import cosmology
+    return cosmology.setCosmology("deltac-wmap7", {
+        "flat": True, "H0": 70.0, "Om0": 0.27, "Ob0": 0.046, "sigma8": 0.81, "ns": 0.97,
+        "relspecies": False})
+
+
+def test_colossus_cosmology_and_so_definitions(clients):
+    from colossus.halo import mass_so
+    col = _colossus_wmap7()
+    cosmo = deltac.Cosmology.from_colossus(col)
+    assert (cosmo.omega_m, cosmo.omega_lambda, cosmo.h, cosmo.omega_b, cosmo.sigma8,
+            cosmo.n_s) == (0.27, 0.73, 0.7, 0.046, 0.81, 0.97)
+    for z in (0.0, 1.0, 3.0):
+        # Colossus's "vir" is Bryan & Norman's fit, as deltac.bryan_norman.
+        vir = mass_so.densityThreshold(z, "vir") / col.rho_c(z)
+        assert abs(vir / deltac.bryan_norman(cosmo, z) - 1) < SAME_ARITHMETIC_TOL
+        # deltac's Δ_c of a realistic halo as a Colossus mass definition.
+        dc = round(deltac.delta_c(cosmo, z, deltac.PowerLaw(1.0, 1.479), deltac.NFW(5.0)))
+        threshold = mass_so.densityThreshold(z, f"{dc}c") / col.rho_c(z)
+        assert abs(threshold / dc - 1) < STRING_ROUND_TRIP_TOL
+        m = 1e12
+        r_kpc = mass_so.M_to_R(m, z, f"{dc}c")
+        rho = m / (4.0 / 3.0 * np.pi * r_kpc ** 3)  # M_⊙/h per (kpc/h)³, physical
+        assert abs(rho / (dc * col.rho_c(z)) - 1) < STRING_ROUND_TRIP_TOL
+
+
+def test_hmf_watson_ratio_equals_watson_rescaling(clients):
+    from hmf import MassFunction
+    from hmf.halos import mass_definitions as md
+    cosmo = deltac.Cosmology(omega_m=0.27, omega_lambda=0.73, h=0.7, omega_b=0.046,
+                             sigma8=0.81, n_s=0.97)
+    z = 0.0
+    common = dict(z=z, hmf_model="Watson", transfer_model="EH", sigma_8=0.81, n=0.97,
+                  cosmo_params={"Om0": 0.27, "H0": 70.0, "Ob0": 0.046}, Mmin=10, Mmax=15)
+    for initial, final in ((deltac.PowerLaw(1.0, 1.479), deltac.NFW(5.0)),
+                           (deltac.TopHat(), deltac.TopHatHalo())):
+        dc = deltac.delta_c(cosmo, z, initial, final)
+        so = MassFunction(mdef_model=md.SOCritical, mdef_params={"overdensity": dc}, **common)
+        ref = MassFunction(mdef_model=md.SOMean, mdef_params={"overdensity": 178}, **common)
+        assert np.all(so.sigma == ref.sigma) and np.all(np.isfinite(so.sigma))
+        ratio = so.fsigma / ref.fsigma
+        gamma = deltac.watson_rescaling(cosmo, dc, so.sigma, z)
+        assert np.max(np.abs(ratio / gamma - 1)) < SAME_ARITHMETIC_TOL
+        # The same Δ given over the mean density.
+        mean = deltac.delta_c(cosmo, z, initial, final, reference="mean")
+        gamma_m = deltac.watson_rescaling(cosmo, mean, so.sigma, z, reference="mean")
+        assert np.max(np.abs(gamma_m / gamma - 1)) < SAME_ARITHMETIC_TOL
