@@ -15,8 +15,8 @@ mod tables;
 mod worker;
 
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex, PoisonError};
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -55,7 +55,7 @@ fn evaluate_all(
     let ctx = Context {
         file: loaded.file.clone(),
     };
-    let eval = deltac::Evaluator::new();
+    let eval = shared_evaluator(plan.len());
     plan.par_iter()
         .enumerate()
         .map(|(i, p)| {
@@ -67,6 +67,26 @@ fn evaluate_all(
             Ok(output::full_record(&rec))
         })
         .collect()
+}
+
+/// Points an evaluator serves before it is replaced by a fresh one: it remembers every
+/// context and turn-around mapping it computed (a few kB each), so a long session's memory
+/// stays bounded while loops of scalar calls still share them.
+const EVALUATOR_POINTS: usize = 20_000;
+
+/// The evaluator shared by successive calls (sharing never changes a number, see
+/// `deltac::Evaluator`), with the points it has served.
+static EVALUATOR: Mutex<Option<(Arc<deltac::Evaluator>, usize)>> = Mutex::new(None);
+
+/// The shared evaluator, for `points` more points.
+fn shared_evaluator(points: usize) -> Arc<deltac::Evaluator> {
+    let mut slot = EVALUATOR.lock().unwrap_or_else(PoisonError::into_inner);
+    let (eval, served) = match slot.take() {
+        Some((e, n)) if n + points <= EVALUATOR_POINTS => (e, n + points),
+        _ => (Arc::new(deltac::Evaluator::new()), points),
+    };
+    *slot = Some((eval.clone(), served));
+    eval
 }
 
 /// Validates a run-file table and returns the input columns of each point (nothing is

@@ -34,9 +34,8 @@ def clients():
         except subprocess.TimeoutExpired:
             pytest.skip(f"pip install {' '.join(missing)} timed out: registry unreachable?")
         if done.returncode != 0:
-            pytest.skip(f"pip install {' '.join(missing)} failed (registry unreachable?): "
-                        + done.stderr.strip().splitlines()[-1:][0] if done.stderr.strip()
-                        else "no message")
+            last = (done.stderr.strip().splitlines() or ["no message"])[-1]
+            pytest.skip(f"pip install {' '.join(missing)} failed (registry unreachable?): {last}")
         importlib.invalidate_caches()
     warnings.simplefilter("ignore")
     return importlib.import_module("hmf"), importlib.import_module("colossus")

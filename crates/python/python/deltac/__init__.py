@@ -197,6 +197,16 @@ class Cosmology:
         return hash(self._params())
 
 
+_DEFAULT: List[Cosmology] = []
+
+
+def _default_cosmology() -> Cosmology:
+    """The run files' default cosmology (wmap7), built once: profiles are validated in it."""
+    if not _DEFAULT:
+        _DEFAULT.append(Cosmology())
+    return _DEFAULT[0]
+
+
 class _Profile:
     """A profile: its run-file section, and a table where it carries one."""
 
@@ -212,7 +222,7 @@ class _Profile:
         """Validates the profile with the CLI's rules (raises ValueError)."""
         initial = self if isinstance(self, _Initial) else TopHat()
         final = self if isinstance(self, _Final) else TopHatHalo()
-        _core.plan(*_config(Cosmology(), 0.0, initial, final, "analytic", "exact", None,
+        _core.plan(*_config(_default_cosmology(), 0.0, initial, final, "analytic", "exact", None,
                             "virial"))
 
 
