@@ -165,3 +165,10 @@ def test_paper_nu_table_grows_with_collapse_redshift(repo):
             nus = [p["nu"] for p in points
                    if p["mass_msun_h"] == m and p["smoothing_mass_ratio"] == q]
             assert len(nus) == 8 and all(b > a for a, b in zip(nus, nus[1:])), (m, q, nus)
+
+
+def test_docstring_examples_run():
+    """The examples shown by help() (18π² in E-dS for delta_c) are what the package returns."""
+    import doctest
+    result = doctest.testmod(deltac, extraglobs={"deltac": deltac})
+    assert result.attempted >= 1 and result.failed == 0

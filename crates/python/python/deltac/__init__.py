@@ -439,7 +439,7 @@ def delta_c(
     Bit-identical to ``delta_c`` of the same point in ``deltac run``'s results.json.
 
     >>> deltac.delta_c(deltac.Cosmology.eds(), 0.0, deltac.TopHat(), deltac.TopHatHalo())
-    177.65287921960845
+    177.65287921960828
     """
     column = "delta_c" if _reference(reference) == "critical" else "delta_c_mean"
     z = _redshifts("z_c", z_c)
