@@ -74,7 +74,7 @@ def independent_top_hat(omega_m, omega_lambda, z_c):
             if r <= 0:
                 return 0.0
             return 2 * math.sqrt(r_ta) / math.sqrt(omega_m / (r * r_ta) - omega_lambda * (r_ta + r))
-        return integrate.quad(integrand, 0.0, 1.0, epsabs=0, epsrel=1e-12, limit=200)[0]
+        return integrate.quad(integrand, 0.0, 1.0, epsabs=0, epsrel=1e-11, limit=200)[0]
 
     a_c = 1 / (1 + z_c)
     age = 2 / (3 * math.sqrt(omega_lambda)) * math.asinh(
