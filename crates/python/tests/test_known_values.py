@@ -1,6 +1,7 @@
 """Known values through the Python API, each against a path independent of deltac's code."""
 
 import math
+import warnings
 
 import numpy as np
 import pytest
@@ -81,8 +82,12 @@ def independent_top_hat(omega_m, omega_lambda, z_c):
         math.sqrt(omega_lambda / omega_m) * a_c ** 1.5)
     # A shell turns around only below R³ = Ω_m/(2Ω_Λ), where Λ's push equals gravity.
     r_max = (omega_m / (2 * omega_lambda)) ** (1 / 3) * (1 - 1e-9)
-    r_ta = optimize.brentq(lambda r: 2 * t_ta(r) - age, 1e-3 * a_c, min(a_c, r_max),
-                           xtol=1e-15, rtol=1e-14)
+    # The bracket's upper end probes R_ta → R_max, where t_ta diverges and quad warns of
+    # roundoff; the root itself lies well inside.
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", integrate.IntegrationWarning)
+        r_ta = optimize.brentq(lambda r: 2 * t_ta(r) - age, 1e-3 * a_c, min(a_c, r_max),
+                               xtol=1e-15, rtol=1e-14)
     q = 2 * omega_lambda * r_ta ** 3 / omega_m
     y = optimize.brentq(lambda y: 2 * q * y ** 3 - (2 + q) * y + 1, 1e-3, 0.5, xtol=1e-16,
                         rtol=1e-15)
