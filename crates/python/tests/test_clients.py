@@ -5,6 +5,7 @@ mass-function ratio f_Δ/f_178m must equal deltac.watson_rescaling.
 Skipped, with the reason, when the registry cannot be reached or the install fails."""
 
 import importlib
+import importlib.util
 import subprocess
 import sys
 import warnings

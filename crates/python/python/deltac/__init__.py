@@ -64,22 +64,6 @@ __all__ = [
     "__version__",
 ]
 
-#: The paper's shell settings are the defaults; `shells=` takes the run file's [shells] keys.
-SHELL_KEYS = (
-    "count",
-    "safety",
-    "safety_dyn",
-    "safety_v",
-    "safety_a",
-    "inner_radius",
-    "softening",
-    "crossing_steps",
-    "epsilon",
-    "energy_tolerance",
-    "steps",
-)
-
-
 def _number(name: str, value: Any) -> float:
     """`value` as a float, or TypeError naming `name` (bools and strings are not numbers)."""
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (numbers.Real, np.ndarray)):

@@ -15,8 +15,6 @@ _Seed = Literal["exact", "fit"]
 _Reference = Literal["critical", "mean"]
 _Path = Union[str, "os.PathLike[str]"]
 
-SHELL_KEYS: Tuple[str, ...]
-
 class Cosmology:
     preset: str
     omega_m: float
