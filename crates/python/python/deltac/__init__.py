@@ -422,8 +422,10 @@ def delta_c(
     value out of range or a collapse that fails, TypeError for an argument of the wrong type.
     Bit-identical to ``delta_c`` of the same point in ``deltac run``'s results.json.
 
-    >>> deltac.delta_c(deltac.Cosmology.eds(), 0.0, deltac.TopHat(), deltac.TopHatHalo())
-    177.65287921960828
+    The top-hat in Einstein–de Sitter is 18π² (eq:delta_c) to the quadrature's rounding:
+
+    >>> round(deltac.delta_c(deltac.Cosmology.eds(), 0.0, deltac.TopHat(), deltac.TopHatHalo()), 9)
+    177.65287922
     """
     column = "delta_c" if _reference(reference) == "critical" else "delta_c_mean"
     z = _redshifts("z_c", z_c)
