@@ -452,6 +452,7 @@ mod tests {
                 base_dir: loaded.base_dir.to_string_lossy().into_owned(),
                 shells_count: OV.shells_count,
                 shells_safety: OV.shells_safety,
+                ..Provenance::default()
             });
             let plan = crate::run::plan(&loaded, OV).unwrap();
             let ctx = crate::evaluate::Context {

@@ -10,6 +10,8 @@ pub mod curves;
 pub mod error;
 pub mod evaluate;
 pub mod figures;
+pub mod fingerprint;
+pub mod lock;
 pub mod output;
 pub mod plot;
 pub mod points;

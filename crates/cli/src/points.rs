@@ -1,18 +1,30 @@
-//! Per-point result files under `DIR/points/`, keyed by a stable hash of the point's inputs.
+//! Per-point result files under `DIR/points/`, keyed by a stable hash of what the point's
+//! numbers depend on.
 //!
 //! The key is FNV-1a/64 (offset basis 0xcbf29ce484222325, prime 0x100000001b3) over the
-//! canonical text of the point's resolved inputs: one `name=value\n` line per input column in
-//! [`crate::output::INPUT_COLUMNS`] order, numbers as the 16 hex digits of their IEEE-754 bits,
-//! text verbatim, absent values as `-`, preceded by a line `deltac=<version>` (so a new
-//! version never reuses old results). std's `DefaultHasher` is not used: it may change between
-//! Rust releases. Every file is written to `NAME.tmp.<pid>` and renamed into place.
+//! canonical text of the point: a line `physics=<fingerprint>` (see [`crate::fingerprint`]:
+//! the sources of every crate that computes a number, so a rebuilt deltac with different
+//! physics never reuses old results), one `name=value\n` line per input column in
+//! [`crate::output::INPUT_COLUMNS`] order (numbers as the 16 hex digits of their IEEE-754
+//! bits, text verbatim, absent values as `-`), then one `contents:name=<hash>` line per data
+//! file the point reads (FNV-1a/64 of the file's bytes, so an edited table or spectrum is a
+//! new point). std's `DefaultHasher` is not used: it may change between Rust releases.
+//!
+//! A point file is trusted only after [`validate`]: its key, its inputs and the type of every
+//! output column are checked; a point that fails is recomputed by `run` (and named).
 
 use std::path::{Path, PathBuf};
 
 use crate::atomic::write_atomic;
 use crate::error::CliError;
-use crate::output::{Record, Scalar};
+use crate::output::{INPUT_COLUMNS, OUTPUT_COLUMNS, Record, Scalar};
 use crate::traces::Traces;
+
+/// The physics fingerprint of this build (computed by `build.rs`).
+pub const PHYSICS: &str = env!("DELTAC_PHYSICS");
+
+/// Output columns that hold names; every other output column holds a number.
+const TEXT_OUTPUTS: &[&str] = &["method", "shell_start", "energy_ok"];
 
 /// FNV-1a, 64 bits.
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
@@ -23,32 +35,52 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
         .fold(OFFSET, |h, &b| (h ^ u64::from(b)).wrapping_mul(PRIME))
 }
 
-/// The canonical text of a point's inputs (see the module doc).
-pub fn canonical(inputs: &Record) -> String {
-    let mut s = format!("deltac={}\n", env!("CARGO_PKG_VERSION"));
+/// The canonical text of a point (see the module doc) under physics fingerprint `physics`;
+/// `contents` pairs each data-file column with the hash of the file's bytes.
+pub fn canonical(physics: &str, inputs: &Record, contents: &[(&str, u64)]) -> String {
+    use std::fmt::Write as _;
+    let mut s = format!("physics={physics}\n");
     for (name, v) in inputs.iter() {
-        let text = match v {
-            Scalar::Null => "-".to_string(),
-            Scalar::Num(x) => format!("{:016x}", x.to_bits()),
-            Scalar::Int(n) => n.to_string(),
-            Scalar::Text(t) => t.clone(),
+        let _ = match v {
+            Scalar::Null => writeln!(s, "{name}=-"),
+            Scalar::Num(x) => writeln!(s, "{name}={:016x}", x.to_bits()),
+            Scalar::Int(n) => writeln!(s, "{name}={n}"),
+            Scalar::Text(t) => writeln!(s, "{name}={t}"),
         };
-        s.push_str(name);
-        s.push('=');
-        s.push_str(&text);
-        s.push('\n');
+    }
+    for (name, h) in contents {
+        let _ = writeln!(s, "contents:{name}={h:016x}");
     }
     s
 }
 
-/// The point's key: 16 hex digits of FNV-1a/64 of [`canonical`].
-pub fn key(inputs: &Record) -> String {
-    format!("{:016x}", fnv1a64(canonical(inputs).as_bytes()))
+/// The point's key under this build's physics: [`key_hash`] as 16 hex digits.
+pub fn key(inputs: &Record, contents: &[(&str, u64)]) -> String {
+    format!("{:016x}", key_hash(PHYSICS, inputs, contents))
+}
+
+/// FNV-1a/64 of [`canonical`].
+pub fn key_hash(physics: &str, inputs: &Record, contents: &[(&str, u64)]) -> u64 {
+    fnv1a64(canonical(physics, inputs, contents).as_bytes())
+}
+
+/// Whether `key` is a key (16 lower-case hex digits): nothing else becomes a file name.
+pub fn is_key(key: &str) -> bool {
+    key.len() == 16 && key.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'))
 }
 
 /// The file holding the point with `key` in run directory `dir`.
-pub fn point_path(dir: &Path, key: &str) -> PathBuf {
-    dir.join("points").join(format!("{key}.json"))
+///
+/// # Errors
+/// A `key` that is not 16 hex digits (it could name a file outside `points/`).
+pub fn point_path(dir: &Path, key: &str) -> Result<PathBuf, CliError> {
+    if !is_key(key) {
+        return Err(CliError::output(
+            dir.join("resolved.toml"),
+            format!("point key {key:?} is not 16 hex digits"),
+        ));
+    }
+    Ok(dir.join("points").join(format!("{key}.json")))
 }
 
 /// A stored point: its key, its full record (inputs then outputs) and the curves its
@@ -64,28 +96,120 @@ pub struct StoredPoint {
     pub traces: Traces,
 }
 
-/// Read a stored point, `None` if absent; a file that does not parse or whose key does not
-/// match is an error (it was not written by this version).
-pub fn read(dir: &Path, key: &str) -> Result<Option<StoredPoint>, CliError> {
-    let path = point_path(dir, key);
+/// What reading a point file found.
+#[derive(Debug)]
+pub enum Found {
+    /// No file.
+    Absent,
+    /// A file that fails [`validate`] (or does not parse): why.
+    Invalid(String),
+    /// A valid point.
+    Valid(StoredPoint),
+}
+
+/// Read the point with `key` and check it against its planned `inputs` (see [`validate`]).
+///
+/// # Errors
+/// Only an I/O error other than absence.
+pub fn read(dir: &Path, key: &str, inputs: &Record) -> Result<Found, CliError> {
+    let path = point_path(dir, key)?;
     let text = match std::fs::read_to_string(&path) {
         Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Found::Absent),
         Err(e) => return Err(CliError::output(&path, e)),
     };
-    let p: StoredPoint = serde_json::from_str(&text).map_err(|e| CliError::output(&path, e))?;
+    let p: StoredPoint = match serde_json::from_str(&text) {
+        Ok(p) => p,
+        Err(e) => return Ok(Found::Invalid(format!("does not parse ({e})"))),
+    };
+    Ok(match validate(&p, key, inputs) {
+        Ok(()) => Found::Valid(p),
+        Err(why) => Found::Invalid(why),
+    })
+}
+
+/// Checks a stored point: its key is `key`; its record holds only known columns; every input
+/// column equals `inputs` bit for bit (`central_ratio = "max"` becomes the evaluated number);
+/// every output column has its type (a name for [`TEXT_OUTPUTS`], else a finite number), and
+/// the outputs its stage and method always produce are present (x_ta, 𝒰_ta, 𝒦_ta from
+/// turn-around on; the solver, 𝒰_vir, R_vir/R_ta and Δ_c at the virial stage; the shell
+/// counters when the shell code ran).
+///
+/// # Errors
+/// One phrase saying what is wrong.
+pub fn validate(p: &StoredPoint, key: &str, inputs: &Record) -> Result<(), String> {
     if p.key != key {
-        return Err(CliError::output(
-            &path,
-            format!("holds point {} (delete it to recompute)", p.key),
-        ));
+        return Err(format!("holds point {:?}, not {key}", p.key));
     }
-    Ok(Some(p))
+    let r = &p.record;
+    if let Some((c, _)) = r
+        .iter()
+        .find(|(c, _)| !INPUT_COLUMNS.contains(c) && !OUTPUT_COLUMNS.contains(c))
+    {
+        return Err(format!("has an unknown column `{c}`"));
+    }
+    for &c in INPUT_COLUMNS {
+        let (want, got) = (inputs.get(c), r.get(c));
+        let same = match (want, got) {
+            // evaluated: "max" becomes its value, and peaks and tables get theirs
+            (Scalar::Text(m), Scalar::Num(x)) if c == "central_ratio" && m == "max" => {
+                x.is_finite() && *x >= 1.0
+            }
+            (Scalar::Null, Scalar::Num(x)) if c == "central_ratio" => x.is_finite(),
+            (Scalar::Num(a), Scalar::Num(b)) => a.to_bits() == b.to_bits(),
+            (a, b) => a == b,
+        };
+        if !same {
+            return Err(format!(
+                "input `{c}` is {} but the point has {}",
+                shown(want),
+                shown(got)
+            ));
+        }
+    }
+    for &c in OUTPUT_COLUMNS {
+        let ok = match r.get(c) {
+            Scalar::Null => true,
+            Scalar::Text(_) => TEXT_OUTPUTS.contains(&c),
+            Scalar::Num(x) => x.is_finite() && !TEXT_OUTPUTS.contains(&c),
+            Scalar::Int(_) => !TEXT_OUTPUTS.contains(&c),
+        };
+        if !ok {
+            return Err(format!(
+                "output `{c}` = {} has the wrong type",
+                shown(r.get(c))
+            ));
+        }
+    }
+    let stage = r.get("stage").csv();
+    let mut required = Vec::new();
+    if matches!(stage.as_str(), "turnaround" | "virial") {
+        required.extend(["x_ta", "u_ta", "k_ta"]);
+    }
+    if stage == "virial" {
+        required.extend(["method", "u_vir", "radius_ratio", "delta_c"]);
+    }
+    if r.get("method").csv() == "shells" {
+        required.extend(["shells", "steps", "energy_error", "energy_ok"]);
+    }
+    match required.into_iter().find(|c| *r.get(c) == Scalar::Null) {
+        Some(c) => Err(format!("output `{c}` is missing")),
+        None => Ok(()),
+    }
+}
+
+/// A cell as quoted in messages.
+fn shown(v: &Scalar) -> String {
+    match v {
+        Scalar::Null => "absent".to_string(),
+        Scalar::Text(t) => format!("{t:?}"),
+        other => other.csv(),
+    }
 }
 
 /// Store a point.
 pub fn write(dir: &Path, p: &StoredPoint) -> Result<(), CliError> {
-    let path = point_path(dir, &p.key);
+    let path = point_path(dir, &p.key)?;
     let text = serde_json::to_string_pretty(p).map_err(|e| CliError::output(&path, e))?;
     write_atomic(&path, text.as_bytes())
 }
@@ -154,7 +278,11 @@ mod tests {
             "z_c",
             Scalar::Num(f64::from_bits(0.5f64.to_bits() + 1)),
         )]);
-        assert_ne!(key(&a), key(&b));
-        assert_eq!(key(&a), key(&a.clone()));
+        assert_ne!(key(&a, &[]), key(&b, &[]));
+        assert_eq!(key(&a, &[]), key(&a.clone(), &[]));
+        // a data file's contents and the physics are part of the key
+        assert_ne!(key(&a, &[("final_file", 1)]), key(&a, &[("final_file", 2)]));
+        assert_ne!(key_hash("0", &a, &[]), key_hash("1", &a, &[]));
+        assert!(is_key(&key(&a, &[])) && !is_key("../../evil") && !is_key("ABCDEF0123456789"));
     }
 }

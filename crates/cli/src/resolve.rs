@@ -43,6 +43,10 @@ pub struct Loaded {
 
 /// Read and parse a run file; every error is one line naming the file, line and key.
 pub fn load(file: &Path) -> Result<Loaded, CliError> {
+    regular_file(file).map_err(|source| CliError::Read {
+        file: file.to_path_buf(),
+        source,
+    })?;
     let text = std::fs::read_to_string(file).map_err(|source| CliError::Read {
         file: file.to_path_buf(),
         source,
@@ -54,6 +58,22 @@ pub fn load(file: &Path) -> Result<Loaded, CliError> {
         .canonicalize()
         .unwrap_or_default();
     parse(file, &text, base_dir)
+}
+
+/// `Ok` if `path` is a regular file (after symbolic links); a FIFO, a device such as
+/// `/dev/zero` or a directory would block or never end and is refused.
+///
+/// # Errors
+/// The I/O error, or [`std::io::ErrorKind::InvalidInput`] "not a regular file".
+pub fn regular_file(path: &Path) -> std::io::Result<()> {
+    if std::fs::metadata(path)?.is_file() {
+        Ok(())
+    } else {
+        Err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        ))
+    }
 }
 
 /// A run file's text, named `file` in messages, whose relative file names are taken from
@@ -123,6 +143,9 @@ pub struct Files {
     pub power_spectrum: Option<String>,
     /// `final.file`.
     pub final_: Option<String>,
+    /// Each data file's column (`initial_file`, `power_spectrum`, `final_file`) with the
+    /// FNV-1a/64 hash of its bytes: part of the point's key.
+    pub contents: Vec<(&'static str, u64)>,
 }
 
 /// One fully resolved point of a run: the library's inputs, and the names they came from.
@@ -150,27 +173,41 @@ pub struct Point {
     pub files: Files,
 }
 
-/// Tables read by a run, each loaded once and shared by every point that names it.
+/// Tables read by a run, each loaded once, with the hash of its bytes, and shared by every
+/// point that names it.
 #[derive(Debug, Default)]
 pub struct Tables {
-    initial: Mutex<HashMap<PathBuf, Arc<TabulatedInitial>>>,
-    final_: Mutex<HashMap<PathBuf, Arc<TabulatedFinal>>>,
-    spectra: Mutex<HashMap<PathBuf, Arc<TabulatedSpectrum>>>,
+    initial: Cache<TabulatedInitial>,
+    final_: Cache<TabulatedFinal>,
+    spectra: Cache<TabulatedSpectrum>,
 }
 
-/// The table at `path` from `cache`, read by `load` the first time.
+/// Loaded tables by path, each with the FNV-1a/64 hash of the bytes it was read from.
+type Cache<T> = Mutex<HashMap<PathBuf, (Arc<T>, u64)>>;
+
+/// The table at `path` from `cache`, read by `load` the first time; the file's bytes are
+/// hashed before and after `load` so that a file edited while being read is refused.
 fn cached<T, E: std::fmt::Display>(
-    cache: &Mutex<HashMap<PathBuf, Arc<T>>>,
+    cache: &Cache<T>,
     path: PathBuf,
     load: impl FnOnce(&Path) -> Result<T, E>,
-) -> Result<Arc<T>, String> {
+) -> Result<(Arc<T>, u64), String> {
     let mut map = cache.lock().unwrap_or_else(PoisonError::into_inner);
     if let Some(t) = map.get(&path) {
         return Ok(t.clone());
     }
+    let hash = || {
+        std::fs::read(&path)
+            .map(|b| crate::points::fnv1a64(&b))
+            .map_err(|e| e.to_string())
+    };
+    let before = hash()?;
     let t = Arc::new(load(&path).map_err(|e| e.to_string().replace('\n', " "))?);
-    map.insert(path, t.clone());
-    Ok(t)
+    if hash()? != before {
+        return Err("changed while being read; run again".to_string());
+    }
+    map.insert(path, (t.clone(), before));
+    Ok((t, before))
 }
 
 /// Overrides from the command line, applied to every point before validation.
@@ -215,26 +252,33 @@ impl Ctx<'_> {
         }
     }
 
-    /// Checks that `name` (relative to the run file) is a file; returns its path.
+    /// Checks that `name` (relative to the run file) is a regular file; returns its path.
     fn path(&self, key: &str, name: &str) -> Result<PathBuf, CliError> {
         let path = self.base_dir.join(name);
-        if path.is_file() {
-            Ok(path)
-        } else {
-            Err(self.invalid(key, format!("\"{name}\""), "no such file"))
+        match regular_file(&path) {
+            Ok(()) => Ok(path),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+                Err(self.invalid(key, format!("\"{name}\""), "no such file"))
+            }
+            Err(e) => Err(self.invalid(key, format!("\"{name}\""), &e.to_string())),
         }
     }
 
-    /// The table `name` of `key` from `cache`, loaded by `load`.
+    /// The table `name` of `key` (output column `column`) from `cache`, loaded by `load`;
+    /// the hash of its bytes is added to `files`.
     fn table<T, E: std::fmt::Display>(
         &self,
-        key: &str,
+        (key, column): (&str, &'static str),
         name: &str,
-        cache: &Mutex<HashMap<PathBuf, Arc<T>>>,
+        cache: &Cache<T>,
         load: impl FnOnce(&Path) -> Result<T, E>,
+        files: &mut Files,
     ) -> Result<Arc<T>, CliError> {
         let path = self.path(key, name)?;
-        cached(cache, path, load).map_err(|e| self.invalid(key, format!("\"{name}\""), &e))
+        let (t, hash) =
+            cached(cache, path, load).map_err(|e| self.invalid(key, format!("\"{name}\""), &e))?;
+        files.contents.push((column, hash));
+        Ok(t)
     }
 }
 
@@ -334,10 +378,11 @@ pub fn resolve(
         InitialKind::Table => {
             let name = cx.require(&i.file, "initial.file", "required for a table: a CSV file")?;
             let table = cx.table(
-                "initial.file",
+                ("initial.file", "initial_file"),
                 &name,
                 &cx.tables.initial,
                 TabulatedInitial::from_csv,
+                &mut files,
             )?;
             files.initial = Some(name);
             InitialSpec::Table(table)
@@ -429,10 +474,11 @@ fn resolve_peak(
         Some(embedded) => embedded,
         None => {
             let table = cx.table(
-                "initial.power_spectrum",
+                ("initial.power_spectrum", "power_spectrum"),
                 &ps,
                 &cx.tables.spectra,
                 TabulatedSpectrum::from_file,
+                files,
             )?;
             files.power_spectrum = Some(ps);
             SpectrumChoice::Table(table)
@@ -494,10 +540,11 @@ fn resolve_final(cx: &Ctx, run: &RunFile, files: &mut Files) -> Result<FinalSpec
         FinalKind::Table => {
             let name = cx.require(&f.file, "final.file", "required for a table: a CSV file")?;
             let table = cx.table(
-                "final.file",
+                ("final.file", "final_file"),
                 &name,
                 &cx.tables.final_,
                 TabulatedFinal::from_csv,
+                files,
             )?;
             files.final_ = Some(name);
             FinalSpec::Table(table)
@@ -580,6 +627,115 @@ fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellConfig,
         steps,
         ..d
     })
+}
+
+/// Checks the column names of `[output]` (`x`, `color_by`, `panel_by`, `columns`,
+/// `panels`), the arity of each panel (`[x, y, …]`; `[x, mean, sigma]` for bands) and that
+/// every `record_shells` index is below every `shells.count` of the run.
+///
+/// # Errors
+/// [`CliError::Invalid`] naming the key and the offending name.
+pub fn check_output(loaded: &Loaded) -> Result<(), CliError> {
+    use crate::output::{INPUT_COLUMNS, OUTPUT_COLUMNS};
+    let out = &loaded.run.output;
+    let invalid = |key: &str, value: String, allowed: String| CliError::Invalid {
+        file: loaded.file.clone(),
+        key: key.to_string(),
+        value,
+        allowed,
+    };
+    let column = |key: &str, name: &str, inputs_only: bool| -> Result<(), CliError> {
+        let known =
+            INPUT_COLUMNS.contains(&name) || (!inputs_only && OUTPUT_COLUMNS.contains(&name));
+        if known {
+            Ok(())
+        } else {
+            let what = if inputs_only {
+                "an input column"
+            } else {
+                "a column"
+            };
+            Err(invalid(
+                key,
+                format!("\"{name}\""),
+                format!("not {what} of results.csv (see the README's output contract)"),
+            ))
+        }
+    };
+    if let Some(x) = &out.x {
+        column("output.x", x, false)?;
+    }
+    if let Some(c) = &out.color_by {
+        column("output.color_by", c, true)?;
+    }
+    for c in out.panel_by.iter().flatten() {
+        column("output.panel_by", c, true)?;
+    }
+    let kind = out.figure.unwrap_or(FigureKind::DeltaC);
+    match (&out.columns, kind) {
+        (None, FigureKind::Table) => {
+            return Err(invalid(
+                "output.columns",
+                "(missing)".to_string(),
+                "required for figure = \"table\": the columns of the table".to_string(),
+            ));
+        }
+        (Some(cols), _) if cols.is_empty() => {
+            return Err(invalid(
+                "output.columns",
+                "[]".to_string(),
+                "name at least one column".to_string(),
+            ));
+        }
+        (cols, _) => {
+            for c in cols.iter().flatten() {
+                column("output.columns", c, false)?;
+            }
+        }
+    }
+    let arity = match kind {
+        FigureKind::Bands => Some((3, 3, "[x, mean, sigma]")),
+        FigureKind::Columns => Some((2, usize::MAX, "[x, y, …] (at least two columns)")),
+        _ => None,
+    };
+    if let Some((lo, hi, shape)) = arity {
+        let panels = out.panels.clone().unwrap_or_default();
+        if panels.is_empty() {
+            return Err(invalid(
+                "output.panels",
+                "(missing)".to_string(),
+                format!("required for this figure: panels, each {shape}"),
+            ));
+        }
+        for p in &panels {
+            if !(lo..=hi).contains(&p.len()) {
+                return Err(invalid(
+                    "output.panels",
+                    format!("{p:?}"),
+                    format!("each panel is {shape}"),
+                ));
+            }
+        }
+    }
+    for c in out.panels.iter().flatten().flatten() {
+        column("output.panels", c, false)?;
+    }
+    if let Some(shells) = &out.record_shells {
+        let counts = loaded.run.shells.count.clone();
+        let counts: Vec<u64> = match &counts {
+            Some(k) => (0..k.len()).map(|i| *k.get(i)).collect(),
+            None => vec![ShellConfig::default().count as u64],
+        };
+        let n = counts.iter().copied().min().unwrap_or(0);
+        if let Some(bad) = shells.iter().find(|&&i| i >= n) {
+            return Err(invalid(
+                "output.record_shells",
+                bad.to_string(),
+                format!("allowed 0 ≤ index < shells.count = {n}"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The run file with every default that does not depend on other keys filled in.

@@ -1,5 +1,13 @@
-//! `deltac run` and `deltac collect`: resolve, evaluate missing points, assemble results.
+//! `deltac run` and `deltac collect`: plan, evaluate missing points, assemble results.
+//!
+//! The store's promises (see the README): a directory belongs to one run file (`.lock` for
+//! writers, the run file's path and run id in `resolved.toml`); a point is reused only when its
+//! file passes [`points::validate`]; results of a rejected run or a failed collect are removed
+//! before anything is validated; `results.json`, `results.csv` and the figure are written
+//! under a `results.incomplete` marker that is removed once all of them are in place.
 
+use std::collections::HashSet;
+use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
@@ -7,14 +15,16 @@ use rayon::prelude::*;
 
 use deltac::Evaluator;
 
-use crate::atomic::write_atomic;
+use crate::atomic::{clean_temporaries, create_new, write_atomic};
 use crate::error::CliError;
 use crate::evaluate::{self, Context};
+use crate::lock::Lock;
 use crate::output::{self, Record, Scalar};
-use crate::points::{self, Shard, StoredPoint};
+use crate::points::{self, Found, Shard, StoredPoint};
 use crate::resolve::{self, Loaded, Overrides, Point, Tables};
 use crate::schema::{FigureKind, Provenance, RunFile};
-use crate::{figures, plot, progress, sweep, traces};
+use crate::sweep::{Sweep, SweepError};
+use crate::{figures, plot, progress, traces};
 
 /// Options of `deltac run`.
 #[derive(Debug, Clone)]
@@ -23,7 +33,7 @@ pub struct RunOptions {
     pub out: Option<PathBuf>,
     /// `--shard K/N`.
     pub shard: Shard,
-    /// `--threads`: rayon threads (default: all cores).
+    /// `--threads`: rayon threads (default: all cores; at most the cores there are).
     pub threads: Option<usize>,
     /// `--shells-count`, `--shells-safety`.
     pub overrides: Overrides,
@@ -42,6 +52,8 @@ pub struct RunSummary {
     pub total: usize,
     /// Points evaluated now (the rest were found on disk or belong to other shards).
     pub evaluated: usize,
+    /// Of those, points whose stored file failed validation (each named on stderr).
+    pub recomputed: usize,
     /// Whether `results.*` were written (a whole run, not a shard).
     pub complete: bool,
     /// Wall time of the evaluation.
@@ -57,30 +69,144 @@ pub struct Planned {
     pub point: Point,
     /// Its input columns.
     pub inputs: Record,
-    /// [`points::key`] of the inputs.
+    /// [`points::key`] of the inputs and data files.
     pub key: String,
 }
 
-/// Expand and resolve every point of a loaded run file; duplicates (after dropping keys that
-/// do not apply) are kept once, at their first position.
-pub fn plan(loaded: &Loaded, ov: Overrides) -> Result<Vec<Planned>, CliError> {
-    let expanded = sweep::expand(&loaded.run).map_err(|e| CliError::Invalid {
-        file: loaded.file.clone(),
-        key: format!("sweep.zip ({})", e.key),
+/// Points planned per parallel task.
+const PLAN_CHUNK: usize = 4096;
+
+/// The distinct points of a run, in sweep order, as positions in its [`Sweep`] with their
+/// keys: about 16 bytes a point. [`Plan::planned`] resolves one again (tables are cached).
+#[derive(Debug)]
+pub struct Plan {
+    sweep: Sweep,
+    file: PathBuf,
+    base_dir: PathBuf,
+    tables: Tables,
+    ov: Overrides,
+    /// (position in the sweep, key) of each distinct point.
+    entries: Vec<(usize, u64)>,
+}
+
+/// A sweep error as one line naming the key.
+fn sweep_error(file: &Path, e: SweepError) -> CliError {
+    let key = if e.key == "sweep" {
+        "sweep".to_string()
+    } else {
+        format!("sweep.zip ({})", e.key)
+    };
+    CliError::Invalid {
+        file: file.to_path_buf(),
+        key,
         value: "list".to_string(),
         allowed: e.reason,
-    })?;
-    let mut out: Vec<Planned> = Vec::with_capacity(expanded.len());
-    let tables = Tables::default();
-    for single in &expanded {
-        let point = resolve::resolve(&loaded.file, &loaded.base_dir, &tables, single, ov)?;
-        let inputs = output::inputs(&point);
-        let key = points::key(&inputs);
-        if !out.iter().any(|p| p.key == key) {
-            out.push(Planned { point, inputs, key });
-        }
     }
-    Ok(out)
+}
+
+impl Plan {
+    /// Check `[output]`, the sweep's structure, every value of every list (one probe point
+    /// per value), the point count, then every point; duplicates (after dropping keys that do
+    /// not apply) are kept once, at their first position.
+    ///
+    /// # Errors
+    /// The first invalid key or point in sweep order.
+    pub fn new(loaded: &Loaded, ov: Overrides) -> Result<Plan, CliError> {
+        resolve::check_output(loaded)?;
+        let file = loaded.file.clone();
+        let sweep = Sweep::new(&loaded.run).map_err(|e| sweep_error(&file, e))?;
+        let tables = Tables::default();
+        let base_dir = loaded.base_dir.clone();
+        for probe in sweep.probes() {
+            resolve::resolve(&file, &base_dir, &tables, &probe, ov)?;
+        }
+        let total = sweep.len().map_err(|e| sweep_error(&file, e))?;
+        let chunks: Vec<Result<Vec<(usize, u64)>, CliError>> = (0..total.div_ceil(PLAN_CHUNK))
+            .into_par_iter()
+            .map(|c| {
+                (c * PLAN_CHUNK..total.min((c + 1) * PLAN_CHUNK))
+                    .map(|n| {
+                        let point =
+                            resolve::resolve(&file, &base_dir, &tables, &sweep.point(n), ov)?;
+                        let inputs = output::inputs(&point);
+                        Ok((
+                            n,
+                            points::key_hash(points::PHYSICS, &inputs, &point.files.contents),
+                        ))
+                    })
+                    .collect()
+            })
+            .collect();
+        let mut seen = HashSet::with_capacity(total);
+        let mut entries = Vec::with_capacity(total);
+        for chunk in chunks {
+            entries.extend(chunk?.into_iter().filter(|(_, h)| seen.insert(*h)));
+        }
+        Ok(Plan {
+            sweep,
+            file,
+            base_dir,
+            tables,
+            ov,
+            entries,
+        })
+    }
+
+    /// Number of distinct points.
+    pub fn len(&self) -> usize {
+        self.entries.len()
+    }
+
+    /// Whether the plan has no point (never: a sweep has at least one).
+    pub fn is_empty(&self) -> bool {
+        self.entries.is_empty()
+    }
+
+    /// The key of point `j`.
+    pub fn key(&self, j: usize) -> String {
+        format!("{:016x}", self.entries[j].1)
+    }
+
+    /// Point `j`, resolved.
+    ///
+    /// # Errors
+    /// A data file that changed since planning.
+    pub fn planned(&self, j: usize) -> Result<Planned, CliError> {
+        let point = resolve::resolve(
+            &self.file,
+            &self.base_dir,
+            &self.tables,
+            &self.sweep.point(self.entries[j].0),
+            self.ov,
+        )?;
+        let inputs = output::inputs(&point);
+        let key = points::key(&inputs, &point.files.contents);
+        if key != self.key(j) {
+            return Err(CliError::Output {
+                path: self.file.clone(),
+                message: format!("point {j}: its inputs changed while the run was planned"),
+            });
+        }
+        Ok(Planned { point, inputs, key })
+    }
+
+    /// FNV-1a/64 of the run file's path and every key, in order (see [`Provenance::run_id`]).
+    fn run_id(&self, file: &str) -> String {
+        let mut text = format!("{file}\n");
+        for (_, k) in &self.entries {
+            let _ = writeln!(text, "{k:016x}");
+        }
+        format!("{:016x}", points::fnv1a64(text.as_bytes()))
+    }
+}
+
+/// Every point of a loaded run file, resolved (see [`Plan::new`]).
+///
+/// # Errors
+/// As [`Plan::new`].
+pub fn plan(loaded: &Loaded, ov: Overrides) -> Result<Vec<Planned>, CliError> {
+    let plan = Plan::new(loaded, ov)?;
+    (0..plan.len()).map(|j| plan.planned(j)).collect()
 }
 
 /// The output directory: `--out`, else `output.dir`, else `out/<file stem>`.
@@ -96,73 +222,230 @@ pub fn stem(file: &Path) -> String {
         .map_or_else(|| "run".to_string(), |s| s.to_string_lossy().into_owned())
 }
 
+/// The run file as recorded in `resolved.toml`: its absolute path where it exists.
+fn identity(file: &Path) -> String {
+    file.canonicalize()
+        .unwrap_or_else(|_| file.to_path_buf())
+        .to_string_lossy()
+        .into_owned()
+}
+
 /// `resolved.toml`: the run with its defaults, provenance and every point's key and inputs.
 fn resolved_text(
     loaded: &Loaded,
     dir: &Path,
-    plan: &[Planned],
+    plan: &Plan,
     ov: Overrides,
 ) -> Result<String, CliError> {
+    let path = dir.join("resolved.toml");
     let mut run: RunFile = resolve::with_defaults(loaded);
     run.output.dir = Some(dir.to_string_lossy().into_owned());
+    let file = identity(&loaded.file);
     run.deltac = Some(Provenance {
         version: env!("CARGO_PKG_VERSION").to_string(),
         source: stem(&loaded.file),
         base_dir: loaded.base_dir.to_string_lossy().into_owned(),
         shells_count: ov.shells_count,
         shells_safety: ov.shells_safety,
+        run_id: Some(plan.run_id(&file)),
+        file: Some(file),
     });
-    run.points = Some(
-        plan.iter()
-            .map(|p| {
-                let mut t = toml::Table::new();
-                t.insert("key".into(), toml::Value::String(p.key.clone()));
-                for (k, v) in p.inputs.iter() {
-                    let value = match v {
-                        Scalar::Null => continue,
-                        Scalar::Num(x) => toml::Value::Float(*x),
-                        Scalar::Int(n) => toml::Value::Integer(*n as i64),
-                        Scalar::Text(s) => toml::Value::String(s.clone()),
-                    };
-                    t.insert(k.to_string(), value);
-                }
-                t
-            })
-            .collect(),
-    );
-    toml::to_string(&run).map_err(|e| CliError::output(dir.join("resolved.toml"), e))
+    run.points = None;
+    let mut text = toml::to_string(&run).map_err(|e| CliError::output(&path, e))?;
+    // the points, one table each, written as they are resolved (never all held at once)
+    for j in 0..plan.len() {
+        let p = plan.planned(j)?;
+        let _ = write!(text, "\n[[points]]\nkey = \"{}\"\n", p.key);
+        for (k, v) in p.inputs.iter() {
+            let value = match v {
+                Scalar::Null => continue,
+                Scalar::Num(x) => toml::Value::Float(*x),
+                Scalar::Int(n) => toml::Value::Integer(i64::try_from(*n).unwrap_or(i64::MAX)),
+                Scalar::Text(s) => toml::Value::String(s.clone()),
+            };
+            let _ = writeln!(text, "{k} = {value}");
+        }
+    }
+    Ok(text)
 }
 
-/// `deltac run FILE`.
+/// The parsed `resolved.toml` of `dir`, `None` if there is none.
+fn existing(dir: &Path) -> Result<Option<Loaded>, CliError> {
+    let path = dir.join("resolved.toml");
+    match std::fs::symlink_metadata(&path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        _ => resolve::load(&path).map(Some),
+    }
+}
+
+/// Refuse a directory that belongs to another run file than `file`.
+fn check_owner(dir: &Path, resolved: Option<&Loaded>, file: &str) -> Result<(), CliError> {
+    let owner = resolved
+        .and_then(|l| l.run.deltac.as_ref())
+        .and_then(|p| p.file.clone());
+    match owner {
+        Some(owner) if owner != file => Err(CliError::output(
+            dir,
+            format!(
+                "holds the run of {owner}, not {file}: a directory belongs to one run file (use another --out)"
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The results marker: present while a results set is incomplete.
+const INCOMPLETE: &str = "results.incomplete";
+
+/// The files of a results set of run files named `stems`.
+fn results_files(dir: &Path, stems: &[String]) -> Vec<PathBuf> {
+    let mut files = vec![dir.join("results.json"), dir.join("results.csv")];
+    for s in stems {
+        for ext in ["png", "svg", "csv"] {
+            files.push(dir.join(format!("{s}.{ext}")));
+        }
+    }
+    files
+}
+
+/// Remove the results set of `resolved` (the directory's `resolved.toml`) and of `stem`,
+/// leaving the `results.incomplete` marker until every file is gone.
+fn remove_results(dir: &Path, resolved: Option<&Loaded>, stem: &str) -> Result<(), CliError> {
+    let mut stems = vec![stem.to_string()];
+    if let Some(p) = resolved.and_then(|l| l.run.deltac.as_ref()) {
+        stems.push(p.source.clone());
+    }
+    let files: Vec<PathBuf> = results_files(dir, &stems)
+        .into_iter()
+        .filter(|f| f.exists())
+        .collect();
+    if files.is_empty() {
+        return Ok(());
+    }
+    write_atomic(&dir.join(INCOMPLETE), b"results are being replaced\n")?;
+    for f in files {
+        std::fs::remove_file(&f).map_err(|e| CliError::output(&f, e))?;
+    }
+    Ok(())
+}
+
+/// Refuse a thread count the machine cannot run.
+fn check_threads(threads: Option<usize>) -> Result<(), CliError> {
+    let Some(n) = threads else { return Ok(()) };
+    let cores = std::thread::available_parallelism().map_or(1, std::num::NonZero::get);
+    if (1..=cores).contains(&n) {
+        Ok(())
+    } else {
+        Err(CliError::Argument {
+            flag: "--threads",
+            value: n.to_string(),
+            allowed: format!("allowed 1 to {cores} (the cores of this machine)"),
+        })
+    }
+}
+
+/// `deltac run FILE`. A file that does not load still removes the results it had written
+/// into its (default or `--out`) directory.
 pub fn run(file: &Path, opts: &RunOptions) -> Result<RunSummary, CliError> {
-    run_loaded(&resolve::load(file)?, opts)
+    match resolve::load(file) {
+        Ok(loaded) => run_loaded(&loaded, opts),
+        Err(e) => {
+            let dir = opts
+                .out
+                .clone()
+                .unwrap_or_else(|| Path::new("out").join(stem(file)));
+            if opts.shard == Shard::WHOLE
+                && let Ok(Some(resolved)) = existing(&dir)
+                && check_owner(&dir, Some(&resolved), &identity(file)).is_ok()
+                && let Ok(_lock) = Lock::acquire(&dir)
+            {
+                remove_results(&dir, Some(&resolved), &stem(file))?;
+            }
+            Err(e)
+        }
+    }
+}
+
+/// A shard's record of the run it belongs to: `DIR/shards/K-of-N`, holding the run id.
+fn shard_marker(dir: &Path, shard: Shard) -> PathBuf {
+    dir.join("shards")
+        .join(format!("{}-of-{}", shard.index, shard.count))
 }
 
 /// [`run`] of a run file already parsed (from a file or, in Python, from a dict).
 pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliError> {
+    check_threads(opts.threads)?;
     let file = loaded.file.as_path();
     let dir = out_dir(loaded, &opts.out);
-    let plan = plan(loaded, opts.overrides)?;
-    // A run that fails must leave no results file: remove stale ones first.
-    for name in ["results.json", "results.csv"] {
-        let p = dir.join(name);
-        if p.exists() {
-            std::fs::remove_file(&p).map_err(|e| CliError::output(&p, e))?;
-        }
+    let whole = opts.shard == Shard::WHOLE;
+    let lock = Lock::acquire(&dir)?;
+    let before = existing(&dir)?;
+    let me = identity(file);
+    check_owner(&dir, before.as_ref(), &me)?;
+    clean_temporaries(&dir);
+    clean_temporaries(&dir.join("points"));
+    if whole {
+        // a run that fails must leave no results: remove them before validating
+        remove_results(&dir, before.as_ref(), &stem(file))?;
     }
-    write_atomic(
-        &dir.join("resolved.toml"),
-        resolved_text(loaded, &dir, &plan, opts.overrides)?.as_bytes(),
-    )?;
+    let plan = Plan::new(loaded, opts.overrides)?;
+    let text = resolved_text(loaded, &dir, &plan, opts.overrides)?;
+    let resolved_path = dir.join("resolved.toml");
+    let run_id = plan.run_id(&me);
+    if whole {
+        write_atomic(&resolved_path, text.as_bytes())?;
+        let shards = dir.join("shards");
+        if shards.is_dir() {
+            std::fs::remove_dir_all(&shards).map_err(|e| CliError::output(&shards, e))?;
+        }
+    } else {
+        // the first shard owns resolved.toml; the others check they run the same points
+        let theirs = before
+            .as_ref()
+            .and_then(|l| l.run.deltac.as_ref())
+            .and_then(|p| p.run_id.clone());
+        match theirs {
+            Some(id) if id != run_id => {
+                return Err(CliError::output(
+                    &dir,
+                    format!(
+                        "holds shards of another version of {me} (run id {id}, this one {run_id}):                          collect or remove them first, or use another --out"
+                    ),
+                ));
+            }
+            Some(_) => {}
+            None => {
+                create_new(&resolved_path, text.as_bytes())?;
+            }
+        }
+        write_atomic(
+            &shard_marker(&dir, opts.shard),
+            format!("{run_id}\n").as_bytes(),
+        )?;
+    }
+    let resolved = resolve::parse(&resolved_path, &text, loaded.base_dir.clone())?;
+    // shards share the directory: only whole runs keep the lock until their results are in
+    let lock = if whole { Some(lock) } else { None };
     let figure = loaded.run.output.figure.unwrap_or(FigureKind::DeltaC);
     let with_traces = traces::needed(figure) && loaded.run.output.plots.unwrap_or(true);
     let mut todo = Vec::new();
-    for (i, p) in plan.iter().enumerate() {
-        // A stored point is reused unless the figure needs curves it was stored without.
-        let stored = points::read(&dir, &p.key)?
-            .is_some_and(|s| !with_traces || !s.traces.is_empty() || p.point.final_.is_none());
-        if opts.shard.owns(i) && !stored {
-            todo.push((i, p));
+    let mut recomputed = 0;
+    for j in (0..plan.len()).filter(|&j| opts.shard.owns(j)) {
+        let key = plan.key(j);
+        let p = plan.planned(j)?;
+        match points::read(&dir, &key, &p.inputs)? {
+            // a stored point is reused unless the figure needs curves it was stored without
+            Found::Valid(s) if !with_traces || !s.traces.is_empty() || p.point.final_.is_none() => {
+            }
+            Found::Valid(_) | Found::Absent => todo.push((j, p)),
+            Found::Invalid(why) => {
+                eprintln!(
+                    "deltac: warning: {}: {why}; recomputing it",
+                    points::point_path(&dir, &key)?.display()
+                );
+                recomputed += 1;
+                todo.push((j, p));
+            }
         }
     }
     let record_shells = loaded.run.output.record_shells.clone();
@@ -172,7 +455,7 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
         file: loaded.file.clone(),
     };
     let bar = progress::bar(todo.len(), &stem(file), opts.quiet);
-    let work = || -> Vec<(usize, Result<(), CliError>)> {
+    let work = || -> Vec<Result<(), CliError>> {
         todo.par_iter()
             .map(|(i, p)| {
                 let result = evaluate_point(
@@ -185,7 +468,7 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
                 )
                 .and_then(|stored| points::write(&dir, &stored));
                 bar.inc(1);
-                (*i, result)
+                result
             })
             .collect()
     };
@@ -203,7 +486,7 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
     };
     bar.finish_and_clear();
     let elapsed = started.elapsed();
-    let failures: Vec<CliError> = results.into_iter().filter_map(|(_, r)| r.err()).collect();
+    let failures: Vec<CliError> = results.into_iter().filter_map(Result::err).collect();
     let more = failures.len().saturating_sub(1);
     if let Some(first) = failures.into_iter().next() {
         return Err(if more > 0 {
@@ -216,22 +499,18 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
         });
     }
     let evaluated = todo.len();
-    if opts.shard != Shard::WHOLE {
-        return Ok(RunSummary {
-            dir,
-            total: plan.len(),
-            evaluated,
-            complete: false,
-            elapsed,
-            figures: Vec::new(),
-        });
-    }
-    let figures = assemble(&dir, !opts.no_plots)?;
+    let figures = if whole {
+        assemble(&dir, &resolved, &plan, !opts.no_plots)?
+    } else {
+        Vec::new()
+    };
+    drop(lock);
     Ok(RunSummary {
         dir,
         total: plan.len(),
         evaluated,
-        complete: true,
+        recomputed,
+        complete: whole,
         elapsed,
         figures,
     })
@@ -283,38 +562,160 @@ pub(crate) fn evaluate_point(
     })
 }
 
-/// `deltac collect DIR`: merge the point files listed in `DIR/resolved.toml` into results.
-pub fn collect(dir: &Path, plots: bool) -> Result<Vec<PathBuf>, CliError> {
-    assemble(dir, plots)
+/// The command-line overrides a `resolved.toml` was written with.
+fn overrides_of(loaded: &Loaded) -> Overrides {
+    loaded
+        .run
+        .deltac
+        .as_ref()
+        .map_or_else(Overrides::default, |p| Overrides {
+            shells_count: p.shells_count,
+            shells_safety: p.shells_safety,
+        })
 }
 
-/// Read `resolved.toml` and every point file; write results (and the figure).
-fn assemble(dir: &Path, plots: bool) -> Result<Vec<PathBuf>, CliError> {
-    let loaded = resolve::load(&dir.join("resolved.toml"))?;
+/// Point positions as ranges, `0-4, 9, 12-15`.
+fn ranges(positions: &[usize]) -> String {
+    let mut out: Vec<String> = Vec::new();
+    let mut i = 0;
+    while i < positions.len() {
+        let start = positions[i];
+        while i + 1 < positions.len() && positions[i + 1] == positions[i] + 1 {
+            i += 1;
+        }
+        out.push(if positions[i] == start {
+            start.to_string()
+        } else {
+            format!("{start}-{}", positions[i])
+        });
+        i += 1;
+    }
+    out.join(", ")
+}
+
+/// `deltac collect DIR`: merge the point files of `DIR/resolved.toml`'s points into results.
+///
+/// The directory is locked; its old results are removed first; every shard marker must carry
+/// the run id of `resolved.toml`; the points are planned again from `resolved.toml` and must
+/// give its listed keys (else a data file or the physics changed since the run); every point
+/// file must pass validation. Only files under `DIR/points/` named by a key are read.
+pub fn collect(dir: &Path, plots: bool) -> Result<Vec<PathBuf>, CliError> {
+    let _lock = Lock::acquire(dir)?;
+    let path = dir.join("resolved.toml");
+    let loaded = resolve::load(&path)?;
+    let stem = loaded
+        .run
+        .deltac
+        .as_ref()
+        .map_or_else(|| "figure".to_string(), |p| p.source.clone());
+    remove_results(dir, Some(&loaded), &stem)?;
     let listed = loaded.run.points.clone().unwrap_or_default();
-    let mut records = Vec::with_capacity(listed.len());
-    let mut curves = Vec::with_capacity(listed.len());
-    let mut missing = Vec::new();
-    for (i, t) in listed.iter().enumerate() {
-        let key = t.get("key").and_then(|k| k.as_str()).unwrap_or_default();
-        match points::read(dir, key)? {
-            Some(p) => {
-                records.push(p.record);
-                curves.push(p.traces);
-            }
-            None => missing.push((i, key.to_string())),
+    if listed.is_empty() {
+        return Err(CliError::output(
+            &path,
+            "lists no points (not written by `deltac run`, or cut short); run the run file again",
+        ));
+    }
+    let run_id = loaded.run.deltac.as_ref().and_then(|p| p.run_id.clone());
+    if let Ok(entries) = std::fs::read_dir(dir.join("shards")) {
+        let mut foreign: Vec<String> = entries
+            .filter_map(Result::ok)
+            .filter(|e| {
+                let id = std::fs::read_to_string(e.path()).unwrap_or_default();
+                Some(id.trim()) != run_id.as_deref()
+            })
+            .map(|e| e.file_name().to_string_lossy().replace("-of-", "/"))
+            .collect();
+        foreign.sort();
+        if !foreign.is_empty() {
+            return Err(CliError::output(
+                dir,
+                format!(
+                    "holds shards of different run files: shard(s) {} ran another run than resolved.toml (run id {});                      rerun them into this directory or collect each run in its own",
+                    foreign.join(", "),
+                    run_id.unwrap_or_default()
+                ),
+            ));
         }
     }
-    if let Some((i, key)) = missing.first() {
+    let plan = Plan::new(&loaded, overrides_of(&loaded))?;
+    for (j, t) in listed.iter().enumerate() {
+        let key = t.get("key").and_then(|k| k.as_str()).unwrap_or_default();
+        if !points::is_key(key) {
+            return Err(CliError::output(
+                &path,
+                format!("point {j}: key {key:?} is not 16 hex digits"),
+            ));
+        }
+        if j >= plan.len() || plan.key(j) != key {
+            return Err(CliError::output(
+                &path,
+                format!(
+                    "point {j} ({key}) is not what its inputs give now: a data file or the physics of                      deltac changed since the run (or resolved.toml was edited); rerun the run file"
+                ),
+            ));
+        }
+    }
+    if plan.len() != listed.len() {
         return Err(CliError::output(
-            dir.join("points"),
+            &path,
             format!(
-                "{} of {} points not computed yet (first: point {i}, {key}.json); run the missing shards",
-                missing.len(),
-                listed.len()
+                "lists {} points but its sweep has {}; rerun the run file",
+                listed.len(),
+                plan.len()
             ),
         ));
     }
+    assemble(dir, &loaded, &plan, plots)
+}
+
+/// Read every point file of `plan` (validated) and write the results set of `loaded` (the
+/// run's `resolved.toml`) under the `results.incomplete` marker.
+fn assemble(
+    dir: &Path,
+    loaded: &Loaded,
+    plan: &Plan,
+    plots: bool,
+) -> Result<Vec<PathBuf>, CliError> {
+    let mut records = Vec::with_capacity(plan.len());
+    let mut curves = Vec::with_capacity(plan.len());
+    let (mut missing, mut invalid) = (Vec::new(), Vec::new());
+    for j in 0..plan.len() {
+        let p = plan.planned(j)?;
+        match points::read(dir, &p.key, &p.inputs)? {
+            Found::Valid(s) => {
+                records.push(s.record);
+                curves.push(s.traces);
+            }
+            Found::Absent => missing.push(j),
+            Found::Invalid(why) => invalid.push((j, p.key, why)),
+        }
+    }
+    if !missing.is_empty() || !invalid.is_empty() {
+        let mut msg = String::new();
+        if !missing.is_empty() {
+            let _ = write!(
+                msg,
+                "{} of {} points not computed yet: point(s) {}",
+                missing.len(),
+                plan.len(),
+                ranges(&missing)
+            );
+        }
+        if let Some((j, key, why)) = invalid.first() {
+            let sep = if msg.is_empty() { "" } else { "; " };
+            let positions: Vec<usize> = invalid.iter().map(|(j, _, _)| *j).collect();
+            let _ = write!(
+                msg,
+                "{sep}{} point file(s) invalid: point(s) {} (point {j}, {key}.json, {why})",
+                invalid.len(),
+                ranges(&positions)
+            );
+        }
+        msg.push_str("; run the missing shards (or the run file) again");
+        return Err(CliError::output(dir.join("points"), msg));
+    }
+    write_atomic(&dir.join(INCOMPLETE), b"results are being written\n")?;
     let mut run = loaded.run.clone();
     run.points = None;
     let run_json = serde_json::to_value(&run).map_err(|e| CliError::output(dir, e))?;
@@ -323,36 +724,26 @@ fn assemble(dir: &Path, plots: bool) -> Result<Vec<PathBuf>, CliError> {
         .deltac
         .as_ref()
         .map_or_else(|| "figure".to_string(), |p| p.source.clone());
-    if let Some(table) = figures::table_csv(&loaded, &records) {
+    let figures = if let Some(table) = figures::table_csv(loaded, &records) {
         let path = dir.join(format!("{name}.csv"));
         write_atomic(&path, table.as_bytes())?;
-        return Ok(vec![path]);
-    }
-    if !(plots && run.output.plots.unwrap_or(true)) {
-        return Ok(Vec::new());
-    }
-    let Some(panels) = figures::panels(&loaded, &records, &curves)? else {
-        return Ok(Vec::new());
+        vec![path]
+    } else if !(plots && run.output.plots.unwrap_or(true)) {
+        Vec::new()
+    } else if let Some(panels) = figures::panels(loaded, &records, &curves)? {
+        let title = run.output.title.clone().unwrap_or_default();
+        plot::render(&dir.join(&name), &title, &panels)?
+    } else {
+        Vec::new()
     };
-    let title = run.output.title.clone().unwrap_or_default();
-    plot::render(&dir.join(&name), &title, &panels)
+    let marker = dir.join(INCOMPLETE);
+    std::fs::remove_file(&marker).map_err(|e| CliError::output(&marker, e))?;
+    Ok(figures)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// The command-line overrides a `resolved.toml` was written with.
-    fn overrides_of(loaded: &Loaded) -> Overrides {
-        loaded
-            .run
-            .deltac
-            .as_ref()
-            .map_or_else(Overrides::default, |p| Overrides {
-                shells_count: p.shells_count,
-                shells_safety: p.shells_safety,
-            })
-    }
 
     #[test]
     fn resolved_toml_plans_the_same_points_as_its_source() {
@@ -366,7 +757,7 @@ mod tests {
         };
         let original = plan(&loaded, ov).unwrap();
         let dir = std::env::temp_dir().join(format!("deltac-unit-resolved-{}", std::process::id()));
-        let text = resolved_text(&loaded, &dir, &original, ov).unwrap();
+        let text = resolved_text(&loaded, &dir, &Plan::new(&loaded, ov).unwrap(), ov).unwrap();
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join("resolved.toml");
         std::fs::write(&path, text).unwrap();
@@ -377,5 +768,11 @@ mod tests {
         assert_eq!(original.len(), 30);
         let listed = again.run.points.as_ref().map_or(0, Vec::len);
         assert_eq!(listed, 30);
+    }
+
+    #[test]
+    fn missing_points_are_named_as_ranges() {
+        assert_eq!(ranges(&[0, 1, 2, 3, 4, 9, 12, 13, 14, 15]), "0-4, 9, 12-15");
+        assert_eq!(ranges(&[7]), "7");
     }
 }

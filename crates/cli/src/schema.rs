@@ -176,8 +176,15 @@ pub struct SweepSection {
 pub struct Provenance {
     /// The deltac version that wrote the file.
     pub version: String,
-    /// The run file it was resolved from.
+    /// The run file it was resolved from (its name without extension).
     pub source: String,
+    /// The run file's path (absolute where it exists): the directory belongs to this file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// FNV-1a/64 of the run file's path and every point key, in order: shards of one run
+    /// agree on it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub run_id: Option<String>,
     /// The directory relative file names (`initial.file`, …) are taken from.
     pub base_dir: String,
     /// `--shells-count` of the run, if given.

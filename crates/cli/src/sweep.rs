@@ -87,72 +87,178 @@ pub fn swept_keys(run: &RunFile) -> Vec<(&'static str, usize)> {
         .collect()
 }
 
-/// A zip group that cannot be formed.
+/// Most points one run may have: its plan holds about 40 bytes per point (key, position and
+/// the dedupe set) and its store one file per point; larger sweeps are split into several run
+/// files.
+pub const MAX_POINTS: usize = 10_000_000;
+
+/// A sweep that cannot be formed: the key (or `sweep`) and why.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ZipError {
+pub struct SweepError {
     /// The offending key.
     pub key: String,
     /// Why.
     pub reason: String,
 }
 
-/// Every combination, as a run file whose keys each hold one value (last key fastest).
+/// A run file's sweep: its points are produced one at a time ([`Sweep::point`]), never
+/// stored together.
 ///
 /// Keys in one `[sweep] zip` group advance together: the group counts as one axis, at the
-/// position of its first member in sweep order.
-pub fn expand(run: &RunFile) -> Result<Vec<RunFile>, ZipError> {
-    let mut probe = run.clone();
-    let names_counts: Vec<(&'static str, usize)> =
-        probe.axes().iter().map(|(k, a)| (*k, a.count())).collect();
-    // group[i] = index of the axis that drives axis i (itself unless zipped to an earlier one)
-    let mut driver: Vec<usize> = (0..names_counts.len()).collect();
-    for group in run.sweep.iter().flat_map(|s| &s.zip) {
-        let mut members = Vec::new();
-        for key in group {
-            let i = names_counts
-                .iter()
-                .position(|(k, _)| k == key)
-                .ok_or_else(|| ZipError {
-                    key: key.clone(),
-                    reason: "is not a sweepable key".to_string(),
-                })?;
-            members.push(i);
-        }
-        members.sort_unstable();
-        let Some(&first) = members.first() else {
-            continue;
-        };
-        for &m in &members {
-            if names_counts[m].1 != names_counts[first].1 {
-                return Err(ZipError {
-                    key: names_counts[m].0.to_string(),
-                    reason: format!(
-                        "has {} values but {} has {}: zipped lists must be equally long",
-                        names_counts[m].1, names_counts[first].0, names_counts[first].1
-                    ),
-                });
+/// position of its first member in sweep order. A key may belong to one group only.
+#[derive(Debug, Clone)]
+pub struct Sweep {
+    run: RunFile,
+    /// Each axis's values count.
+    counts: Vec<usize>,
+    /// `driver[i]`: the axis whose choice axis `i` follows (itself unless zipped).
+    driver: Vec<usize>,
+    /// The driving axes, in sweep order.
+    drivers: Vec<usize>,
+    /// Number of points, `None` if it overflows `usize`.
+    total: Option<usize>,
+}
+
+impl Sweep {
+    /// The sweep of `run`.
+    ///
+    /// # Errors
+    /// An unknown, repeated or overlapping zip key, or zipped lists of different lengths.
+    pub fn new(run: &RunFile) -> Result<Sweep, SweepError> {
+        let mut probe = run.clone();
+        let names_counts: Vec<(&'static str, usize)> =
+            probe.axes().iter().map(|(k, a)| (*k, a.count())).collect();
+        let mut driver: Vec<usize> = (0..names_counts.len()).collect();
+        let mut group_of: Vec<Option<usize>> = vec![None; names_counts.len()];
+        for (g, group) in run.sweep.iter().flat_map(|s| &s.zip).enumerate() {
+            let mut members = Vec::new();
+            for key in group {
+                let i = names_counts
+                    .iter()
+                    .position(|(k, _)| k == key)
+                    .ok_or_else(|| SweepError {
+                        key: key.clone(),
+                        reason: "is not a sweepable key".to_string(),
+                    })?;
+                if let Some(other) = group_of[i] {
+                    return Err(SweepError {
+                        key: key.clone(),
+                        reason: if other == g {
+                            format!("appears twice in zip group {}", g + 1)
+                        } else {
+                            format!(
+                                "is in zip groups {} and {}: a key may be zipped in one group only (merge them)",
+                                other + 1,
+                                g + 1
+                            )
+                        },
+                    });
+                }
+                group_of[i] = Some(g);
+                members.push(i);
             }
-            driver[m] = first;
+            members.sort_unstable();
+            let Some(&first) = members.first() else {
+                continue;
+            };
+            for &m in &members {
+                if names_counts[m].1 != names_counts[first].1 {
+                    return Err(SweepError {
+                        key: names_counts[m].0.to_string(),
+                        reason: format!(
+                            "has {} values but {} has {}: zipped lists must be equally long",
+                            names_counts[m].1, names_counts[first].0, names_counts[first].1
+                        ),
+                    });
+                }
+                driver[m] = first;
+            }
+        }
+        let drivers: Vec<usize> = (0..names_counts.len())
+            .filter(|&i| driver[i] == i)
+            .collect();
+        let counts: Vec<usize> = names_counts.iter().map(|(_, c)| *c).collect();
+        let total = drivers
+            .iter()
+            .try_fold(1usize, |acc, &i| acc.checked_mul(counts[i]));
+        Ok(Sweep {
+            run: run.clone(),
+            counts,
+            driver,
+            drivers,
+            total,
+        })
+    }
+
+    /// The number of points.
+    ///
+    /// # Errors
+    /// More than [`MAX_POINTS`] (including counts that overflow), naming the lists.
+    pub fn len(&self) -> Result<usize, SweepError> {
+        match self.total {
+            Some(n) if n <= MAX_POINTS => Ok(n),
+            _ => {
+                let lists: Vec<String> = self
+                    .drivers
+                    .iter()
+                    .filter(|&&d| self.counts[d] > 1)
+                    .map(|&d| self.counts[d].to_string())
+                    .collect();
+                let count = self
+                    .total
+                    .map_or_else(|| "more than 2^64".to_string(), |n| n.to_string());
+                Err(SweepError {
+                    key: "sweep".to_string(),
+                    reason: format!(
+                        "{} lists of lengths {} make {count} points; at most {MAX_POINTS} points per run (split the run file)",
+                        lists.len(),
+                        lists.join(" × ")
+                    ),
+                })
+            }
         }
     }
-    let drivers: Vec<usize> = (0..names_counts.len())
-        .filter(|&i| driver[i] == i)
-        .collect();
-    let total: usize = drivers.iter().map(|&i| names_counts[i].1).product();
-    Ok((0..total)
-        .map(|mut n| {
-            let mut choice = vec![0; names_counts.len()];
-            for &d in drivers.iter().rev() {
-                choice[d] = n % names_counts[d].1;
-                n /= names_counts[d].1;
+
+    /// The point whose driving axis `d` takes value `choice(d)`.
+    fn select(&self, choice: impl Fn(usize) -> usize) -> RunFile {
+        let mut point = self.run.clone();
+        for (i, (_, axis)) in point.axes().into_iter().enumerate() {
+            if self.counts[i] > 1 {
+                axis.select(choice(self.driver[i]));
             }
-            let mut point = run.clone();
-            for (i, (_, axis)) in point.axes().into_iter().enumerate() {
-                axis.select(choice[driver[i]]);
-            }
-            point
+        }
+        point
+    }
+
+    /// The `n`-th point (last key fastest), as a run file whose keys each hold one value;
+    /// `n` < [`Sweep::len`].
+    pub fn point(&self, n: usize) -> RunFile {
+        let mut choice = vec![0; self.counts.len()];
+        let mut rest = n;
+        for &d in self.drivers.iter().rev() {
+            choice[d] = rest % self.counts[d];
+            rest /= self.counts[d];
+        }
+        self.select(|d| choice[d])
+    }
+
+    /// One point per value of every list: that value (with its zip partners) and the first
+    /// value of every other list. Each is a point of the sweep, so checking these first finds
+    /// a bad value of any list before the whole product is walked.
+    pub fn probes(&self) -> impl Iterator<Item = RunFile> + '_ {
+        self.drivers.iter().flat_map(move |&d| {
+            (1..self.counts[d]).map(move |i| self.select(|e| if e == d { i } else { 0 }))
         })
-        .collect())
+    }
+}
+
+/// Every combination, as a run file whose keys each hold one value (last key fastest).
+///
+/// # Errors
+/// As [`Sweep::new`] and [`Sweep::len`].
+pub fn expand(run: &RunFile) -> Result<Vec<RunFile>, SweepError> {
+    let sweep = Sweep::new(run)?;
+    Ok((0..sweep.len()?).map(|n| sweep.point(n)).collect())
 }
 
 #[cfg(test)]
@@ -258,6 +364,52 @@ mod tests {
             seen.dedup();
             proptest::prop_assert_eq!(seen.len(), nz * nb * nc);
         }
+    }
+
+    #[test]
+    fn overlapping_zips_and_overflowing_products_are_refused() {
+        let overlap = parse(
+            "[collapse]\nz_c = [0, 1]\n[initial]\nbeta = [1, 2]\n[final]\nconcentration = [4, 5]\n\
+             [sweep]\nzip = [[\"collapse.z_c\", \"initial.beta\"], [\"initial.beta\", \"final.concentration\"]]\n",
+        );
+        let e = Sweep::new(&overlap).unwrap_err();
+        assert_eq!(e.key, "initial.beta");
+        assert!(e.reason.contains("zip groups 1 and 2"), "{}", e.reason);
+        // 16 lists of 16 values: 16^16 = 2^64 wraps a u64 to 0
+        let mut text = String::from("[shells]\n");
+        for k in [
+            "safety",
+            "safety_dyn",
+            "safety_v",
+            "safety_a",
+            "inner_radius",
+            "softening",
+            "crossing_steps",
+            "epsilon",
+            "energy_tolerance",
+        ] {
+            text.push_str(&format!(
+                "{k} = [{}]\n",
+                (1..=16)
+                    .map(|i| format!("{}e-3", i))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
+        text.push_str("[cosmology]\n");
+        for k in ["omega_m", "omega_lambda", "h", "omega_b", "sigma8", "n_s"] {
+            text.push_str(&format!(
+                "{k} = [{}]\n",
+                (1..=16)
+                    .map(|i| format!("0.0{i}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ));
+        }
+        text.push_str("[collapse]\nz_c = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]\n");
+        let big = parse(&text);
+        let e = Sweep::new(&big).unwrap().len().unwrap_err();
+        assert!(e.reason.contains("more than 2^64"), "{}", e.reason);
     }
 
     #[test]
