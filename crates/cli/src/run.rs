@@ -322,11 +322,12 @@ fn remove_results(dir: &Path, resolved: Option<&Loaded>, stem: &str) -> Result<(
     if files.is_empty() {
         return Ok(());
     }
-    write_atomic(&dir.join(INCOMPLETE), b"results are being replaced\n")?;
+    let marker = dir.join(INCOMPLETE);
+    write_atomic(&marker, b"results are being removed\n")?;
     for f in files {
         std::fs::remove_file(&f).map_err(|e| CliError::output(&f, e))?;
     }
-    Ok(())
+    std::fs::remove_file(&marker).map_err(|e| CliError::output(&marker, e))
 }
 
 /// Refuse a thread count the machine cannot run.

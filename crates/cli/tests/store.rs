@@ -1,0 +1,529 @@
+//! The run store keeps its promises (issue 14): a changed data file or physics is a new point;
+//! a rejected run or failed collect leaves no results; a directory belongs to one run file;
+//! point files are validated; sweeps are checked before any point runs; `[output]` names are
+//! checked; temporaries are cleaned; resources are bounded; a run killed at any moment
+//! resumes to the bytes of an uninterrupted run.
+
+mod common;
+
+use common::{deltac, read_csv, scratch};
+use std::path::{Path, PathBuf};
+use std::process::Output;
+
+/// Table interpolation error of a 200-node NFW table against the closed form (measured
+/// 7e-6 relative; profiles' own tests bound the interpolation).
+const TABLE_TOL: f64 = 1e-4;
+
+/// A top-hat collapsing into a tabulated final profile: analytic, instantaneous.
+const TABLE_RUN: &str = "[collapse]\nmethod = \"analytic\"\n[initial]\nprofile = \"top-hat\"\n\
+    [final]\nprofile = \"table\"\nfile = \"final.csv\"\n[output]\nplots = false\n";
+
+/// A peak profile from a P(k) file: ν without any shell run.
+const SPECTRUM_RUN: &str = "[collapse]\nstage = \"profile\"\n[initial]\nprofile = \"peak\"\n\
+    mass_msun_h = 1e12\nsmoothing_mass_ratio = 0.1\npower_spectrum = \"pk.dat\"\n\
+    [output]\nplots = false\n";
+
+/// Twelve analytic points (3 z_c × 2 β × 2 central ratios).
+const SMALL: &str = "[collapse]\nmethod = \"analytic\"\nz_c = [0, 1, 2]\n[initial]\n\
+    profile = \"power-law\"\nbeta = [1, 3]\ncentral_ratio = [1.05, 1.2]\n\
+    [final]\nprofile = \"nfw\"\nconcentration = 4\n[output]\nplots = false\n";
+
+/// An NFW density table ρ ∝ 1/(cw(1+cw)²) on 200 nodes of w = r/R_vir.
+fn nfw_table(c: f64) -> String {
+    let mut s = String::from("w,density\n");
+    for i in 1..=200 {
+        let w = f64::from(i) / 200.0;
+        s.push_str(&format!("{w},{}\n", 1.0 / (c * w * (1.0 + c * w).powi(2))));
+    }
+    s
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn ok(args: &[&str]) -> String {
+    let o = deltac(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stderr).unwrap()
+}
+
+/// A command that must fail with exit status 1 and one line; returns the line.
+fn fails(args: &[&str]) -> String {
+    let o: Output = deltac(args);
+    assert_eq!(o.status.code(), Some(1), "{args:?}: exit status");
+    let msg = String::from_utf8(o.stderr).unwrap();
+    assert_eq!(msg.trim_end().lines().count(), 1, "{args:?}: {msg}");
+    msg
+}
+
+fn col(out: &Path, c: &str) -> f64 {
+    common::num(&read_csv(&out.join("results.csv"))[0], c)
+}
+
+/// Δ_c of the closed-form NFW final profile with concentration `c` (the independent path).
+fn nfw_delta_c(dir: &Path, c: f64) -> f64 {
+    let text = TABLE_RUN
+        .replace("profile = \"table\"", "profile = \"nfw\"")
+        .replace("file = \"final.csv\"", &format!("concentration = {c}"));
+    let file = write(dir, &format!("nfw{c}.toml"), &text);
+    let out = dir.join(format!("nfw{c}"));
+    ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    col(&out, "delta_c")
+}
+
+#[test]
+fn an_edited_table_is_a_new_input() {
+    let dir = scratch("store-table");
+    write(&dir, "final.csv", &nfw_table(4.0));
+    let file = write(&dir, "t.toml", TABLE_RUN);
+    let out = dir.join("out");
+    ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    let c4 = col(&out, "delta_c");
+    write(&dir, "final.csv", &nfw_table(10.0));
+    let msg = ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    assert!(
+        msg.contains("(1 evaluated"),
+        "the edited table reruns: {msg}"
+    );
+    let c10 = col(&out, "delta_c");
+    for (got, c) in [(c4, 4.0), (c10, 10.0)] {
+        let want = nfw_delta_c(&dir, c);
+        assert!(
+            (got / want - 1.0).abs() < TABLE_TOL,
+            "c = {c}: {got} vs {want}"
+        );
+    }
+}
+
+#[test]
+fn an_edited_spectrum_is_a_new_input() {
+    let dir = scratch("store-spectrum");
+    let pk = std::fs::read_to_string(common::runs_dir().join("../data/pk_wmap7_camb.dat")).unwrap();
+    write(&dir, "pk.dat", &pk);
+    let file = write(&dir, "p.toml", SPECTRUM_RUN);
+    let out = dir.join("out");
+    ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    let before = col(&out, "nu");
+    // tilt the spectrum: P(k) → P(k)·k^0.1 changes its shape and so ν
+    let tilted: String = pk
+        .lines()
+        .map(|l| {
+            let f: Vec<f64> = l
+                .split_whitespace()
+                .filter_map(|x| x.parse().ok())
+                .collect();
+            if l.trim_start().starts_with('#') || f.len() < 2 {
+                format!("{l}\n")
+            } else {
+                format!("{:e} {:e}\n", f[0], f[1] * f[0].powf(0.1))
+            }
+        })
+        .collect();
+    write(&dir, "pk.dat", &tilted);
+    let msg = ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    assert!(msg.contains("(1 evaluated"), "{msg}");
+    let fresh = dir.join("fresh");
+    ok(&["run", s(&file), "--out", s(&fresh), "--quiet"]);
+    // the rerun equals a run that never saw the old spectrum, bit for bit (same code path)
+    assert_eq!(col(&out, "nu").to_bits(), col(&fresh, "nu").to_bits());
+    assert!(col(&out, "nu") != before, "ν must move with the spectrum");
+}
+
+#[test]
+fn reproduce_resume_recomputes_an_edited_table() {
+    let dir = scratch("store-reproduce");
+    let runs = dir.join("runs");
+    std::fs::create_dir_all(&runs).unwrap();
+    write(&runs, "final.csv", &nfw_table(4.0));
+    write(&runs, "fig_t.toml", TABLE_RUN);
+    let out = dir.join("out");
+    let args = [
+        "reproduce",
+        "--runs",
+        s(&runs),
+        "--out",
+        s(&out),
+        "--quiet",
+        "--resume",
+    ];
+    ok(&args);
+    write(&runs, "final.csv", &nfw_table(10.0));
+    ok(&args);
+    let got = col(&out.join("fig_t"), "delta_c");
+    let want = nfw_delta_c(&dir, 10.0);
+    assert!((got / want - 1.0).abs() < TABLE_TOL, "{got} vs {want}");
+}
+
+#[test]
+fn keys_carry_the_physics_fingerprint_of_the_sources() {
+    use deltac_cli::fingerprint::{PHYSICS_SOURCES, physics};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    // the fingerprint built in is that of the sources as they are now
+    let now = physics(&root, env!("DELTAC_RUSTC")).unwrap();
+    assert_eq!(now, deltac_cli::points::PHYSICS);
+    // one changed byte of a physics source changes it; a file outside the list does not
+    let copy = scratch("store-physics");
+    for rel in PHYSICS_SOURCES {
+        let to = copy.join(rel);
+        let file = if root.join(rel).is_file() {
+            to
+        } else {
+            to.join("src/lib.rs")
+        };
+        std::fs::create_dir_all(file.parent().unwrap()).unwrap();
+        std::fs::write(&file, "// a source\n").unwrap();
+    }
+    let lib = copy.join("crates/shellsim/src/lib.rs");
+    std::fs::write(&lib, "pub const G: f64 = 1.0;\n").unwrap();
+    let a = physics(&copy, "rustc x").unwrap();
+    std::fs::write(copy.join("README.md"), "not physics").unwrap();
+    assert_eq!(physics(&copy, "rustc x").unwrap(), a);
+    std::fs::write(&lib, "pub const G: f64 = 1.5;\n").unwrap();
+    assert_ne!(physics(&copy, "rustc x").unwrap(), a);
+    assert_ne!(
+        physics(&copy, "rustc y").unwrap(),
+        a,
+        "a new compiler is new physics"
+    );
+    // and the key of a point moves with it
+    let inputs =
+        deltac_cli::output::Record::from(vec![("z_c", deltac_cli::output::Scalar::Num(0.0))]);
+    let k = |p: &str| deltac_cli::points::key_hash(p, &inputs, &[]);
+    assert_ne!(k(&a), k(&now));
+}
+
+#[test]
+fn a_rejected_run_leaves_no_previous_results() {
+    let dir = scratch("store-rejected");
+    let out = dir.join("out");
+    for bad in [
+        SMALL.replace("beta = [1, 3]", "beta = [0.5, -1, 3]"),
+        SMALL.replace("[final]", "[final\n"),
+    ] {
+        let file = write(&dir, "small.toml", SMALL);
+        ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+        assert!(out.join("results.csv").is_file());
+        write(&dir, "small.toml", &bad);
+        fails(&["run", s(&file), "--out", s(&out), "--quiet"]);
+        for f in [
+            "results.csv",
+            "results.json",
+            "small.png",
+            "results.incomplete",
+        ] {
+            assert!(!out.join(f).exists(), "{f} survived a rejected run");
+        }
+    }
+}
+
+#[test]
+fn a_failed_collect_leaves_no_previous_results() {
+    let dir = scratch("store-collect-fail");
+    let file = write(&dir, "small.toml", SMALL);
+    let out = dir.join("out");
+    ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    let first = std::fs::read_dir(out.join("points"))
+        .unwrap()
+        .next()
+        .unwrap()
+        .unwrap();
+    std::fs::remove_file(first.path()).unwrap();
+    let msg = fails(&["collect", s(&out)]);
+    assert!(msg.contains("1 of 12 points not computed"), "{msg}");
+    assert!(!out.join("results.csv").exists() && !out.join("results.json").exists());
+}
+
+#[test]
+fn a_directory_belongs_to_one_run_file() {
+    let dir = scratch("store-owner");
+    let a = write(&dir, "a.toml", SMALL);
+    let b = write(&dir, "b.toml", &SMALL.replace("z_c = [0, 1, 2]", "z_c = 5"));
+    let out = dir.join("out");
+    // a live writer holds the lock (this test process stands in for it)
+    std::fs::create_dir_all(&out).unwrap();
+    let host = deltac_cli::atomic::host();
+    std::fs::write(
+        out.join(".lock"),
+        format!("{host} {}\n", std::process::id()),
+    )
+    .unwrap();
+    let msg = fails(&["run", s(&a), "--out", s(&out), "--quiet"]);
+    assert!(
+        msg.contains(&format!("process {}", std::process::id())),
+        "{msg}"
+    );
+    std::fs::remove_file(out.join(".lock")).unwrap();
+    ok(&["run", s(&a), "--out", s(&out), "--quiet"]);
+    let csv = std::fs::read(out.join("results.csv")).unwrap();
+    let msg = fails(&["run", s(&b), "--out", s(&out), "--quiet"]);
+    assert!(msg.contains("a directory belongs to one run file"), "{msg}");
+    assert_eq!(
+        std::fs::read(out.join("results.csv")).unwrap(),
+        csv,
+        "a's results untouched"
+    );
+    // shards of two different files in one directory
+    let sh = dir.join("shards");
+    ok(&["run", s(&a), "--out", s(&sh), "--quiet", "--shard", "0/2"]);
+    let msg = fails(&["run", s(&b), "--out", s(&sh), "--quiet", "--shard", "1/2"]);
+    assert!(msg.contains("a directory belongs to one run file"), "{msg}");
+    // a shard marker of another run (left by an older version of the directory)
+    ok(&["run", s(&a), "--out", s(&sh), "--quiet", "--shard", "1/2"]);
+    std::fs::write(sh.join("shards/1-of-2"), "0123456789abcdef\n").unwrap();
+    let msg = fails(&["collect", s(&sh)]);
+    assert!(
+        msg.contains("shards of different run files: shard(s) 1/2"),
+        "{msg}"
+    );
+}
+
+/// A point file of `out` other than `not`.
+fn point_files(out: &Path) -> Vec<PathBuf> {
+    let mut v: Vec<PathBuf> = std::fs::read_dir(out.join("points"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .collect();
+    v.sort();
+    v
+}
+
+#[test]
+fn forged_and_foreign_point_files_are_recomputed() {
+    let dir = scratch("store-forged");
+    let file = write(&dir, "small.toml", SMALL);
+    let out = dir.join("out");
+    ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    let csv = std::fs::read(out.join("results.csv")).unwrap();
+    let files = point_files(&out);
+    let key = |p: &Path| p.file_stem().unwrap().to_str().unwrap().to_string();
+    let text = |p: &Path| std::fs::read_to_string(p).unwrap();
+    let empty = format!("{{\"key\": \"{}\", \"record\": {{}}}}", key(&files[0]));
+    let foreign = text(&files[2]).replace(&key(&files[2]), &key(&files[1]));
+    let banana = {
+        let mut v: serde_json::Value = serde_json::from_str(&text(&files[3])).unwrap();
+        v["record"]["delta_c"] = "banana".into();
+        v.to_string()
+    };
+    std::fs::write(&files[0], empty).unwrap();
+    std::fs::write(&files[1], foreign).unwrap();
+    std::fs::write(&files[3], banana).unwrap();
+    let msg = ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    assert!(msg.contains("(3 evaluated"), "{msg}");
+    assert_eq!(msg.matches("recomputing it").count(), 3, "{msg}");
+    assert!(
+        msg.contains("output `delta_c` = \"banana\" has the wrong type"),
+        "{msg}"
+    );
+    assert_eq!(std::fs::read(out.join("results.csv")).unwrap(), csv);
+}
+
+#[test]
+fn collect_reads_nothing_outside_points() {
+    let dir = scratch("store-evil");
+    let file = write(&dir, "small.toml", SMALL);
+    let out = dir.join("out");
+    ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    let first = key_of(&point_files(&out)[0]);
+    let resolved = std::fs::read_to_string(out.join("resolved.toml")).unwrap();
+    std::fs::write(
+        out.join("resolved.toml"),
+        resolved.replacen(&format!("key = \"{first}\""), "key = \"../../evil\"", 1),
+    )
+    .unwrap();
+    let msg = fails(&["collect", s(&out)]);
+    assert!(msg.contains("\"../../evil\" is not 16 hex digits"), "{msg}");
+}
+
+fn key_of(p: &Path) -> String {
+    p.file_stem().unwrap().to_str().unwrap().to_string()
+}
+
+#[test]
+fn collect_names_every_missing_point_and_refuses_an_empty_list() {
+    let dir = scratch("store-missing");
+    let file = write(&dir, "small.toml", SMALL);
+    let out = dir.join("out");
+    ok(&[
+        "run",
+        s(&file),
+        "--out",
+        s(&out),
+        "--quiet",
+        "--shard",
+        "0/3",
+    ]);
+    let msg = fails(&["collect", s(&out)]);
+    // shard 0/3 ran points 0, 3, 6, 9: the other eight are named
+    assert!(
+        msg.contains("8 of 12 points not computed yet: point(s) 1-2, 4-5, 7-8, 10-11"),
+        "{msg}"
+    );
+    let resolved = std::fs::read_to_string(out.join("resolved.toml")).unwrap();
+    let cut = resolved.find("[[points]]").unwrap();
+    std::fs::write(out.join("resolved.toml"), &resolved[..cut]).unwrap();
+    let msg = fails(&["collect", s(&out)]);
+    assert!(msg.contains("lists no points"), "{msg}");
+}
+
+#[test]
+fn sweeps_are_checked_before_any_point_runs() {
+    let dir = scratch("store-sweep");
+    let out = dir.join("out");
+    // 16 lists of 16 values: 16^16 = 2^64 points, which wrapped to "0 points"
+    let list = |scale: f64| {
+        (1..=16)
+            .map(|i| format!("{}", f64::from(i) * scale))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut text = String::from("[cosmology]\n");
+    for k in ["omega_m", "h", "sigma8", "n_s", "omega_lambda"] {
+        text.push_str(&format!("{k} = [{}]\n", list(0.05)));
+    }
+    text.push_str(&format!(
+        "[collapse]\nz_c = [{}]\n[initial]\nprofile = \"power-law\"\n",
+        list(0.1)
+    ));
+    text.push_str(&format!(
+        "beta = [{}]\ncentral_ratio = [{}]\n",
+        list(0.1),
+        list(1.0)
+    ));
+    text.push_str("[final]\nprofile = \"nfw\"\n");
+    text.push_str(&format!("concentration = [{}]\n[shells]\n", list(1.0)));
+    for k in [
+        "safety",
+        "safety_dyn",
+        "safety_v",
+        "safety_a",
+        "crossing_steps",
+        "epsilon",
+        "energy_tolerance",
+    ] {
+        text.push_str(&format!("{k} = [{}]\n", list(1e-3)));
+    }
+    let file = write(&dir, "huge.toml", &text);
+    let msg = fails(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    assert!(msg.contains("more than 2^64 points"), "{msg}");
+    // a bad value in the last place of a list is found before the count is even looked at
+    let bad = write(
+        &dir,
+        "bad.toml",
+        &text.replace("beta = [0.1,", "beta = [-0.1,"),
+    );
+    let msg = fails(&["run", s(&bad), "--out", s(&out), "--quiet"]);
+    assert!(msg.contains("initial.beta = -0.1"), "{msg}");
+    // overlapping zip groups
+    let zip = write(
+        &dir,
+        "zip.toml",
+        &format!(
+            "{SMALL}[sweep]\nzip = [[\"collapse.z_c\", \"initial.beta\"], [\"initial.beta\", \"initial.central_ratio\"]]\n"
+        )
+        .replace("beta = [1, 3]", "beta = [1, 3, 4]")
+        .replace("central_ratio = [1.05, 1.2]", "central_ratio = [1.05, 1.1, 1.2]"),
+    );
+    let msg = fails(&["run", s(&zip), "--out", s(&out), "--quiet"]);
+    assert!(
+        msg.contains("sweep.zip (initial.beta)") && msg.contains("zip groups 1 and 2"),
+        "{msg}"
+    );
+}
+
+#[test]
+fn unknown_output_names_are_refused() {
+    let dir = scratch("store-output");
+    let out = dir.join("out");
+    let base = SMALL.replace("plots = false", "plots = true");
+    for (extra, key, value) in [
+        ("x = \"betta\"", "output.x", "\"betta\""),
+        ("color_by = \"delta_c\"", "output.color_by", "\"delta_c\""),
+        (
+            "figure = \"table\"\ncolumns = [\"z_c\", \"deltac\"]",
+            "output.columns",
+            "\"deltac\"",
+        ),
+        (
+            "figure = \"columns\"\npanels = [[\"z_c\", \"k_tta\"]]",
+            "output.panels",
+            "\"k_tta\"",
+        ),
+        (
+            "figure = \"bands\"\npanels = [[\"z_c\", \"nu_mean\"]]",
+            "output.panels",
+            "[\"z_c\", \"nu_mean\"]",
+        ),
+        (
+            "figure = \"shell-example\"\nrecord_shells = [0, 50000]",
+            "output.record_shells",
+            "50000",
+        ),
+    ] {
+        let file = write(&dir, "o.toml", &format!("{base}{extra}\n"));
+        let o = deltac(&["run", s(&file), "--out", s(&out), "--quiet"]);
+        let msg = String::from_utf8(o.stderr).unwrap();
+        assert_eq!(o.status.code(), Some(1), "{extra}: {msg}");
+        assert!(msg.contains(&format!("{key} = {value}")), "{extra}: {msg}");
+    }
+}
+
+#[test]
+fn stale_temporaries_are_cleaned_and_the_results_set_is_complete() {
+    let dir = scratch("store-tmp");
+    let file = write(&dir, "small.toml", SMALL);
+    let out = dir.join("out");
+    let host = deltac_cli::atomic::host();
+    let stale = out.join(format!(
+        "points/0123456789abcdef.json.tmp.{host}.4294967295.0"
+    ));
+    let other = out.join("points/0123456789abcdef.json.tmp.node-b.1.0");
+    std::fs::create_dir_all(stale.parent().unwrap()).unwrap();
+    std::fs::write(&stale, "half").unwrap();
+    std::fs::write(&other, "another host's, maybe live").unwrap();
+    ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    assert!(!stale.exists(), "a dead process's temporary is removed");
+    assert!(other.exists(), "another host's temporary is left to it");
+    assert!(!out.join("results.incomplete").exists() && !out.join(".lock").exists());
+}
+
+#[test]
+fn resources_are_bounded() {
+    let dir = scratch("store-resources");
+    let file = write(&dir, "small.toml", SMALL);
+    let out = dir.join("out");
+    let msg = fails(&["run", s(&file), "--out", s(&out), "--threads", "100000"]);
+    assert!(msg.contains("--threads 100000: allowed 1 to"), "{msg}");
+    let fifo = dir.join("fifo.toml");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    let mut specials = vec![PathBuf::from("/dev/zero"), dir.clone()];
+    if made.is_ok_and(|s| s.success()) {
+        specials.push(fifo);
+    }
+    for special in &specials {
+        let msg = fails(&["run", s(special), "--out", s(&out), "--quiet"]);
+        assert!(
+            msg.contains("not a regular file"),
+            "{}: {msg}",
+            special.display()
+        );
+    }
+    let table = write(&dir, "t.toml", &TABLE_RUN.replace("final.csv", "/dev/zero"));
+    let msg = fails(&["run", s(&table), "--out", s(&out), "--quiet"]);
+    assert!(
+        msg.contains("final.file = \"/dev/zero\": not a regular file"),
+        "{msg}"
+    );
+    // a usage error is status 2 (clap), an input error status 1 (above)
+    assert_eq!(deltac(&["run"]).status.code(), Some(2));
+}
