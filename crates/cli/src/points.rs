@@ -26,31 +26,63 @@ pub const PHYSICS: &str = env!("DELTAC_PHYSICS");
 /// Output columns that hold names; every other output column holds a number.
 const TEXT_OUTPUTS: &[&str] = &["method", "shell_start", "energy_ok"];
 
+/// FNV-1a/64 offset basis.
+const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
+/// FNV-1a/64 prime.
+const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
+
 /// FNV-1a, 64 bits.
 pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    const OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-    const PRIME: u64 = 0x0000_0100_0000_01b3;
-    bytes
-        .iter()
-        .fold(OFFSET, |h, &b| (h ^ u64::from(b)).wrapping_mul(PRIME))
+    let mut h = Fnv(FNV_OFFSET);
+    h.eat(bytes);
+    h.0
+}
+
+/// An FNV-1a/64 state that text is written into (no string is built).
+struct Fnv(u64);
+
+impl Fnv {
+    fn eat(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(FNV_PRIME);
+        }
+    }
+}
+
+impl std::fmt::Write for Fnv {
+    fn write_str(&mut self, s: &str) -> std::fmt::Result {
+        self.eat(s.as_bytes());
+        Ok(())
+    }
+}
+
+/// Writes the canonical text (see the module doc) into `w`.
+fn write_canonical(
+    w: &mut impl std::fmt::Write,
+    physics: &str,
+    inputs: &Record,
+    contents: &[(&str, u64)],
+) -> std::fmt::Result {
+    writeln!(w, "physics={physics}")?;
+    for (name, v) in inputs.iter() {
+        match v {
+            Scalar::Null => writeln!(w, "{name}=-")?,
+            Scalar::Num(x) => writeln!(w, "{name}={:016x}", x.to_bits())?,
+            Scalar::Int(n) => writeln!(w, "{name}={n}")?,
+            Scalar::Text(t) => writeln!(w, "{name}={t}")?,
+        }
+    }
+    for (name, h) in contents {
+        writeln!(w, "contents:{name}={h:016x}")?;
+    }
+    Ok(())
 }
 
 /// The canonical text of a point (see the module doc) under physics fingerprint `physics`;
 /// `contents` pairs each data-file column with the hash of the file's bytes.
 pub fn canonical(physics: &str, inputs: &Record, contents: &[(&str, u64)]) -> String {
-    use std::fmt::Write as _;
-    let mut s = format!("physics={physics}\n");
-    for (name, v) in inputs.iter() {
-        let _ = match v {
-            Scalar::Null => writeln!(s, "{name}=-"),
-            Scalar::Num(x) => writeln!(s, "{name}={:016x}", x.to_bits()),
-            Scalar::Int(n) => writeln!(s, "{name}={n}"),
-            Scalar::Text(t) => writeln!(s, "{name}={t}"),
-        };
-    }
-    for (name, h) in contents {
-        let _ = writeln!(s, "contents:{name}={h:016x}");
-    }
+    let mut s = String::new();
+    let _ = write_canonical(&mut s, physics, inputs, contents);
     s
 }
 
@@ -59,9 +91,11 @@ pub fn key(inputs: &Record, contents: &[(&str, u64)]) -> String {
     format!("{:016x}", key_hash(PHYSICS, inputs, contents))
 }
 
-/// FNV-1a/64 of [`canonical`].
+/// FNV-1a/64 of [`canonical`], computed without building the text.
 pub fn key_hash(physics: &str, inputs: &Record, contents: &[(&str, u64)]) -> u64 {
-    fnv1a64(canonical(physics, inputs, contents).as_bytes())
+    let mut h = Fnv(FNV_OFFSET);
+    let _ = write_canonical(&mut h, physics, inputs, contents);
+    h.0
 }
 
 /// Whether `key` is a key (16 lower-case hex digits): nothing else becomes a file name.
@@ -284,5 +318,8 @@ mod tests {
         assert_ne!(key(&a, &[("final_file", 1)]), key(&a, &[("final_file", 2)]));
         assert_ne!(key_hash("0", &a, &[]), key_hash("1", &a, &[]));
         assert!(is_key(&key(&a, &[])) && !is_key("../../evil") && !is_key("ABCDEF0123456789"));
+        // the streamed hash is the hash of the canonical text
+        let c = [("final_file", 7)];
+        assert_eq!(key_hash("p", &a, &c), fnv1a64(canonical("p", &a, &c).as_bytes()));
     }
 }

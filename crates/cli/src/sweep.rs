@@ -181,8 +181,14 @@ impl Sweep {
         let total = drivers
             .iter()
             .try_fold(1usize, |acc, &i| acc.checked_mul(counts[i]));
+        // the points carry only what `resolve` reads: no output, sweep or provenance sections
+        let mut bare = run.clone();
+        bare.output = Default::default();
+        bare.sweep = None;
+        bare.points = None;
+        bare.deltac = None;
         Ok(Sweep {
-            run: run.clone(),
+            run: bare,
             counts,
             driver,
             drivers,
