@@ -4,6 +4,12 @@
 //! (cosmo → profiles → collapse/virial → peaks → shellsim) and writes `resolved.toml`,
 //! `points/*.json`, `results.json`, `results.csv` and a figure; `deltac collect DIR` merges
 //! the points of a sharded run; `deltac reproduce` redraws every figure and table of the paper.
+//!
+//! Exit status: 0 on success; 1 when a command fails (a bad run file or value, a failed
+//! point, a directory in use by another run or belonging to another run file, missing
+//! points at collect, an I/O error), with one line `deltac: error: …` on stderr; 2 for a
+//! malformed command line (unknown flag or subcommand, missing argument), reported by the
+//! argument parser with a usage line.
 
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -20,7 +26,10 @@ use deltac_cli::{reproduce, run};
 #[command(
     name = "deltac",
     version,
-    about = "Virialization overdensity Δ_c for general initial and final halo profiles (Rubin & Loeb)"
+    about = "Virialization overdensity Δ_c for general initial and final halo profiles (Rubin & Loeb)",
+    after_help = "Exit status: 0 success; 1 the command failed (bad run file or value, failed point, \
+                  directory in use or owned by another run file, missing points, I/O error); \
+                  2 malformed command line."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -30,7 +39,7 @@ struct Cli {
 /// Settings shared by `run` and `reproduce`.
 #[derive(Debug, clap::Args)]
 struct Common {
-    /// Rayon threads for the points (default: all cores).
+    /// Threads for the points (default: all cores; at most the cores of this machine).
     #[arg(long)]
     threads: Option<usize>,
     /// Cap every shell simulation at N shells (for quick checks and tests).

@@ -320,6 +320,9 @@ mod tests {
         assert!(is_key(&key(&a, &[])) && !is_key("../../evil") && !is_key("ABCDEF0123456789"));
         // the streamed hash is the hash of the canonical text
         let c = [("final_file", 7)];
-        assert_eq!(key_hash("p", &a, &c), fnv1a64(canonical("p", &a, &c).as_bytes()));
+        assert_eq!(
+            key_hash("p", &a, &c),
+            fnv1a64(canonical("p", &a, &c).as_bytes())
+        );
     }
 }

@@ -120,7 +120,7 @@ impl Plan {
         for probe in sweep.probes() {
             resolve::resolve(&file, &base_dir, &tables, &probe, ov)?;
         }
-        let total = sweep.len().map_err(|e| sweep_error(&file, e))?;
+        let total = sweep.count().map_err(|e| sweep_error(&file, e))?;
         let chunks: Vec<Result<Vec<(usize, u64)>, CliError>> = (0..total.div_ceil(PLAN_CHUNK))
             .into_par_iter()
             .map(|c| {

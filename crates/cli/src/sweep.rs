@@ -200,7 +200,7 @@ impl Sweep {
     ///
     /// # Errors
     /// More than [`MAX_POINTS`] (including counts that overflow), naming the lists.
-    pub fn len(&self) -> Result<usize, SweepError> {
+    pub fn count(&self) -> Result<usize, SweepError> {
         match self.total {
             Some(n) if n <= MAX_POINTS => Ok(n),
             _ => {
@@ -237,7 +237,7 @@ impl Sweep {
     }
 
     /// The `n`-th point (last key fastest), as a run file whose keys each hold one value;
-    /// `n` < [`Sweep::len`].
+    /// `n` < [`Sweep::count`].
     pub fn point(&self, n: usize) -> RunFile {
         let mut choice = vec![0; self.counts.len()];
         let mut rest = n;
@@ -261,10 +261,10 @@ impl Sweep {
 /// Every combination, as a run file whose keys each hold one value (last key fastest).
 ///
 /// # Errors
-/// As [`Sweep::new`] and [`Sweep::len`].
+/// As [`Sweep::new`] and [`Sweep::count`].
 pub fn expand(run: &RunFile) -> Result<Vec<RunFile>, SweepError> {
     let sweep = Sweep::new(run)?;
-    Ok((0..sweep.len()?).map(|n| sweep.point(n)).collect())
+    Ok((0..sweep.count()?).map(|n| sweep.point(n)).collect())
 }
 
 #[cfg(test)]
@@ -414,7 +414,7 @@ mod tests {
         }
         text.push_str("[collapse]\nz_c = [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15]\n");
         let big = parse(&text);
-        let e = Sweep::new(&big).unwrap().len().unwrap_err();
+        let e = Sweep::new(&big).unwrap().count().unwrap_err();
         assert!(e.reason.contains("more than 2^64"), "{}", e.reason);
     }
 
