@@ -319,10 +319,14 @@ fn remove_results(dir: &Path, resolved: Option<&Loaded>, stem: &str) -> Result<(
         .into_iter()
         .filter(|f| f.exists())
         .collect();
-    if files.is_empty() {
-        return Ok(());
-    }
     let marker = dir.join(INCOMPLETE);
+    if files.is_empty() {
+        // a marker alone is what a run killed before its first results file leaves
+        return match std::fs::remove_file(&marker) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(CliError::output(&marker, e)),
+            _ => Ok(()),
+        };
+    }
     write_atomic(&marker, b"results are being removed\n")?;
     for f in files {
         std::fs::remove_file(&f).map_err(|e| CliError::output(&f, e))?;
@@ -401,10 +405,19 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
         }
     } else {
         // the first shard owns resolved.toml; the others check they run the same points
-        let theirs = before
+        let mut theirs = before
             .as_ref()
             .and_then(|l| l.run.deltac.as_ref())
             .and_then(|p| p.run_id.clone());
+        if before.is_none() && !create_new(&resolved_path, text.as_bytes())? {
+            // another shard created it since we looked: compare with its run
+            let now = existing(&dir)?;
+            check_owner(&dir, now.as_ref(), &me)?;
+            theirs = now
+                .as_ref()
+                .and_then(|l| l.run.deltac.as_ref())
+                .and_then(|p| p.run_id.clone());
+        }
         match theirs {
             Some(id) if id != run_id => {
                 return Err(CliError::output(
@@ -414,10 +427,7 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
                     ),
                 ));
             }
-            Some(_) => {}
-            None => {
-                create_new(&resolved_path, text.as_bytes())?;
-            }
+            _ => {}
         }
         write_atomic(
             &shard_marker(&dir, opts.shard),
