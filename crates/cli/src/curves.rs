@@ -2,7 +2,7 @@
 //! x → y mapping, the turn-around state, the mass-function rescaling and the shell-code
 //! example.
 
-use crate::figures::{axis_label, groups, pretty, short, style, varying};
+use crate::figures::{axis_label, dashes, groups, pretty, short, style, varying};
 use crate::output::Record;
 use crate::plot::{Dash, Panel, Series};
 use crate::resolve::Loaded;
@@ -14,37 +14,100 @@ fn curve(t: &Traces, name: &str) -> Vec<(f64, f64)> {
     t.get(name).cloned().unwrap_or_default()
 }
 
+/// The legend entry of the comparison curves of [`mass_function`].
+pub const CRITICAL_AS_MEAN: &str = "Δ_c(critical) used as Δ_mean (thin dashed)";
+
+/// The panel a record goes to: "k = v, …" over the `panel_by` columns.
+fn panel_key(panel_by: &[String], rec: &Record) -> String {
+    panel_by
+        .iter()
+        .map(|k| format!("{} = {}", short(k), pretty(rec.get(k))))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// Index of the panel titled `key` in `panels`, added by `blank` when absent.
+fn slot<T>(panels: &mut Vec<(String, T)>, key: &str, blank: impl FnOnce() -> T) -> usize {
+    match panels.iter().position(|p| p.0 == key) {
+        Some(i) => i,
+        None => {
+            panels.push((key.to_string(), blank()));
+            panels.len() - 1
+        }
+    }
+}
+
 /// f_Δ/f_178 (Watson et al. 2013) against M for each point's Δ_c, σ(M) from the embedded
-/// Eisenstein & Hu spectrum of the point's cosmology, scaled to z_c with the exact growth.
+/// Eisenstein & Hu spectrum of the point's cosmology, scaled to z_c with the exact growth;
+/// one panel per value of the `panel_by` columns (fig:mass_func: z_c = 0, 1, 3). Beside each
+/// curve, thin and dashed in its colour, the same fit with Δ_c relative to the *critical*
+/// density passed as if it were relative to the mean: the reading that gives the paper's
+/// "factor of a few".
 pub fn mass_function(loaded: &Loaded, records: &[Record], traces: &[Traces]) -> Vec<Panel> {
-    let others = varying(loaded, records);
-    let mut series = Vec::new();
-    for (index, (rec, t)) in records.iter().zip(traces).enumerate() {
+    let panel_by = loaded.run.output.panel_by.clone().unwrap_or_default();
+    let others: Vec<String> = varying(loaded, records)
+        .into_iter()
+        .filter(|c| !panel_by.contains(c))
+        .collect();
+    let group_list = groups(loaded, records, &others);
+    let dashes = dashes(loaded);
+    let mut panels: Vec<(String, Panel)> = Vec::new();
+    for (rec, t) in records.iter().zip(traces) {
         let pts = curve(t, "watson");
         if pts.is_empty() {
             continue;
         }
-        let label = others
-            .iter()
-            .map(|k| format!("{} = {}", short(k), pretty(rec.get(k))))
-            .collect::<Vec<_>>()
-            .join(", ");
-        series.push(Series {
+        let key = panel_key(&panel_by, rec);
+        let (label, idx) = group_of(&group_list, rec);
+        let (color, dash) = style(&idx, &dashes);
+        let i = slot(&mut panels, &key, || Panel {
+            title: key.clone(),
+            x_label: axis_label("mass_msun_h"),
+            y_label: "f_Δ / f₁₇₈ (Watson et al. 2013)".into(),
+            log_x: true,
+            log_y: loaded.run.output.log_y.unwrap_or(false),
+            ..Panel::default()
+        });
+        let panel = &mut panels[i].1;
+        panel.series.push(Series {
             label,
             points: pts,
-            color: Some(index),
-            dash: Dash::Solid,
+            color,
+            dash,
+            ..Series::default()
         });
+        let misread = curve(t, "watson_critical_as_mean");
+        if !misread.is_empty() {
+            panel.series.push(Series {
+                points: misread,
+                color,
+                dash: Dash::Dashed,
+                faint: true,
+                ..Series::default()
+            });
+        }
     }
-    vec![Panel {
-        title: String::new(),
-        x_label: axis_label("mass_msun_h"),
-        y_label: "f_Δ / f_178 (Watson et al. 2013)".into(),
-        log_x: true,
-        log_y: false,
-        series,
-        clip_quantile: None,
-    }]
+    for (_, p) in &mut panels {
+        if p.series.iter().any(|s| s.faint) {
+            // a legend-only entry for the comparison curves
+            p.series.push(Series {
+                label: CRITICAL_AS_MEAN.into(),
+                dash: Dash::Dashed,
+                faint: true,
+                ..Series::default()
+            });
+        }
+    }
+    panels.into_iter().map(|(_, p)| p).collect()
+}
+
+/// The legend label and style indices of the group holding `rec`.
+fn group_of(group_list: &[(String, Vec<usize>, Vec<&Record>)], rec: &Record) -> (String, Vec<usize>) {
+    group_list
+        .iter()
+        .find(|g| g.2.iter().any(|r| std::ptr::eq(*r, rec)))
+        .map(|g| (g.0.clone(), g.1.clone()))
+        .unwrap_or_default()
 }
 
 /// Trajectories, velocities and enclosed masses of the recorded shells, and the energy error,
@@ -80,15 +143,14 @@ pub fn shell_example(records: &[Record], traces: &[Traces]) -> Vec<Panel> {
                     label: format!("x = {x}"),
                     points: curve(t, &format!("{q}/x={x}")),
                     color: Some(k),
-                    dash: Dash::Solid,
+                    ..Series::default()
                 });
             }
         }
         panels[3].series.push(Series {
-            label: String::new(),
             points: curve(t, "energy"),
             color: None,
-            dash: Dash::Solid,
+            ..Series::default()
         });
     }
     panels
@@ -117,36 +179,19 @@ pub fn curves_figure(
     };
     let mut panels: Vec<(String, Vec<Panel>)> = Vec::new();
     let group_list = groups(loaded, records, &others);
+    let dashes = dashes(loaded);
     for (rec, t) in records.iter().zip(traces) {
-        let key = panel_by
-            .iter()
-            .map(|k| format!("{} = {}", short(k), pretty(rec.get(k))))
-            .collect::<Vec<_>>()
-            .join(", ");
-        let (label, idx) = group_list
-            .iter()
-            .find(|g| g.2.iter().any(|r| std::ptr::eq(*r, rec)))
-            .map(|g| (g.0.clone(), g.1.clone()))
-            .unwrap_or_default();
-        let (color, _) = style(&idx[idx.len().saturating_sub(1)..]);
-        let (_, dash) = if idx.len() > 1 {
-            style(&idx)
-        } else {
-            (None, Dash::Solid)
-        };
-        let slot = match panels.iter().position(|p| p.0 == key) {
-            Some(i) => i,
-            None => {
-                panels.push((key.clone(), blank_panels(kind, n_panels, &key)));
-                panels.len() - 1
-            }
-        };
-        let target = &mut panels[slot].1;
+        let key = panel_key(&panel_by, rec);
+        let (label, idx) = group_of(&group_list, rec);
+        let (color, dash) = style(&idx, &dashes);
+        let i = slot(&mut panels, &key, || blank_panels(kind, n_panels, &key));
+        let target = &mut panels[i].1;
         let series = |points: Vec<(f64, f64)>, dash: Dash| Series {
             label: label.clone(),
             points,
             color,
             dash,
+            ..Series::default()
         };
         match kind {
             FigureKind::InitialProfiles => {
@@ -159,7 +204,10 @@ pub fn curves_figure(
             }
             FigureKind::Mapping => target[0].series.push(series(curve(t, "mapping"), dash)),
             FigureKind::TurnaroundState => {
-                for (panel, name) in target.iter_mut().zip(["velocity", "density", "mass"]) {
+                for (panel, name) in target
+                    .iter_mut()
+                    .zip(["velocity_squared", "density", "mass"])
+                {
                     panel.series.push(series(curve(t, name), dash));
                 }
             }
@@ -182,7 +230,7 @@ fn blank_panels(kind: FigureKind, n: usize, title: &str) -> Vec<Panel> {
         _ => &[
             (
                 "y = r/R_ta",
-                "velocity v_ta (eq:v_def; clipped at the centre)",
+                "squared velocity v²_ta (eq:v_def; clipped near y = 1)",
             ),
             ("y = r/R_ta", "density ϱ_ta / mean (clipped at the centre)"),
             ("y = r/R_ta", "enclosed mass M_ta(y)/M"),
@@ -195,8 +243,8 @@ fn blank_panels(kind: FigureKind, n: usize, title: &str) -> Vec<Panel> {
             title: title.to_string(),
             x_label: x.to_string(),
             y_label: y.to_string(),
-            // the turn-around density spans many decades near the centre
-            log_y: y.starts_with("density"),
+            // the turn-around density and v² span many decades near the centre
+            log_y: y.starts_with("density") || y.starts_with("squared"),
             // steep profiles at the no-crossing limit diverge at the centre
             clip_quantile: y.contains("clipped").then_some(TA_CLIP_QUANTILE),
             ..Panel::default()

@@ -10,7 +10,7 @@ use crate::error::CliError;
 use crate::output::Record;
 use crate::plot::{Dash, Panel, Series};
 use crate::resolve::Loaded;
-use crate::schema::FigureKind;
+use crate::schema::{FigureKind, LineStyle};
 use crate::sweep;
 use crate::traces::Traces;
 
@@ -193,14 +193,49 @@ pub(crate) fn groups<'a>(
     out
 }
 
-pub(crate) fn style(idx: &[usize]) -> (Option<usize>, Dash) {
+/// The pattern a run file names.
+pub(crate) fn dash_of(l: LineStyle) -> Dash {
+    match l {
+        LineStyle::Solid => Dash::Solid,
+        LineStyle::Dashed => Dash::Dashed,
+        LineStyle::Dotted => Dash::Dotted,
+        LineStyle::DotDashed => Dash::DotDashed,
+        LineStyle::DotDotDotDashed => Dash::DotDotDotDashed,
+    }
+}
+
+/// `output.dashes` as patterns (empty when absent).
+pub(crate) fn dashes(loaded: &Loaded) -> Vec<Dash> {
+    loaded
+        .run
+        .output
+        .dashes
+        .iter()
+        .flatten()
+        .map(|l| dash_of(*l))
+        .collect()
+}
+
+/// Colour and pattern of a line from the value indices of its style keys: the last key sets
+/// the colour, the first the pattern (from `dashes` when given, which also dash a lone key).
+pub(crate) fn style(idx: &[usize], dashes: &[Dash]) -> (Option<usize>, Dash) {
     const DASHES: [Dash; 3] = [Dash::Solid, Dash::Dashed, Dash::Dotted];
+    let pick = |i: usize| {
+        if dashes.is_empty() {
+            DASHES[i % 3]
+        } else {
+            dashes[i % dashes.len()]
+        }
+    };
     match idx {
-        [] => (Some(0), Dash::Solid),
-        [one] => (Some(*one), Dash::Solid),
+        [] => (Some(0), dashes.first().copied().unwrap_or_default()),
+        [one] => (
+            Some(*one),
+            if dashes.is_empty() { Dash::Solid } else { pick(*one) },
+        ),
         [first, rest @ ..] => {
             let colour = rest.iter().fold(0, |acc, &i| acc * 7 + i);
-            (Some(colour), DASHES[first % 3])
+            (Some(colour), pick(*first))
         }
     }
 }
@@ -217,13 +252,14 @@ fn curve(rs: &[&Record], x: &str, y: &str) -> Vec<(f64, f64)> {
 /// Lines of column `y` against `x`, one per group of the other varying columns.
 fn lines(loaded: &Loaded, records: &[Record], x: &str, y: &str, prefix: &str) -> Vec<Series> {
     let others = others_than(loaded, records, x);
+    let dashes = dashes(loaded);
     let mut series: Vec<Series> = Vec::new();
     for (label, idx, rs) in groups(loaded, records, &others) {
         let points = curve(&rs, x, y);
         if points.is_empty() || series.iter().any(|s| s.points == points) {
             continue;
         }
-        let (color, dash) = style(&idx);
+        let (color, dash) = style(&idx, &dashes);
         let label = match (prefix.is_empty(), label.is_empty()) {
             (true, _) => label,
             (false, true) => prefix.to_string(),
@@ -234,6 +270,7 @@ fn lines(loaded: &Loaded, records: &[Record], x: &str, y: &str, prefix: &str) ->
             points,
             color,
             dash,
+            ..Series::default()
         });
     }
     series
@@ -255,15 +292,16 @@ fn x_column(loaded: &Loaded, records: &[Record]) -> String {
         .unwrap_or_else(|| "z_c".to_string())
 }
 
-/// A black dashed reference line of column `y` (deduplicated in x).
-fn reference(records: &[Record], x: &str, y: &str, label: &str) -> Option<Series> {
+/// A black reference line of column `y` (deduplicated in x).
+fn reference(records: &[Record], x: &str, y: &str, label: &str, dash: Dash) -> Option<Series> {
     let mut pts = curve(&records.iter().collect::<Vec<_>>(), x, y);
     pts.dedup_by(|a, b| a.0 == b.0);
     (!pts.is_empty()).then(|| Series {
         label: label.to_string(),
         points: pts,
         color: None,
-        dash: Dash::Dashed,
+        dash,
+        ..Series::default()
     })
 }
 
@@ -285,27 +323,37 @@ pub fn panels(
         }
         FigureKind::DeltaC => {
             let x = x_column(loaded, records);
+            let top_hat_dash = out.top_hat_style.map_or(Dash::Dashed, dash_of);
             let mut panels = Vec::new();
             for (y, top_hat) in [
                 ("radius_ratio", "radius_ratio_top_hat"),
                 ("delta_c", "delta_c_top_hat"),
             ] {
                 let mut series = lines(loaded, records, &x, y, "");
-                series.extend(reference(records, &x, top_hat, "standard top-hat"));
+                if out.top_hat.unwrap_or(true) {
+                    series.extend(reference(
+                        records,
+                        &x,
+                        top_hat,
+                        "standard top-hat",
+                        top_hat_dash,
+                    ));
+                }
                 panels.push(Panel {
-                    title: String::new(),
                     x_label: axis_label(&x),
                     y_label: axis_label(y),
                     log_x,
-                    log_y,
+                    log_y: log_y || (y == "delta_c" && out.log_delta_c.unwrap_or(false)),
                     series,
-                    clip_quantile: None,
+                    ..Panel::default()
                 });
             }
             panels
         }
         FigureKind::Columns => {
             let spec = out.panels.clone().unwrap_or_default();
+            let styles = dashes(loaded);
+            let mut k = 0;
             spec.iter()
                 .filter_map(|cols| cols.split_first())
                 .map(|(x, ys)| {
@@ -314,11 +362,19 @@ pub fn panels(
                         .flat_map(|y| {
                             let prefix = if ys.len() > 1 { short(y) } else { "" };
                             let mut s = lines(loaded, records, x, y, prefix);
-                            if ys.len() > 1 {
-                                let k = ys.iter().position(|c| c == y).unwrap_or(0);
-                                for line in &mut s {
-                                    line.dash = [Dash::Solid, Dash::Dashed, Dash::Dotted][k % 3];
+                            // the y columns' patterns: `output.dashes` in panel order, else
+                            // solid, dashed, dotted within each panel
+                            let dash = match styles.get(k) {
+                                Some(d) => Some(*d),
+                                None if ys.len() > 1 => {
+                                    let i = ys.iter().position(|c| c == y).unwrap_or(0);
+                                    Some([Dash::Solid, Dash::Dashed, Dash::Dotted][i % 3])
                                 }
+                                None => None,
+                            };
+                            k += 1;
+                            for line in s.iter_mut().filter(|_| dash.is_some()) {
+                                line.dash = dash.unwrap_or_default();
                             }
                             s
                         })
@@ -334,7 +390,7 @@ pub fn panels(
                         log_x,
                         log_y,
                         series,
-                        clip_quantile: None,
+                        ..Panel::default()
                     }
                 })
                 .collect()
@@ -354,6 +410,7 @@ pub fn panels(
     }))
 }
 
+/// Means against `x` with their ±1σ spread as a shaded band, one colour per group.
 fn bands_panel(
     loaded: &Loaded,
     records: &[Record],
@@ -364,9 +421,11 @@ fn bands_panel(
     log_y: bool,
 ) -> Panel {
     let others = others_than(loaded, records, x);
+    let dashes = dashes(loaded);
     let mut series = Vec::new();
     for (label, idx, rs) in groups(loaded, records, &others) {
-        let (color, _) = style(&idx[idx.len().saturating_sub(1)..]);
+        let (color, _) = style(&idx[idx.len().saturating_sub(1)..], &[]);
+        let (_, dash) = style(&idx[..idx.len().min(1)], &dashes);
         let m = curve(&rs, x, mean);
         let s = curve(&rs, x, sigma);
         let shifted = |sign: f64| -> Vec<(f64, f64)> {
@@ -375,30 +434,27 @@ fn bands_panel(
                 .map(|(&(x, y), &(_, e))| (x, y + sign * e))
                 .collect()
         };
-        let (up, down) = (shifted(1.0), shifted(-1.0));
+        series.push(Series {
+            points: shifted(1.0),
+            band: Some(shifted(-1.0)),
+            color,
+            ..Series::default()
+        });
         series.push(Series {
             label,
             points: m,
             color,
-            dash: Dash::Solid,
+            dash,
+            ..Series::default()
         });
-        for pts in [up, down] {
-            series.push(Series {
-                label: String::new(),
-                points: pts,
-                color,
-                dash: Dash::Dotted,
-            });
-        }
     }
     Panel {
-        title: String::new(),
         x_label: axis_label(x),
-        y_label: format!("{} (dotted: ±1σ)", axis_label(mean)),
+        y_label: format!("{} (shaded: ±1σ)", axis_label(mean)),
         log_x,
         log_y,
         series,
-        clip_quantile: None,
+        ..Panel::default()
     }
 }
 
@@ -486,7 +542,8 @@ mod tests {
             }
             checked += 1;
         }
-        assert_eq!(checked, 14, "the paper has 14 figures");
+        // 14 figures, fig:density_profiles_gen in two run files (top and bottom panels)
+        assert_eq!(checked, 15, "the paper has 14 figures");
     }
 
     #[test]

@@ -3,12 +3,17 @@
 //! A figure is a row (or 2×2 grid) of [`Panel`]s, each a set of labelled [`Series`]. Log axes
 //! are drawn by plotting log₁₀ of the data, with the axis label saying so. The text font is
 //! DejaVu Sans, embedded in the binary (assets/fonts, Bitstream Vera licence).
+//!
+//! Lines are clipped to their plot area, cut where they turn back sharply (plotters' joins
+//! of thick lines overshoot there) and dashed here, in pixels. The SVG is drawn
+//! [`SVG_SCALE`] times larger and shown at the PNG's size through its `viewBox`, so its
+//! coordinates have sub-pixel precision. The legend goes into the corner of the plot area
+//! that no series crosses, else to the right of it.
 
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 use plotters::coord::Shift;
-use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
 use crate::error::CliError;
@@ -16,28 +21,67 @@ use crate::error::CliError;
 static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
 static REGISTER: Once = Once::new();
 
+/// The SVG is drawn at this multiple of the PNG's size and scaled back by its viewBox:
+/// coordinates to 1/8 pixel.
+pub const SVG_SCALE: u32 = 8;
+
 /// The line pattern of a series.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Dash {
     /// Continuous.
+    #[default]
     Solid,
     /// Long dashes.
     Dashed,
     /// Dots.
     Dotted,
+    /// Dash, dot.
+    DotDashed,
+    /// Dash and three dots (the paper's "dot-dot-dot dashed").
+    DotDotDotDashed,
 }
 
-/// One curve.
-#[derive(Debug, Clone)]
+impl Dash {
+    /// On/off lengths in pixels at scale 1 (empty: solid).
+    fn pattern(self) -> &'static [f64] {
+        match self {
+            Self::Solid => &[],
+            Self::Dashed => &[9.0, 5.0],
+            Self::Dotted => &[2.0, 4.0],
+            Self::DotDashed => &[9.0, 4.0, 2.0, 4.0],
+            Self::DotDotDotDashed => &[9.0, 4.0, 2.0, 4.0, 2.0, 4.0, 2.0, 4.0],
+        }
+    }
+}
+
+/// One curve, or one shaded band.
+#[derive(Debug, Clone, Default)]
 pub struct Series {
     /// Legend text (empty: no legend entry).
     pub label: String,
-    /// (x, y) in data units.
+    /// (x, y) in data units (for a band: its upper edge).
     pub points: Vec<(f64, f64)>,
+    /// A shaded band between `points` and this lower edge (same x values), drawn translucent
+    /// and without an outline.
+    pub band: Option<Vec<(f64, f64)>>,
     /// Colour index into the palette; `None` is black.
     pub color: Option<usize>,
     /// Line pattern.
     pub dash: Dash,
+    /// Drawn thin and pale (a comparison behind the main curves).
+    pub faint: bool,
+}
+
+impl Series {
+    /// Stroke colour and width at `scale`.
+    fn stroke(&self, scale: u32) -> ShapeStyle {
+        let c = color(self.color);
+        if self.faint {
+            ShapeStyle::from(c.mix(0.6)).stroke_width(scale)
+        } else {
+            ShapeStyle::from(c).stroke_width(2 * scale)
+        }
+    }
 }
 
 /// One set of axes.
@@ -53,9 +97,11 @@ pub struct Panel {
     pub log_x: bool,
     /// Plot log₁₀ y.
     pub log_y: bool,
-    /// Scale the y axis to the points between this quantile and its complement and draw
-    /// the points beyond at the axis edge (for profiles that diverge at the centre).
+    /// Scale the y axis to the points between this quantile and its complement; the curves
+    /// beyond are clipped (for profiles that diverge at the centre).
     pub clip_quantile: Option<f64>,
+    /// The y axis spans at least this range (data units, before the log): a paper's range.
+    pub y_range: Option<(f64, f64)>,
     /// The curves.
     pub series: Vec<Series>,
 }
@@ -104,18 +150,33 @@ pub fn render(stem: &Path, title: &str, panels: &[Panel]) -> Result<Vec<PathBuf>
     let (png_tmp, svg_tmp) = (tmp("png"), tmp("svg"));
     {
         let root = BitMapBackend::new(&png_tmp, size).into_drawing_area();
-        draw_all(&root, title, panels, cols, rows).map_err(|e| CliError::output(&png, e))?;
+        draw_all(&root, title, panels, cols, rows, 1).map_err(|e| CliError::output(&png, e))?;
         root.present().map_err(|e| CliError::output(&png, e))?;
     }
+    let mut text = String::new();
     {
-        let root = SVGBackend::new(&svg_tmp, size).into_drawing_area();
-        draw_all(&root, title, panels, cols, rows).map_err(|e| CliError::output(&svg, e))?;
+        let big = (size.0 * SVG_SCALE, size.1 * SVG_SCALE);
+        let root = SVGBackend::with_string(&mut text, big).into_drawing_area();
+        draw_all(&root, title, panels, cols, rows, SVG_SCALE)
+            .map_err(|e| CliError::output(&svg, e))?;
         root.present().map_err(|e| CliError::output(&svg, e))?;
     }
+    let text = shown_at(&text, size);
+    std::fs::write(&svg_tmp, text).map_err(|e| CliError::output(&svg, e))?;
     for (from, to) in [(&png_tmp, &png), (&svg_tmp, &svg)] {
         std::fs::rename(from, to).map_err(|e| CliError::output(to, e))?;
     }
     Ok(vec![png, svg])
+}
+
+/// The SVG text with its displayed size set to `size`, its viewBox left at the drawn size.
+fn shown_at(svg: &str, size: (u32, u32)) -> String {
+    let (w, h) = (size.0 * SVG_SCALE, size.1 * SVG_SCALE);
+    svg.replacen(
+        &format!("<svg width=\"{w}\" height=\"{h}\""),
+        &format!("<svg width=\"{}\" height=\"{}\"", size.0, size.1),
+        1,
+    )
 }
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
@@ -126,15 +187,16 @@ fn draw_all<DB: DrawingBackend>(
     panels: &[Panel],
     cols: usize,
     rows: usize,
+    scale: u32,
 ) -> DrawResult<DB> {
     root.fill(&WHITE)?;
     let body = if title.is_empty() {
         root.clone()
     } else {
-        root.titled(title, ("sans-serif", 24))?
+        root.titled(title, ("sans-serif", 24 * scale))?
     };
     for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
-        draw_panel(area, panel)?;
+        draw_panel(area, panel, scale)?;
     }
     Ok(())
 }
@@ -163,43 +225,140 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-/// The corner whose quarter of the axes holds the fewest data points (ties: upper right).
-fn legend_corner(points: &[(f64, f64)], x: (f64, f64), y: (f64, f64)) -> SeriesLabelPosition {
-    /// Fraction of each axis a legend box is taken to cover.
-    const BOX: f64 = 0.45;
-    let (wx, wy) = (BOX * (x.1 - x.0), BOX * (y.1 - y.0));
-    let corners = [
+/// An axis-aligned box [x0, x1] × [y0, y1].
+#[derive(Debug, Clone, Copy)]
+struct Rect {
+    x: (f64, f64),
+    y: (f64, f64),
+}
+
+/// The part of segment a → b inside `r` (Liang–Barsky), as parameters 0 ≤ t0 ≤ t1 ≤ 1.
+fn clip_segment(a: (f64, f64), b: (f64, f64), r: Rect) -> Option<(f64, f64)> {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for (p, q) in [
+        (-dx, a.0 - r.x.0),
+        (dx, r.x.1 - a.0),
+        (-dy, a.1 - r.y.0),
+        (dy, r.y.1 - a.1),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+        } else {
+            let t = q / p;
+            if p < 0.0 {
+                t0 = t0.max(t);
+            } else {
+                t1 = t1.min(t);
+            }
+        }
+    }
+    (t0 <= t1).then_some((t0, t1))
+}
+
+/// The pieces of the polyline `points` inside `r` (a piece ends where the line leaves).
+fn clip_polyline(points: &[(f64, f64)], r: Rect) -> Vec<Vec<(f64, f64)>> {
+    let lerp = |a: (f64, f64), b: (f64, f64), t: f64| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+    let mut pieces: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current: Vec<(f64, f64)> = Vec::new();
+    for w in points.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        match clip_segment(a, b, r) {
+            Some((t0, t1)) => {
+                if t0 > 0.0 || current.is_empty() {
+                    if current.len() > 1 {
+                        pieces.push(std::mem::take(&mut current));
+                    }
+                    current.clear();
+                    current.push(lerp(a, b, t0));
+                }
+                current.push(lerp(a, b, t1));
+                if t1 < 1.0 {
+                    pieces.push(std::mem::take(&mut current));
+                }
+            }
+            None => {
+                if current.len() > 1 {
+                    pieces.push(std::mem::take(&mut current));
+                }
+                current.clear();
+            }
+        }
+    }
+    if current.len() > 1 {
+        pieces.push(current);
+    }
+    pieces
+}
+
+/// Pixel polyline without repeated pixels, cut at turns sharper than 120° (where the joins of
+/// plotters' thick lines would shoot out of the curve).
+fn pixel_pieces(points: impl Iterator<Item = (i32, i32)>) -> Vec<Vec<(i32, i32)>> {
+    /// cos of the largest turn drawn as one join.
+    const SHARPEST_COS: f64 = -0.5;
+    let mut pieces = Vec::new();
+    let mut current: Vec<(i32, i32)> = Vec::new();
+    for p in points {
+        if current.last() == Some(&p) {
+            continue;
+        }
+        if let [.., a, b] = current[..] {
+            let u = (f64::from(b.0 - a.0), f64::from(b.1 - a.1));
+            let v = (f64::from(p.0 - b.0), f64::from(p.1 - b.1));
+            let cos = (u.0 * v.0 + u.1 * v.1) / (u.0.hypot(u.1) * v.0.hypot(v.1));
+            if cos < SHARPEST_COS {
+                pieces.push(std::mem::replace(&mut current, vec![b]));
+            }
+        }
+        current.push(p);
+    }
+    if current.len() > 1 {
+        pieces.push(current);
+    }
+    pieces
+}
+
+/// `piece` cut into its "on" stretches by the pattern `on_off` (pixels, alternating).
+fn dashed(piece: &[(i32, i32)], on_off: &[f64]) -> Vec<Vec<(i32, i32)>> {
+    if on_off.is_empty() {
+        return vec![piece.to_vec()];
+    }
+    let at = |a: (i32, i32), b: (i32, i32), t: f64| {
         (
-            SeriesLabelPosition::UpperRight,
-            (x.1 - wx, x.1),
-            (y.1 - wy, y.1),
-        ),
-        (
-            SeriesLabelPosition::UpperLeft,
-            (x.0, x.0 + wx),
-            (y.1 - wy, y.1),
-        ),
-        (
-            SeriesLabelPosition::LowerRight,
-            (x.1 - wx, x.1),
-            (y.0, y.0 + wy),
-        ),
-        (
-            SeriesLabelPosition::LowerLeft,
-            (x.0, x.0 + wx),
-            (y.0, y.0 + wy),
-        ),
-    ];
-    let inside = |(bx, by): ((f64, f64), (f64, f64))| {
-        points
-            .iter()
-            .filter(|p| p.0 >= bx.0 && p.0 <= bx.1 && p.1 >= by.0 && p.1 <= by.1)
-            .count()
+            (f64::from(a.0) + t * f64::from(b.0 - a.0)).round() as i32,
+            (f64::from(a.1) + t * f64::from(b.1 - a.1)).round() as i32,
+        )
     };
-    corners
-        .into_iter()
-        .min_by_key(|(_, bx, by)| inside((*bx, *by)))
-        .map_or(SeriesLabelPosition::UpperRight, |c| c.0)
+    let mut out = Vec::new();
+    let (mut k, mut left) = (0usize, on_off[0]);
+    let mut current = vec![piece[0]];
+    for w in piece.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = f64::from(b.0 - a.0).hypot(f64::from(b.1 - a.1));
+        let mut done = 0.0;
+        while len - done > left {
+            done += left;
+            let p = at(a, b, done / len);
+            if k % 2 == 0 {
+                current.push(p);
+                out.push(std::mem::take(&mut current));
+            } else {
+                current = vec![p];
+            }
+            k = (k + 1) % on_off.len();
+            left = on_off[k];
+        }
+        left -= len - done;
+        if k % 2 == 0 {
+            current.push(b);
+        }
+    }
+    if k % 2 == 0 && current.len() > 1 {
+        out.push(current);
+    }
+    out
 }
 
 /// A tick label with as many digits as the axis span needs, in exponent form for tiny or
@@ -216,44 +375,131 @@ fn tick(v: f64, span: f64) -> String {
     format!("{v:.digits$}")
 }
 
-fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> DrawResult<DB> {
-    let curves: Vec<(&Series, Vec<(f64, f64)>)> = p
-        .series
+/// A series in plot coordinates (log applied), broken where a point has no finite value.
+struct Prepared<'a> {
+    series: &'a Series,
+    /// Runs of consecutive valid points.
+    runs: Vec<Vec<(f64, f64)>>,
+    band: Option<(Vec<(f64, f64)>, Vec<(f64, f64)>)>,
+}
+
+fn prepare<'a>(s: &'a Series, log_x: bool, log_y: bool) -> Prepared<'a> {
+    let t = |&(x, y): &(f64, f64)| Some((transform(x, log_x)?, transform(y, log_y)?));
+    let mut runs = vec![Vec::new()];
+    for p in &s.points {
+        match t(p) {
+            Some(q) => runs.last_mut().map_or((), |r| r.push(q)),
+            None => runs.push(Vec::new()),
+        }
+    }
+    runs.retain(|r| !r.is_empty());
+    let band = s.band.as_ref().map(|lower| {
+        let pair: Vec<((f64, f64), (f64, f64))> = s
+            .points
+            .iter()
+            .zip(lower)
+            .filter_map(|(u, l)| Some((t(u)?, t(l)?)))
+            .collect();
+        pair.into_iter().unzip()
+    });
+    Prepared { series: s, runs, band }
+}
+
+/// Legend geometry in pixels at the panel's scale.
+struct Legend {
+    rows: Vec<(String, ShapeStyle, Dash)>,
+    width: i32,
+    row_height: i32,
+    sample: i32,
+    pad: i32,
+}
+
+impl Legend {
+    fn height(&self) -> i32 {
+        self.row_height * self.rows.len() as i32 + self.pad
+    }
+}
+
+fn legend<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    series: &[Series],
+    font: &TextStyle,
+    scale: u32,
+) -> Option<Legend> {
+    let rows: Vec<(String, ShapeStyle, Dash)> = series
         .iter()
-        .map(|s| {
-            let pts = s
-                .points
-                .iter()
-                .filter_map(|&(x, y)| Some((transform(x, p.log_x)?, transform(y, p.log_y)?)))
-                .collect();
-            (s, pts)
-        })
+        .filter(|s| !s.label.is_empty())
+        .map(|s| (s.label.clone(), s.stroke(scale), s.dash))
         .collect();
-    let (x0, x1) = range(curves.iter().flat_map(|(_, v)| v.iter().map(|q| q.0)));
-    let (y0, y1) = match p.clip_quantile {
-        Some(q) => {
-            let mut ys: Vec<f64> = curves
-                .iter()
-                .flat_map(|(_, v)| v.iter().map(|p| p.1))
-                .collect();
-            ys.sort_by(f64::total_cmp);
-            let at = |f: f64| {
-                ys.get(((ys.len() as f64 - 1.0) * f).round() as usize)
-                    .copied()
-            };
+    let scale = scale as i32;
+    if rows.is_empty() {
+        return None;
+    }
+    let text_w = rows
+        .iter()
+        .map(|r| area.estimate_text_size(&r.0, font).map_or(0, |d| d.0 as i32))
+        .max()
+        .unwrap_or(0);
+    let (sample, pad) = (30 * scale, 6 * scale);
+    Some(Legend {
+        width: sample + 3 * pad + text_w,
+        row_height: 16 * scale,
+        sample,
+        pad,
+        rows,
+    })
+}
+
+/// Whether any drawn series crosses the pixel box `r`.
+fn crosses(prepared: &[Prepared], to_px: &dyn Fn((f64, f64)) -> (f64, f64), r: Rect) -> bool {
+    let edges = prepared.iter().flat_map(|p| {
+        let band = p.band.iter().flat_map(|(u, l)| [u.clone(), l.clone()]);
+        p.runs.iter().cloned().chain(band)
+    });
+    for line in edges {
+        let px: Vec<(f64, f64)> = line.into_iter().map(to_px).collect();
+        if px.iter().any(|&q| q.0 >= r.x.0 && q.0 <= r.x.1 && q.1 >= r.y.0 && q.1 <= r.y.1)
+            || px.windows(2).any(|w| clip_segment(w[0], w[1], r).is_some())
+        {
+            return true;
+        }
+    }
+    false
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    scale: u32,
+) -> DrawResult<DB> {
+    let s = scale as i32;
+    let prepared: Vec<Prepared> = p.series.iter().map(|s| prepare(s, p.log_x, p.log_y)).collect();
+    let xs = || {
+        prepared.iter().flat_map(|q| {
+            let band = q.band.iter().flat_map(|(u, _)| u.iter().map(|v| v.0));
+            q.runs.iter().flatten().map(|v| v.0).chain(band)
+        })
+    };
+    let ys = || {
+        prepared.iter().flat_map(|q| {
+            let band = q.band.iter().flat_map(|(u, l)| u.iter().chain(l).map(|v| v.1));
+            q.runs.iter().flatten().map(|v| v.1).chain(band)
+        })
+    };
+    let (x0, x1) = range(xs());
+    let paper = p
+        .y_range
+        .and_then(|(lo, hi)| Some((transform(lo, p.log_y)?, transform(hi, p.log_y)?)));
+    let (y0, mut y1) = match (p.clip_quantile, paper) {
+        (_, Some(r)) => r,
+        (Some(q), None) => {
+            let mut v: Vec<f64> = ys().collect();
+            v.sort_by(f64::total_cmp);
+            let at = |f: f64| v.get(((v.len() as f64 - 1.0) * f).round() as usize).copied();
             range([at(q), at(1.0 - q)].into_iter().flatten())
         }
-        None => range(curves.iter().flat_map(|(_, v)| v.iter().map(|q| q.1))),
+        (None, None) => range(ys()),
     };
-    let curves: Vec<(&Series, Vec<(f64, f64)>)> = curves
-        .into_iter()
-        .map(|(s, v)| {
-            (
-                s,
-                v.into_iter().map(|(x, y)| (x, y.clamp(y0, y1))).collect(),
-            )
-        })
-        .collect();
     let label = |l: &str, log: bool| {
         if log {
             format!("log₁₀ {l}")
@@ -261,11 +507,60 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> D
             l.to_string()
         }
     };
+    let legend_font: TextStyle = ("sans-serif", 12 * scale).into_font().into();
+    let legend = legend(area, &p.series, &legend_font, scale);
+    // plot area estimate, to place the legend before the chart is built
+    let (margin, x_area, y_area) = (12 * s, 44 * s, 64 * s);
+    let caption = if p.title.is_empty() { 0 } else { 26 * s };
+    let (aw, ah) = area.dim_in_pixel();
+    let (pw, ph) = (
+        f64::from(aw as i32 - 2 * margin - y_area),
+        // (plotters leaves about 17 px more above and below the plot area)
+        f64::from(ah as i32 - 2 * margin - x_area - caption - 17 * s),
+    );
+    let inset = f64::from(4 * s);
+    // a margin around the box: the plot-area estimate is not exact
+    let m = f64::from(8 * s);
+    let free_corner = |y1: f64| {
+        let to_est = |(x, y): (f64, f64)| ((x - x0) / (x1 - x0) * pw, (y1 - y) / (y1 - y0) * ph);
+        legend.as_ref().and_then(|l| {
+            let (w, h) = (f64::from(l.width), f64::from(l.height()));
+            [(false, false), (true, false), (false, true), (true, true)]
+                .into_iter()
+                .map(|(left, bottom)| {
+                    let x = if left { inset } else { pw - inset - w };
+                    let y = if bottom { ph - inset - h } else { inset };
+                    (x, y, Rect { x: (x - m, x + w + m), y: (y - m, y + h + m) })
+                })
+                .zip([(false, false), (true, false), (false, true), (true, true)])
+                .find(|(c, _)| !crosses(&prepared, &to_est, c.2))
+                .map(|(_, side)| side)
+        })
+    };
+    let mut corner = free_corner(y1);
+    if let (Some(l), None) = (&legend, corner) {
+        // no free corner: raise the top of the y axis until the legend fits above the data
+        // (when it takes less than half the height), else put it right of the plot area
+        let f = (f64::from(l.height()) + 2.0 * m + inset) / ph;
+        if f < 0.5 {
+            y1 = y0 + (y1 - y0) / (1.0 - f);
+            corner = free_corner(y1);
+        }
+    }
+    let data = Rect {
+        x: (x0, x1),
+        y: (y0, y1),
+    };
+    let right = match (&legend, corner) {
+        (Some(l), None) => l.width + 3 * margin,
+        _ => 0,
+    };
     let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(44)
-        .y_label_area_size(64)
+        .caption(&p.title, ("sans-serif", 18 * scale))
+        .margin(margin)
+        .margin_right(margin + right)
+        .x_label_area_size(x_area)
+        .y_label_area_size(y_area)
         .build_cartesian_2d(x0..x1, y0..y1)?;
     let y_format = |v: &f64| tick(*v, y1 - y0);
     let x_format = |v: &f64| tick(*v, x1 - x0);
@@ -275,48 +570,151 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel) -> D
         .y_label_formatter(&y_format)
         .x_desc(label(&p.x_label, p.log_x))
         .y_desc(label(&p.y_label, p.log_y))
-        .label_style(("sans-serif", 13))
-        .axis_desc_style(("sans-serif", 15))
+        .label_style(("sans-serif", 13 * scale))
+        .axis_desc_style(("sans-serif", 15 * scale))
+        .axis_style(ShapeStyle::from(BLACK).stroke_width(scale))
+        .bold_line_style(ShapeStyle::from(BLACK.mix(0.1)).stroke_width(scale))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
-    let all_points: Vec<(f64, f64)> = curves.iter().flat_map(|(_, v)| v.iter().copied()).collect();
-    let mut any_label = false;
-    for (s, pts) in curves {
-        let style = ShapeStyle::from(color(s.color)).stroke_width(2);
-        let anno = match s.dash {
-            Dash::Solid => chart.draw_series(LineSeries::new(pts, style))?,
-            Dash::Dashed => chart.draw_series(DashedLineSeries::new(pts, 9, 6, style))?,
-            Dash::Dotted => chart.draw_series(DashedLineSeries::new(pts, 2, 4, style))?,
-        };
-        if !s.label.is_empty() {
-            any_label = true;
-            let style = ShapeStyle::from(color(s.color)).stroke_width(2);
-            let anno = anno.label(&s.label);
-            match s.dash {
-                Dash::Solid => {
-                    anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
-                }
-                Dash::Dashed => {
-                    anno.legend(move |(x, y)| {
-                        DashedPathElement::new(vec![(x, y), (x + 18, y)], 5, 3, style)
-                    });
-                }
-                Dash::Dotted => {
-                    anno.legend(move |(x, y)| {
-                        DashedPathElement::new(vec![(x, y), (x + 18, y)], 2, 3, style)
-                    });
+    let plot = chart.plotting_area().strip_coord_spec();
+    let (px, py) = plot.get_pixel_range();
+    let (w, h) = (f64::from(px.end - px.start), f64::from(py.end - py.start));
+    let to_px = |(x, y): (f64, f64)| {
+        (
+            ((x - x0) / (x1 - x0) * w).round() as i32,
+            ((y1 - y) / (y1 - y0) * h).round() as i32,
+        )
+    };
+    for q in &prepared {
+        let c = color(q.series.color);
+        if let Some((upper, lower)) = &q.band {
+            let clamp = |v: &(f64, f64)| to_px((v.0.clamp(x0, x1), v.1.clamp(y0, y1)));
+            let outline: Vec<(i32, i32)> =
+                upper.iter().chain(lower.iter().rev()).map(clamp).collect();
+            plot.draw(&Polygon::new(outline, c.mix(0.18).filled()))?;
+            continue;
+        }
+        let style = q.series.stroke(scale);
+        let on_off: Vec<f64> = q.series.dash.pattern().iter().map(|v| v * f64::from(scale)).collect();
+        for run in &q.runs {
+            for piece in clip_polyline(run, data) {
+                for part in pixel_pieces(piece.into_iter().map(to_px)) {
+                    for stroke in dashed(&part, &on_off) {
+                        plot.draw(&PathElement::new(stroke, style))?;
+                    }
                 }
             }
         }
     }
-    if any_label {
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK.mix(0.3))
-            .label_font(("sans-serif", 12))
-            .position(legend_corner(&all_points, (x0, x1), (y0, y1)))
-            .draw()?;
+    if let Some(l) = legend {
+        match corner {
+            Some((left, bottom)) => {
+                // the corner of the actual plot area
+                let inset = 4 * s;
+                let x = if left { inset } else { w as i32 - inset - l.width };
+                let y = if bottom { h as i32 - inset - l.height() } else { inset };
+                draw_legend(&plot, &l, (x, y), &legend_font, scale)?;
+            }
+            None => {
+                // right of the plot area, in the panel's own coordinates
+                let (base, panel) = (plot.get_base_pixel(), area.get_base_pixel());
+                let at = (base.0 - panel.0 + w as i32 + 2 * margin, base.1 - panel.1);
+                draw_legend(area, &l, at, &legend_font, scale)?;
+            }
+        }
     }
     Ok(())
+}
+
+fn draw_legend<DB: DrawingBackend>(
+    plot: &DrawingArea<DB, Shift>,
+    l: &Legend,
+    (x, y): (i32, i32),
+    font: &TextStyle,
+    scale: u32,
+) -> DrawResult<DB> {
+    let s = scale as i32;
+    plot.draw(&Rectangle::new(
+        [(x, y), (x + l.width, y + l.height())],
+        WHITE.mix(0.9).filled(),
+    ))?;
+    plot.draw(&Rectangle::new(
+        [(x, y), (x + l.width, y + l.height())],
+        ShapeStyle::from(BLACK.mix(0.3)).stroke_width(scale),
+    ))?;
+    for (i, (text, style, dash)) in l.rows.iter().enumerate() {
+        let mid = y + l.pad + l.row_height * i as i32 + l.row_height / 2 - s;
+        let sample = [(x + l.pad, mid), (x + l.pad + l.sample, mid)];
+        let on_off: Vec<f64> = dash.pattern().iter().map(|v| v * f64::from(scale)).collect();
+        for stroke in dashed(&sample, &on_off) {
+            plot.draw(&PathElement::new(stroke, *style))?;
+        }
+        let pos = (x + 2 * l.pad + l.sample, mid);
+        plot.draw(&Text::new(
+            text.clone(),
+            pos,
+            font.pos(plotters::style::text_anchor::Pos::new(
+                plotters::style::text_anchor::HPos::Left,
+                plotters::style::text_anchor::VPos::Center,
+            )),
+        ))?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const BOX: Rect = Rect {
+        x: (0.0, 1.0),
+        y: (0.0, 1.0),
+    };
+
+    #[test]
+    fn a_spike_out_of_the_box_is_cut_at_the_edge() {
+        // up through the top edge at x = 0.5 and back: two pieces ending exactly on y = 1
+        let pieces = clip_polyline(&[(0.0, 0.5), (0.5, 1.5), (1.0, 0.5)], BOX);
+        assert_eq!(pieces.len(), 2);
+        assert_eq!(pieces[0], vec![(0.0, 0.5), (0.25, 1.0)]);
+        assert_eq!(pieces[1], vec![(0.75, 1.0), (1.0, 0.5)]);
+        for p in pieces.iter().flatten() {
+            assert!(p.0 >= 0.0 && p.0 <= 1.0 && p.1 >= 0.0 && p.1 <= 1.0);
+        }
+    }
+
+    #[test]
+    fn a_line_wholly_outside_is_not_drawn() {
+        assert!(clip_polyline(&[(2.0, 0.0), (3.0, 1.0)], BOX).is_empty());
+        assert!(clip_polyline(&[(-1.0, 2.0), (2.0, 2.0)], BOX).is_empty());
+    }
+
+    #[test]
+    fn sharp_reversals_and_repeated_pixels_split_the_path() {
+        // repeated pixels (zero-length segments give plotters NaN joins) are dropped; the
+        // 180° reversal at (10, 0) starts a new piece that shares the vertex
+        let pieces = pixel_pieces([(0, 0), (5, 0), (5, 0), (10, 0), (2, 0)].into_iter());
+        assert_eq!(pieces, vec![vec![(0, 0), (5, 0), (10, 0)], vec![(10, 0), (2, 0)]]);
+    }
+
+    #[test]
+    fn dashes_cover_the_on_fraction_of_the_length() {
+        // 100 px with 10 on / 10 off: five strokes of 10 px
+        let strokes = dashed(&[(0, 0), (100, 0)], &[10.0, 10.0]);
+        assert_eq!(strokes.len(), 5);
+        let on: i32 = strokes.iter().map(|s| s[s.len() - 1].0 - s[0].0).sum();
+        assert_eq!(on, 50);
+    }
+
+    #[test]
+    fn the_svg_is_shown_at_the_png_size_with_its_drawn_viewbox() {
+        let text = format!(
+            "<svg width=\"{}\" height=\"{}\" viewBox=\"0 0 {0} {1}\">",
+            800 * SVG_SCALE,
+            440 * SVG_SCALE
+        );
+        let shown = shown_at(&text, (800, 440));
+        assert!(shown.starts_with("<svg width=\"800\" height=\"440\""));
+        assert!(shown.contains(&format!("viewBox=\"0 0 {} {}\"", 800 * SVG_SCALE, 440 * SVG_SCALE)));
+    }
 }

@@ -127,6 +127,22 @@ pub enum FigureKind {
     Table,
 }
 
+/// A line pattern named in a run file (`output.dashes`, `output.top_hat_style`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum LineStyle {
+    /// Continuous.
+    Solid,
+    /// Long dashes.
+    Dashed,
+    /// Dots.
+    Dotted,
+    /// Dash, dot.
+    DotDashed,
+    /// Dash and three dots.
+    DotDotDotDashed,
+}
+
 /// A whole run file.
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -367,6 +383,20 @@ pub struct OutputSection {
     /// Logarithmic y axis.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub log_y: Option<bool>,
+    /// Line patterns, in order, of the values of the column that sets the dash pattern (the
+    /// first varying one; the only one, when alone); for `figure = "columns"`, of the y
+    /// columns in the order the panels list them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub dashes: Option<Vec<LineStyle>>,
+    /// Draw the standard top-hat line in `figure = "delta-c"` (default true).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub top_hat: Option<bool>,
+    /// The top-hat line's pattern (default dashed; it is black).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub top_hat_style: Option<LineStyle>,
+    /// Logarithmic Δ_c axis in `figure = "delta-c"` (the radius-ratio panel stays linear).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub log_delta_c: Option<bool>,
     /// Columns written to the table CSV (`figure = "table"`), in order.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub columns: Option<Vec<String>>,

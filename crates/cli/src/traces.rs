@@ -133,6 +133,7 @@ pub fn traces(
                 .map_err(|e| fail(&format!("growth factor (collapse.z_c = {z})"), &e))?;
             let (lo, hi) = MASS_FUNCTION_RANGE;
             let mut pts = Vec::new();
+            let mut misread = Vec::new();
             for i in 0..=MASS_FUNCTION_SAMPLES {
                 let m = lo * (hi / lo).powf(f64::from(i) / f64::from(MASS_FUNCTION_SAMPLES));
                 let sigma = peaks::sigma_top_hat_mass(&spectrum, &cosmology, m)
@@ -146,8 +147,18 @@ pub fn traces(
                 )
                 .map_err(|e| fail(&format!("Watson rescaling (Δ_c = {})", dc.critical), &e))?;
                 pts.push((m, g));
+                // the same number taken as relative to the mean density (the errata's reading)
+                let g = virial::watson_rescaling(
+                    &cosmology,
+                    virial::Overdensity::Mean(dc.critical),
+                    sigma,
+                    z,
+                )
+                .map_err(|e| fail(&format!("Watson rescaling (Δ_c = {})", dc.critical), &e))?;
+                misread.push((m, g));
             }
             t.insert("watson".into(), pts);
+            t.insert("watson_critical_as_mean".into(), misread);
         }
         FigureKind::InitialProfiles | FigureKind::Mapping | FigureKind::TurnaroundState => {
             let context = eval
@@ -182,8 +193,8 @@ pub fn traces(
     Ok(t)
 }
 
-/// The mapping y(x) and the turn-around state (signed 𝓋_ta, ϱ_ta and 𝓜_ta against y) on the
-/// figure grid, from the analytic mapping.
+/// The mapping y(x) and the turn-around state (𝓋²_ta of eq:v_def, ϱ_ta and 𝓜_ta against y)
+/// on the figure grid, from the analytic mapping.
 fn turnaround_traces(
     analytic: &collapse::AnalyticCollapse,
     t: &mut Traces,
@@ -198,20 +209,14 @@ fn turnaround_traces(
         .collect::<Result<Vec<_>, _>>()?;
     let n = xs.len();
     let mut mapping = vec![(0.0, 0.0)];
-    let mut velocity = Vec::with_capacity(n);
+    let mut velocity_squared = Vec::with_capacity(n);
     let mut density = Vec::with_capacity(n);
     let mut mass = vec![(0.0, 0.0)];
     for i in 0..n {
         let (lo, hi) = (i.saturating_sub(1), (i + 1).min(n - 1));
         let s = &shells[i];
-        // 𝓋_ta is negative where the shell already falls in (ψ > π), eq:v_def.
-        let sign = if s.angle > std::f64::consts::PI {
-            -1.0
-        } else {
-            1.0
-        };
         mapping.push((xs[i], s.y));
-        velocity.push((s.y, sign * s.velocity_squared.sqrt()));
+        velocity_squared.push((s.y, s.velocity_squared));
         // ϱ_ta = d𝓜/d(y³) by centred differences of x³ against y³ (eq:varrho_ta).
         density.push((
             s.y,
@@ -220,7 +225,7 @@ fn turnaround_traces(
         mass.push((s.y, xs[i].powi(3)));
     }
     t.insert("mapping".into(), mapping);
-    t.insert("velocity".into(), velocity);
+    t.insert("velocity_squared".into(), velocity_squared);
     t.insert("density".into(), density);
     t.insert("mass".into(), mass);
     Ok(())
