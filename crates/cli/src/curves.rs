@@ -115,7 +115,7 @@ fn group_of(group_list: &[(String, Vec<usize>, Vec<&Record>)], rec: &Record) -> 
 pub fn shell_example(records: &[Record], traces: &[Traces]) -> Vec<Panel> {
     let mut panels: Vec<Panel> = [
         ("H₀ t", "radius r / R₀"),
-        ("H₀ t", "velocity v / (R₀ H₀ Ω_m / 2)"),
+        ("H₀ t", "velocity v / (R₀ H₀ Ωₘ / 2)"),
         ("H₀ t", "enclosed mass m / M₀"),
         ("H₀ t", "energy change (E − E₀) / |E₀|"),
     ]
@@ -220,20 +220,20 @@ pub fn curves_figure(
 fn blank_panels(kind: FigureKind, n: usize, title: &str) -> Vec<Panel> {
     let labels: &[(&str, &str)] = match kind {
         FigureKind::InitialProfiles => &[(
-            "initial radius x = r_i/R_i",
-            "δ̄_i(x)/δ̄_i(R_i) (solid), δ_i(x)/δ̄_i(R_i) (dashed)",
+            "initial radius x = rᵢ/Rᵢ",
+            "δ̄ᵢ(x)/δ̄ᵢ(Rᵢ) (solid), δᵢ(x)/δ̄ᵢ(Rᵢ) (dashed)",
         )],
         FigureKind::Mapping => &[(
-            "initial radius x = r_i/R_i",
-            "turn-around radius y = r_ta/R_ta",
+            "initial radius x = rᵢ/Rᵢ",
+            "turn-around radius y = rₜₐ/Rₜₐ",
         )],
         _ => &[
             (
-                "y = r/R_ta",
-                "squared velocity v²_ta (eq:v_def; clipped near y = 1)",
+                "y = r/Rₜₐ",
+                "squared velocity v²ₜₐ (eq:v_def; clipped near y = 1)",
             ),
-            ("y = r/R_ta", "density ϱ_ta / mean (clipped at the centre)"),
-            ("y = r/R_ta", "enclosed mass M_ta(y)/M"),
+            ("y = r/Rₜₐ", "density ϱₜₐ / mean (clipped at the centre)"),
+            ("y = r/Rₜₐ", "enclosed mass Mₜₐ(y)/M"),
         ],
     };
     labels

@@ -112,6 +112,10 @@ enum Command {
         /// point is recomputed, so a rebuilt deltac never reuses old numbers).
         #[arg(long)]
         resume: bool,
+        /// Run the shell-code figures at the paper's resolution (10⁴ shells, safety 10⁻⁴);
+        /// prints an estimate of the running time first.
+        #[arg(long)]
+        paper_resolution: bool,
         #[command(flatten)]
         common: Common,
     },
@@ -177,10 +181,12 @@ fn real_main() -> Result<(), CliError> {
             runs,
             only,
             resume,
+            paper_resolution,
             common,
         } => {
             let runs = runs.unwrap_or_else(reproduce::default_runs_dir);
-            reproduce::reproduce(&runs, &out, &only, resume, &common_opts(&common)?)
+            let opts = common_opts(&common)?;
+            reproduce::reproduce(&runs, &out, &only, resume, paper_resolution, &opts)
         }
     }
 }

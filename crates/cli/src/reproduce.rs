@@ -6,8 +6,19 @@ use std::time::Instant;
 
 use crate::atomic::write_atomic;
 use crate::error::CliError;
-use crate::resolve;
+use crate::resolve::{self, Loaded};
 use crate::run::{self, RunOptions};
+use crate::schema::OneOrMany;
+
+/// The paper's shell-code resolution (App. C): N_shells = 10⁴ …
+pub const PAPER_SHELLS: u64 = 10_000;
+/// … and safety factors 10⁻⁴.
+pub const PAPER_SAFETY: f64 = 1e-4;
+/// Wall seconds of one shell-code point at the paper's resolution on one core of the
+/// 2-core development machine (fig_example's 10⁹ M⊙/h point, measured; the peaks of
+/// fig_results_realistic take between a half and twice this). Only for the estimate printed
+/// before a `--paper-resolution` run.
+const PAPER_SECONDS_PER_POINT: f64 = 32.0;
 
 /// The repository's runs/ (next to this crate), else ./runs.
 pub fn default_runs_dir() -> PathBuf {
@@ -48,14 +59,66 @@ fn run_files(runs: &Path, only: &[String]) -> Result<Vec<PathBuf>, CliError> {
     Ok(files)
 }
 
+/// Set a shell-code run file to the paper's resolution ([`PAPER_SHELLS`], [`PAPER_SAFETY`]).
+fn at_paper_resolution(loaded: &mut Loaded) {
+    let s = &mut loaded.run.shells;
+    s.count = Some(OneOrMany::One(PAPER_SHELLS));
+    s.safety = Some(OneOrMany::One(PAPER_SAFETY));
+    (s.safety_dyn, s.safety_v, s.safety_a) = (None, None, None);
+}
+
+/// Whether a run file uses the shell code (it has a `[shells]` count).
+fn uses_shells(loaded: &Loaded) -> bool {
+    loaded.run.shells.count.is_some()
+}
+
+/// "N shells, safety S" of a shell run as it will run: the file's values under the
+/// `--shells-count` cap and `--shells-safety` floor.
+fn resolution(loaded: &Loaded, opts: &RunOptions) -> String {
+    let s = &loaded.run.shells;
+    let first = |k: &Option<OneOrMany<f64>>| match k {
+        Some(OneOrMany::One(v)) => Some(*v),
+        Some(OneOrMany::Many(v)) => v.first().copied(),
+        None => None,
+    };
+    let count = match &s.count {
+        Some(OneOrMany::One(n)) => Some(*n),
+        Some(OneOrMany::Many(v)) => v.first().copied(),
+        None => None,
+    };
+    let count = match (count, opts.overrides.shells_count) {
+        (Some(n), Some(cap)) => Some(n.min(cap)),
+        (n, _) => n,
+    };
+    let safety = first(&s.safety).or(first(&s.safety_dyn));
+    let safety = match (safety, opts.overrides.shells_safety) {
+        (Some(v), Some(floor)) => Some(v.max(floor)),
+        (v, _) => v,
+    };
+    let paper = count == Some(PAPER_SHELLS) && safety == Some(PAPER_SAFETY);
+    format!(
+        "{} shells, safety {}{}",
+        count.map_or_else(|| "default".into(), |n| n.to_string()),
+        safety.map_or_else(|| "default".into(), |v| format!("{v:e}")),
+        if paper {
+            " (the paper's resolution)"
+        } else {
+            " (reduced; the paper: 10000 shells, safety 1e-4)"
+        }
+    )
+}
+
 /// Run every paper run file into `out/<name>/`, copy each figure and table to `out/`, and
 /// write `out/index.html`. Failing runs are listed in the index; the command then fails.
-/// Without `resume`, each run's earlier point files are removed first.
+/// Without `resume`, each run's earlier point files are removed first. With `paper`, the
+/// shell-code run files run at the paper's resolution (an estimate of the time is printed
+/// first); every shell-code figure's title says at which resolution it was made.
 pub fn reproduce(
     runs: &Path,
     out: &Path,
     only: &[String],
     resume: bool,
+    paper: bool,
     opts: &RunOptions,
 ) -> Result<(), CliError> {
     let files = run_files(runs, only)?;
@@ -65,11 +128,39 @@ pub fn reproduce(
             "no fig_*.toml or tab_*.toml run files",
         ));
     }
+    let mut all = Vec::new();
+    for file in &files {
+        let mut loaded = resolve::load(file)?;
+        if paper && uses_shells(&loaded) {
+            at_paper_resolution(&mut loaded);
+        }
+        all.push(loaded);
+    }
+    if paper {
+        let mut points = 0;
+        for l in all.iter().filter(|l| uses_shells(l)) {
+            points += run::plan(l, opts.overrides)?.len();
+        }
+        let cores = opts
+            .threads
+            .unwrap_or_else(rayon::current_num_threads)
+            .max(1);
+        let minutes = points as f64 * PAPER_SECONDS_PER_POINT / cores as f64 / 60.0;
+        eprintln!(
+            "deltac: paper resolution ({PAPER_SHELLS} shells, safety {PAPER_SAFETY:e}): \
+             {points} shell-code point(s) on {cores} thread(s), about {minutes:.0} min \
+             (--only to choose run files; --resume continues an interrupted run)"
+        );
+    }
     let started = Instant::now();
     let mut entries = Vec::new();
-    for file in &files {
+    for (file, mut loaded) in files.iter().zip(all) {
         let name = run::stem(file);
-        let loaded = resolve::load(file)?;
+        if uses_shells(&loaded) {
+            let res = resolution(&loaded, opts);
+            let out = &mut loaded.run.output;
+            out.title = Some(format!("{} [{res}]", out.title.clone().unwrap_or_default()));
+        }
         let t0 = Instant::now();
         let mut o = opts.clone();
         o.out = Some(out.join(&name));
@@ -77,7 +168,7 @@ pub fn reproduce(
         if !resume && points.is_dir() {
             std::fs::remove_dir_all(&points).map_err(|e| CliError::output(&points, e))?;
         }
-        let result = run::run(file, &o);
+        let result = run::run_loaded(&loaded, &o);
         let seconds = t0.elapsed().as_secs_f64();
         let mut entry = Entry {
             name: name.clone(),
@@ -162,8 +253,10 @@ fn index_html(entries: &[Entry], total: f64) -> String {
         h,
         "<p>{} run files in {total:.1} s (deltac {}). Each section shows one run file of <code>runs/</code>; \
          its full results are in <code>NAME/results.csv</code> and <code>NAME/results.json</code>. \
-         The two shell-code run files (fig_results_realistic, fig_example) use a reduced resolution \
-         (2000 shells, safety factors 10<sup>-3</sup>; the paper: 10<sup>4</sup>, 10<sup>-4</sup>) so that this page is made in under a minute.</p>",
+         The two shell-code run files (fig_results_realistic, fig_example) say their resolution in their titles: \
+         by default a reduced one (2000 shells, safety factors 10<sup>-3</sup>), so that this page is made in about a minute; \
+         <code>deltac reproduce --paper-resolution</code> runs them at the paper's (10<sup>4</sup> shells, 10<sup>-4</sup>). \
+         <a href=\"#errata\">Where we differ from the paper</a> is listed at the end.</p>",
         entries.len(),
         env!("CARGO_PKG_VERSION")
     );
@@ -210,6 +303,28 @@ fn index_html(entries: &[Entry], total: f64) -> String {
             e.name
         );
     }
+    h.push_str(ERRATA);
     h.push_str("</body></html>\n");
     h
 }
+
+/// The section "Where we differ from the paper": each entry with its evidence (a run file of
+/// runs/ or a test).
+const ERRATA: &str = r#"<section id="errata"><h2>Where we differ from the paper</h2>
+<ol>
+<li><b>The sign of Ω<sub>Λ</sub>(z<sub>c</sub>) in eq:fitting_di_ai.</b> The fitted seed is δ<sub>c</sub>(z<sub>c</sub>)/D(z<sub>c</sub>) with the Carroll–Press–Turner growth of App. B, whose braces read Ω<sub>m</sub><sup>4/7</sup> <b>−</b> Ω<sub>Λ</sub> + (1 + Ω<sub>m</sub>/2)(1 + Ω<sub>Λ</sub>/70); the printed fit has <b>+</b>Ω<sub>Λ</sub>(z<sub>c</sub>). We use the minus sign. For (Ω<sub>m</sub>, Ω<sub>Λ</sub>) = (0.27, 0.73), δ̄<sub>i</sub>(R<sub>i</sub>)/a<sub>i</sub>:
+<table border="1" style="border-collapse:collapse"><tr><th>z<sub>c</sub></th><th>exact (root of eq:collapse_time = eq:friedmann)</th><th>fit, corrected sign</th><th>fit as printed</th></tr>
+<tr><td>0</td><td>2.203296</td><td>2.207831 (+0.21%)</td><td>5.829429 (+164.6%)</td></tr>
+<tr><td>1</td><td>3.557544</td><td>3.555491 (−0.058%)</td><td>4.465975 (+25.5%)</td></tr>
+<tr><td>10</td><td>18.557830</td><td>18.557742 (−0.0005%)</td><td>18.587889 (+0.16%)</td></tr></table>
+The corrected form has the accuracy the paper claims (~0.25% near z<sub>c</sub> = 0); the printed one is off by a factor 2.6 today. Evidence: <code>crates/cosmo/tests/seed.rs</code> (<code>corrected_fit_reproduces_the_claimed_accuracy_and_the_printed_one_does_not</code>), <code>tests/cosmo_reference.rs</code>; used by fig_density_profiles_gen, fig_results_realistic and tab_nu_table (<code>seed = "fit"</code>).</li>
+<li><b>(δ̄<sub>i</sub>(0)/δ̄<sub>i</sub>(R<sub>i</sub>))<sub>max</sub> at z<sub>c</sub> = 0.</b> The paper prints 1.479450 for (0.27, 0.73); we find 1.4794973629 (root of eq:t_ta_max to 10<sup>−14</sup>, with the exact seed), 4.7×10<sup>−5</sup> higher. The limit moves by 0.38 times any relative change of the seed and by 0.31 per unit change of Ω<sub>m</sub>: the printed digits follow from a seed 1.2×10<sup>−4</sup> low (a collapse-time or seed solve converged to ~10<sup>−4</sup>) or from Ω<sub>m</sub> = 0.26985; the fitted seed instead gives 1.48026, so the paper did not use the fit here. The first five digits agree. Evidence: fig_d_max_v_zc; <code>crates/collapse/tests/mapping.rs</code> (<code>no_crossing_limit_in_lcdm_today</code>), <code>crates/cli/tests/runs.rs</code> (<code>fig_d_max_v_zc</code>).</li>
+<li><b>The reference density of the mass-function rescaling (fig:mass_func, the abstract).</b> Watson et al.'s f<sub>Δ</sub>/f<sub>178</sub> takes Δ relative to the <i>mean</i> matter density; our Δ<sub>c</sub> is relative to the critical density, so it enters as Δ<sub>c</sub>/Ω<sub>m</sub>(z). Done so, the enhancement today (NFW c = 5, β = 0.1 … 7) is 1.03 to 1.48, and below 1.1 for β = 7 at every mass. The abstract's "enhanced at all halo masses by a factor of a few" follows instead when Δ<sub>c</sub>(critical) is passed as if it were Δ<sub>mean</sub>: that gives 1.43 to 2.25 today at every mass for every slope (up to 4.3 at z = 1). fig_mass_func draws that reading as thin dashed curves beside ours. At z = 3, where Ω<sub>m</sub>(z) ≈ 0.98, the two readings nearly coincide and the large enhancements there (up to 28 for β = 0.1 at 10<sup>15</sup> M<sub>⊙</sub>/h) are real. With the c = 4 of an earlier draft of our run file, β = 7 today has Δ<sub>mean</sub> above 178 and its abundance falls, contrary to the caption's "raises". Evidence: fig_mass_func; <code>crates/cli/tests/runs.rs</code> (<code>fig_mass_func</code>: both readings against an independent evaluation of Watson et al.'s eqs. 13–15).</li>
+<li><b>fig:ke_u_v_beta's caption says "the former two quantities are independent of cosmology since they are computed directly from the NFW profile".</b> Those are the <i>latter</i> two (𝒰<sub>vir</sub> and 𝒰<sup>Λ</sup><sub>vir</sub>); 𝒦<sub>ta</sub> and 𝒰<sub>ta</sub> depend on the cosmology through the mapping. Evidence: fig_ke_u_v_beta (U<sub>vir</sub> against an independent Simpson quadrature of the NFW profile in <code>crates/cli/tests/runs.rs</code>), fig_non_dim_energies (𝒦<sub>ta</sub>, 𝒰<sub>ta</sub> varying with z<sub>c</sub> in ΛCDM).</li>
+<li><b>fig:physical_cond_at_ta's caption orders the curves "from top line to bottom line: β = 7, 3, 1, 0.5 and 0.1" in all panels.</b> That holds for the velocity panel if it shows 𝓋<sup>2</sup> of eq:v_def (which we now plot, on a log axis) and for the mass panel, but not for the density: every profile has mean density 1 inside the sphere, so the density curves must cross (steep profiles are above at the centre and below near the edge). Evidence: fig_physical_cond_at_ta; <code>crates/cli/tests/runs.rs</code> (<code>fig_physical_cond_at_ta</code> checks the 𝓋<sup>2</sup> ordering and the crossing).</li>
+<li><b>The BBKS fit to θ (BBKS eq. 6.14) is quoted as 1% accurate for 0.4 &lt; γ &lt; 0.7, 1 &lt; γν &lt; 3.</b> Against the exact integral ratio of App. B it is within 0.78% for γν ≤ 2 but reaches 2.58% at the corner γ → 0.4, γν → 3 (both θ values confirmed by 25-digit quadrature), and 5% outside the range (γ = 0.7, γν = 6). We use the exact ratio. Evidence: <code>crates/peaks/tests/statistics.rs</code> (<code>bbks_fit_inside_its_stated_range</code>, <code>theta_outside_fit_range_and_asymptote</code>); fig_nu_theta, tab_nu_table.</li>
+<li><b>fig:results_realistic.</b> As in the paper, the top-hat line is left out ("it goes significantly above 120"); we run to z<sub>c</sub> = 10 on a grid dense below z<sub>c</sub> = 2, where the curves bend. Evidence: fig_results_realistic.</li>
+<li><b>fig:density_profiles_gen's lower panels</b> compare the two smoothing scales of the 10<sup>9</sup> M<sub>⊙</sub>/h halo at z<sub>c</sub> = 0 and at z<sub>c</sub> = 10, one panel each; they are a second run file here, fig_density_profiles_gen_lower.</li>
+<li><b>fig:ke_u_v_beta</b> is one panel with two x axes in the paper; ours has two panels with the caption's line styles.</li>
+</ol></section>
+"#;
