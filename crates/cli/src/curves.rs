@@ -102,7 +102,10 @@ pub fn mass_function(loaded: &Loaded, records: &[Record], traces: &[Traces]) -> 
 }
 
 /// The legend label and style indices of the group holding `rec`.
-fn group_of(group_list: &[(String, Vec<usize>, Vec<&Record>)], rec: &Record) -> (String, Vec<usize>) {
+fn group_of(
+    group_list: &[(String, Vec<usize>, Vec<&Record>)],
+    rec: &Record,
+) -> (String, Vec<usize>) {
     group_list
         .iter()
         .find(|g| g.2.iter().any(|r| std::ptr::eq(*r, rec)))
@@ -223,10 +226,7 @@ fn blank_panels(kind: FigureKind, n: usize, title: &str) -> Vec<Panel> {
             "initial radius x = rᵢ/Rᵢ",
             "δ̄ᵢ(x)/δ̄ᵢ(Rᵢ) (solid), δᵢ(x)/δ̄ᵢ(Rᵢ) (dashed)",
         )],
-        FigureKind::Mapping => &[(
-            "initial radius x = rᵢ/Rᵢ",
-            "turn-around radius y = rₜₐ/Rₜₐ",
-        )],
+        FigureKind::Mapping => &[("initial radius x = rᵢ/Rᵢ", "turn-around radius y = rₜₐ/Rₜₐ")],
         _ => &[
             (
                 "y = r/Rₜₐ",

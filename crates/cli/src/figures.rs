@@ -231,7 +231,11 @@ pub(crate) fn style(idx: &[usize], dashes: &[Dash]) -> (Option<usize>, Dash) {
         [] => (Some(0), dashes.first().copied().unwrap_or_default()),
         [one] => (
             Some(*one),
-            if dashes.is_empty() { Dash::Solid } else { pick(*one) },
+            if dashes.is_empty() {
+                Dash::Solid
+            } else {
+                pick(*one)
+            },
         ),
         [first, rest @ ..] => {
             let colour = rest.iter().fold(0, |acc, &i| acc * 7 + i);

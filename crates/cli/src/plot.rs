@@ -260,7 +260,8 @@ fn clip_segment(a: (f64, f64), b: (f64, f64), r: Rect) -> Option<(f64, f64)> {
 
 /// The pieces of the polyline `points` inside `r` (a piece ends where the line leaves).
 fn clip_polyline(points: &[(f64, f64)], r: Rect) -> Vec<Vec<(f64, f64)>> {
-    let lerp = |a: (f64, f64), b: (f64, f64), t: f64| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
+    let lerp =
+        |a: (f64, f64), b: (f64, f64), t: f64| (a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1));
     let mut pieces: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut current: Vec<(f64, f64)> = Vec::new();
     for w in points.windows(2) {
@@ -375,12 +376,16 @@ fn tick(v: f64, span: f64) -> String {
     format!("{v:.digits$}")
 }
 
+/// A polyline in plot coordinates.
+type Line = Vec<(f64, f64)>;
+
 /// A series in plot coordinates (log applied), broken where a point has no finite value.
 struct Prepared<'a> {
     series: &'a Series,
     /// Runs of consecutive valid points.
     runs: Vec<Vec<(f64, f64)>>,
-    band: Option<(Vec<(f64, f64)>, Vec<(f64, f64)>)>,
+    /// Upper and lower edge of a band.
+    band: Option<(Line, Line)>,
 }
 
 fn prepare<'a>(s: &'a Series, log_x: bool, log_y: bool) -> Prepared<'a> {
@@ -402,7 +407,11 @@ fn prepare<'a>(s: &'a Series, log_x: bool, log_y: bool) -> Prepared<'a> {
             .collect();
         pair.into_iter().unzip()
     });
-    Prepared { series: s, runs, band }
+    Prepared {
+        series: s,
+        runs,
+        band,
+    }
 }
 
 /// Legend geometry in pixels at the panel's scale.
@@ -437,7 +446,10 @@ fn legend<DB: DrawingBackend>(
     }
     let text_w = rows
         .iter()
-        .map(|r| area.estimate_text_size(&r.0, font).map_or(0, |d| d.0 as i32))
+        .map(|r| {
+            area.estimate_text_size(&r.0, font)
+                .map_or(0, |d| d.0 as i32)
+        })
         .max()
         .unwrap_or(0);
     let (sample, pad) = (30 * scale, 6 * scale);
@@ -458,7 +470,9 @@ fn crosses(prepared: &[Prepared], to_px: &dyn Fn((f64, f64)) -> (f64, f64), r: R
     });
     for line in edges {
         let px: Vec<(f64, f64)> = line.into_iter().map(to_px).collect();
-        if px.iter().any(|&q| q.0 >= r.x.0 && q.0 <= r.x.1 && q.1 >= r.y.0 && q.1 <= r.y.1)
+        if px
+            .iter()
+            .any(|&q| q.0 >= r.x.0 && q.0 <= r.x.1 && q.1 >= r.y.0 && q.1 <= r.y.1)
             || px.windows(2).any(|w| clip_segment(w[0], w[1], r).is_some())
         {
             return true;
@@ -473,7 +487,11 @@ fn draw_panel<DB: DrawingBackend>(
     scale: u32,
 ) -> DrawResult<DB> {
     let s = scale as i32;
-    let prepared: Vec<Prepared> = p.series.iter().map(|s| prepare(s, p.log_x, p.log_y)).collect();
+    let prepared: Vec<Prepared> = p
+        .series
+        .iter()
+        .map(|s| prepare(s, p.log_x, p.log_y))
+        .collect();
     let xs = || {
         prepared.iter().flat_map(|q| {
             let band = q.band.iter().flat_map(|(u, _)| u.iter().map(|v| v.0));
@@ -482,7 +500,10 @@ fn draw_panel<DB: DrawingBackend>(
     };
     let ys = || {
         prepared.iter().flat_map(|q| {
-            let band = q.band.iter().flat_map(|(u, l)| u.iter().chain(l).map(|v| v.1));
+            let band = q
+                .band
+                .iter()
+                .flat_map(|(u, l)| u.iter().chain(l).map(|v| v.1));
             q.runs.iter().flatten().map(|v| v.1).chain(band)
         })
     };
@@ -495,7 +516,10 @@ fn draw_panel<DB: DrawingBackend>(
         (Some(q), None) => {
             let mut v: Vec<f64> = ys().collect();
             v.sort_by(f64::total_cmp);
-            let at = |f: f64| v.get(((v.len() as f64 - 1.0) * f).round() as usize).copied();
+            let at = |f: f64| {
+                v.get(((v.len() as f64 - 1.0) * f).round() as usize)
+                    .copied()
+            };
             range([at(q), at(1.0 - q)].into_iter().flatten())
         }
         (None, None) => range(ys()),
@@ -530,7 +554,14 @@ fn draw_panel<DB: DrawingBackend>(
                 .map(|(left, bottom)| {
                     let x = if left { inset } else { pw - inset - w };
                     let y = if bottom { ph - inset - h } else { inset };
-                    (x, y, Rect { x: (x - m, x + w + m), y: (y - m, y + h + m) })
+                    (
+                        x,
+                        y,
+                        Rect {
+                            x: (x - m, x + w + m),
+                            y: (y - m, y + h + m),
+                        },
+                    )
                 })
                 .zip([(false, false), (true, false), (false, true), (true, true)])
                 .find(|(c, _)| !crosses(&prepared, &to_est, c.2))
@@ -595,7 +626,13 @@ fn draw_panel<DB: DrawingBackend>(
             continue;
         }
         let style = q.series.stroke(scale);
-        let on_off: Vec<f64> = q.series.dash.pattern().iter().map(|v| v * f64::from(scale)).collect();
+        let on_off: Vec<f64> = q
+            .series
+            .dash
+            .pattern()
+            .iter()
+            .map(|v| v * f64::from(scale))
+            .collect();
         for run in &q.runs {
             for piece in clip_polyline(run, data) {
                 for part in pixel_pieces(piece.into_iter().map(to_px)) {
@@ -611,8 +648,16 @@ fn draw_panel<DB: DrawingBackend>(
             Some((left, bottom)) => {
                 // the corner of the actual plot area
                 let inset = 4 * s;
-                let x = if left { inset } else { w as i32 - inset - l.width };
-                let y = if bottom { h as i32 - inset - l.height() } else { inset };
+                let x = if left {
+                    inset
+                } else {
+                    w as i32 - inset - l.width
+                };
+                let y = if bottom {
+                    h as i32 - inset - l.height()
+                } else {
+                    inset
+                };
                 draw_legend(&plot, &l, (x, y), &legend_font, scale)?;
             }
             None => {
@@ -645,7 +690,11 @@ fn draw_legend<DB: DrawingBackend>(
     for (i, (text, style, dash)) in l.rows.iter().enumerate() {
         let mid = y + l.pad + l.row_height * i as i32 + l.row_height / 2 - s;
         let sample = [(x + l.pad, mid), (x + l.pad + l.sample, mid)];
-        let on_off: Vec<f64> = dash.pattern().iter().map(|v| v * f64::from(scale)).collect();
+        let on_off: Vec<f64> = dash
+            .pattern()
+            .iter()
+            .map(|v| v * f64::from(scale))
+            .collect();
         for stroke in dashed(&sample, &on_off) {
             plot.draw(&PathElement::new(stroke, *style))?;
         }
@@ -694,7 +743,10 @@ mod tests {
         // repeated pixels (zero-length segments give plotters NaN joins) are dropped; the
         // 180° reversal at (10, 0) starts a new piece that shares the vertex
         let pieces = pixel_pieces([(0, 0), (5, 0), (5, 0), (10, 0), (2, 0)].into_iter());
-        assert_eq!(pieces, vec![vec![(0, 0), (5, 0), (10, 0)], vec![(10, 0), (2, 0)]]);
+        assert_eq!(
+            pieces,
+            vec![vec![(0, 0), (5, 0), (10, 0)], vec![(10, 0), (2, 0)]]
+        );
     }
 
     #[test]
@@ -715,6 +767,10 @@ mod tests {
         );
         let shown = shown_at(&text, (800, 440));
         assert!(shown.starts_with("<svg width=\"800\" height=\"440\""));
-        assert!(shown.contains(&format!("viewBox=\"0 0 {} {}\"", 800 * SVG_SCALE, 440 * SVG_SCALE)));
+        assert!(shown.contains(&format!(
+            "viewBox=\"0 0 {} {}\"",
+            800 * SVG_SCALE,
+            440 * SVG_SCALE
+        )));
     }
 }

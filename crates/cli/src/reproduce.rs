@@ -14,11 +14,11 @@ use crate::schema::OneOrMany;
 pub const PAPER_SHELLS: u64 = 10_000;
 /// … and safety factors 10⁻⁴.
 pub const PAPER_SAFETY: f64 = 1e-4;
-/// Wall seconds of one shell-code point at the paper's resolution on one core of the
-/// 2-core development machine (fig_example's 10⁹ M⊙/h point, measured; the peaks of
-/// fig_results_realistic take between a half and twice this). Only for the estimate printed
+/// Core-seconds of one shell-code point at the paper's resolution, measured on the shared
+/// 2-core development machine: fig_results_realistic's five peaks at z_c = 3 took 728 s on
+/// two cores (~290 core-s each), fig_example's point 32 s. Only for the estimate printed
 /// before a `--paper-resolution` run.
-const PAPER_SECONDS_PER_POINT: f64 = 32.0;
+const PAPER_SECONDS_PER_POINT: f64 = 250.0;
 
 /// The repository's runs/ (next to this crate), else ./runs.
 pub fn default_runs_dir() -> PathBuf {

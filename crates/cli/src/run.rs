@@ -374,8 +374,8 @@ mod tests {
         let replanned = plan(&again, overrides_of(&again)).unwrap();
         let keys = |p: &[Planned]| p.iter().map(|q| q.key.clone()).collect::<Vec<_>>();
         assert_eq!(keys(&replanned), keys(&original));
-        assert_eq!(original.len(), 30);
+        assert_eq!(original.len(), 60); // 5 zipped (M, M_f) × 12 z_c (fig_results_realistic)
         let listed = again.run.points.as_ref().map_or(0, Vec::len);
-        assert_eq!(listed, 30);
+        assert_eq!(listed, 60);
     }
 }

@@ -5,6 +5,8 @@
 mod common;
 
 use common::{num, run_and_read};
+use deltac_cli::plot::{Dash, Panel};
+use std::collections::HashMap;
 use std::f64::consts::PI;
 
 /// Every run file must have its test below.
@@ -13,6 +15,7 @@ const TESTED: &[&str] = &[
     "fig_delta_c_v_beta",
     "fig_delta_v_z",
     "fig_density_profiles_gen",
+    "fig_density_profiles_gen_lower",
     "fig_example",
     "fig_ke_u_v_beta",
     "fig_mass_func",
@@ -85,6 +88,46 @@ fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs()
 }
 
+/// Run runs/NAME.toml; its results rows and the panels its figure is drawn from (rebuilt from
+/// the stored point files, as `deltac collect` does).
+fn run_with_panels(name: &str) -> (Vec<HashMap<String, String>>, Vec<Panel>) {
+    let out = common::scratch(&format!("{name}-panels"));
+    common::run_file(name, &out);
+    let rows = common::read_csv(&out.join("results.csv"));
+    let loaded = deltac_cli::resolve::load(&out.join("resolved.toml")).expect("resolved.toml");
+    let (mut records, mut traces) = (Vec::new(), Vec::new());
+    for t in loaded.run.points.as_deref().unwrap_or_default() {
+        let key = t["key"].as_str().expect("point key");
+        let p = deltac_cli::points::read(&out, key)
+            .expect("point file reads")
+            .expect("point stored");
+        records.push(p.record);
+        traces.push(p.traces);
+    }
+    let panels = deltac_cli::figures::panels(&loaded, &records, &traces)
+        .expect("panels")
+        .expect("a figure");
+    (rows, panels)
+}
+
+/// The series of `panel` with legend label `label`.
+fn series<'a>(panel: &'a Panel, label: &str) -> &'a deltac_cli::plot::Series {
+    panel
+        .series
+        .iter()
+        .find(|s| s.label == label)
+        .unwrap_or_else(|| panic!("no series {label:?} in panel {:?}", panel.title))
+}
+
+/// y of a curve at x by linear interpolation.
+fn at(points: &[(f64, f64)], x: f64) -> f64 {
+    let i = points
+        .partition_point(|p| p.0 < x)
+        .clamp(1, points.len() - 1);
+    let ((x0, y0), (x1, y1)) = (points[i - 1], points[i]);
+    y0 + (y1 - y0) * (x - x0) / (x1 - x0)
+}
+
 #[test]
 fn every_run_file_has_a_test() {
     let mut names: Vec<String> = std::fs::read_dir(common::runs_dir())
@@ -124,12 +167,33 @@ fn fig_y_v_z() {
 
 #[test]
 fn fig_physical_cond_at_ta() {
-    let rows = run_and_read("fig_physical_cond_at_ta");
+    let (rows, panels) = run_with_panels("fig_physical_cond_at_ta");
     for r in &rows {
         // E-dS: 𝔛_ta = 3/(5 seed) (eq:cubic_ta with Ω_Λ = Ω_k = 0) and ζ = 0 (eq:zeta_gen)
         assert!(rel(num(r, "x_ta"), 0.6 / num(r, "seed")) < CLOSED_FORM_TOL);
         assert_eq!(num(r, "zeta"), 0.0);
     }
+    assert_eq!(panels.len(), 3, "velocity, density, mass");
+    let betas = ["7", "3", "1", "0.5", "0.1"];
+    // the caption's "from top line to bottom line: β = 7, 3, 1, 0.5, 0.1" holds for 𝓋² (eq:v_def)
+    // on its log axis …
+    assert!(panels[0].y_label.contains("v²") && panels[0].log_y);
+    for y in [0.2, 0.5, 0.8] {
+        let v: Vec<f64> = betas
+            .iter()
+            .map(|b| at(&series(&panels[0], &format!("β = {b}")).points, y))
+            .collect();
+        assert!(
+            v.windows(2).all(|w| w[0] > w[1] && w[1] > 0.0),
+            "y = {y}: {v:?}"
+        );
+    }
+    // … but the densities (mean 1 inside the sphere for every profile) cross: β = 7 is above
+    // β = 0.1 at the centre and below it near the edge (errata)
+    let steep = &series(&panels[1], "β = 7").points;
+    let flat = &series(&panels[1], "β = 0.1").points;
+    assert!(at(steep, 0.05) > at(flat, 0.05));
+    assert!(at(steep, 0.95) < at(flat, 0.95));
 }
 
 #[test]
@@ -174,6 +238,24 @@ fn fig_delta_c_v_beta() {
 }
 
 #[test]
+fn fig_delta_c_v_beta_draws_delta_c_on_a_log_axis() {
+    // Δ_c spans 9 (c = 20) to ~430 (uniform final sphere): the Δ_c panel is logarithmic, the
+    // radius ratio linear
+    let (_, panels) = run_with_panels("fig_delta_c_v_beta");
+    assert_eq!(panels.len(), 2);
+    assert!(!panels[0].log_y && panels[1].log_y);
+    let ys: Vec<f64> = panels[1]
+        .series
+        .iter()
+        .flat_map(|s| s.points.iter().map(|p| p.1))
+        .collect();
+    let (lo, hi) = ys
+        .iter()
+        .fold((f64::MAX, 0.0_f64), |(a, b), &v| (a.min(v), b.max(v)));
+    assert!(hi / lo > 20.0, "Δ_c spread {lo}..{hi}");
+}
+
+#[test]
 fn fig_d_max_v_zc() {
     let rows = run_and_read("fig_d_max_v_zc");
     let mut previous = 0.0;
@@ -207,6 +289,11 @@ fn fig_y_z_mapping_gen() {
 #[test]
 fn fig_non_dim_energies() {
     let rows = run_and_read("fig_non_dim_energies");
+    assert_eq!(
+        rows.len(),
+        21 * 5,
+        "21 redshifts, six of them below 0.5, × five slopes"
+    );
     for r in &rows {
         // flat ΛCDM energy identity: 𝒰 − 𝒦 + ζ𝒰^Λ = (5/3) 𝔛_ta seed · 5∫x⁴ shape dx
         let lhs = num(r, "u_ta") - num(r, "k_ta") + num(r, "zeta") * num(r, "u_ta_lambda");
@@ -243,26 +330,103 @@ fn fig_results_gen() {
 }
 
 #[test]
+fn fig_results_gen_line_styles_follow_the_caption() {
+    // "The solid, dotted, and dashed lines correspond to c = 1, 5 and 10 … The solid black line
+    // corresponds to the standard initial top-hat result."
+    let (_, panels) = run_with_panels("fig_results_gen");
+    assert_eq!(panels.len(), 2);
+    for p in &panels {
+        assert_eq!(p.series.len(), 3 * 5 + 1);
+        for (c, dash) in [
+            ("1", Dash::Solid),
+            ("5", Dash::Dotted),
+            ("10", Dash::Dashed),
+        ] {
+            assert_eq!(series(p, &format!("c = {c}, β = 3")).dash, dash, "c = {c}");
+        }
+        let top_hat = series(p, "standard top-hat");
+        assert_eq!((top_hat.dash, top_hat.color), (Dash::Solid, None));
+    }
+}
+
+/// Panel titles and the legend labels drawn in each (solid lines; the dashed local profiles
+/// carry no label).
+fn titles_and_labels(panels: &[Panel]) -> Vec<(String, Vec<String>)> {
+    panels
+        .iter()
+        .map(|p| {
+            let labels = p.series.iter().filter(|s| !s.label.is_empty());
+            (p.title.clone(), labels.map(|s| s.label.clone()).collect())
+        })
+        .collect()
+}
+
+#[test]
 fn fig_density_profiles_gen() {
-    let rows = run_and_read("fig_density_profiles_gen");
-    assert_eq!(rows.len(), 16);
+    // the paper's top panels: M = 10^15, 10^13, 10^11 at z_c = 0, M_f = 10^-4 M and 10^-6 M
+    let (rows, panels) = run_with_panels("fig_density_profiles_gen");
+    assert_eq!(rows.len(), 6);
     for r in &rows {
         // peak profiles exceed the no-crossing limit (sec. results_realistic)
         assert!(num(r, "central_ratio") > num(r, "central_ratio_max"));
         // M_f = ratio · M
         let mf = num(r, "smoothing_mass_ratio") * num(r, "mass_msun_h");
         assert_eq!(num(r, "smoothing_mass_msun_h"), mf);
+        assert_eq!(num(r, "z_c"), 0.0);
     }
+    let masses: Vec<String> = ["1e15", "1e13", "1e11"]
+        .iter()
+        .map(|m| format!("M = {m}"))
+        .collect();
+    assert_eq!(
+        titles_and_labels(&panels),
+        vec![
+            ("M_f/M = 1e-4".to_string(), masses.clone()),
+            ("M_f/M = 1e-6".to_string(), masses)
+        ]
+    );
+}
+
+#[test]
+fn fig_density_profiles_gen_lower() {
+    // the paper's bottom panels: the 10^9 M⊙/h halo with M_f = 10^5 and 10^3 M⊙/h in one panel
+    // each for z_c = 0 and z_c = 10
+    let (rows, panels) = run_with_panels("fig_density_profiles_gen_lower");
+    assert_eq!(rows.len(), 4);
+    for r in &rows {
+        assert_eq!(num(r, "mass_msun_h"), 1e9);
+        assert!(num(r, "central_ratio") > num(r, "central_ratio_max"));
+    }
+    let smoothing = vec!["M_f = 1e5".to_string(), "M_f = 1000".to_string()];
+    assert_eq!(
+        titles_and_labels(&panels),
+        vec![
+            ("z_c = 0".to_string(), smoothing.clone()),
+            ("z_c = 10".to_string(), smoothing)
+        ]
+    );
 }
 
 #[test]
 fn fig_results_realistic() {
-    let rows = run_and_read("fig_results_realistic");
+    let (rows, panels) = run_with_panels("fig_results_realistic");
     assert_eq!(
         rows.len(),
-        5 * 6,
-        "five zipped (M, M_f) pairs × six redshifts"
+        5 * 12,
+        "five zipped (M, M_f) pairs × twelve redshifts"
     );
+    // to z_c = 10 as the paper, denser below z_c = 2 where the curves bend
+    let mut z: Vec<f64> = rows.iter().map(|r| num(r, "z_c")).collect();
+    z.sort_by(f64::total_cmp);
+    z.dedup();
+    assert_eq!(z.last(), Some(&10.0));
+    assert!(z.iter().filter(|&&v| v <= 2.0).count() >= 7, "{z:?}");
+    // five lines per panel and no top-hat line (the paper leaves it out)
+    for p in &panels {
+        assert_eq!(p.series.len(), 5, "{}", p.y_label);
+        assert!(p.series.iter().all(|s| s.label != "standard top-hat"));
+        assert!(p.series.iter().all(|s| s.points.len() == 12));
+    }
     for r in &rows {
         assert_eq!(
             r["method"], "shells",
@@ -281,12 +445,77 @@ fn fig_results_realistic() {
     }
 }
 
+/// Γ = f_Δ/f_178 of Watson et al. (2013, MNRAS 433, 1230), sec. 4, their fit of the SO mass
+/// function's dependence on Δ (relative to the mean density):
+/// Γ(Δ, σ, z) = C(Δ) (Δ/178)^{d(z)} exp[p (1 − Δ/178)/σ^q], C(Δ) = exp[0.023 (Δ/178 − 1)],
+/// d(z) = −0.456 Ω_m(z) − 0.139, p = 0.072, q = 2.130. Written here from the paper, with
+/// Ω_m(z) of a flat cosmology in closed form.
+fn watson_gamma(delta_mean: f64, sigma: f64, z: f64, omega_m: f64) -> f64 {
+    let a3 = (1.0 + z).powi(3);
+    let om_z = omega_m * a3 / (omega_m * a3 + 1.0 - omega_m);
+    let x = delta_mean / 178.0;
+    let c = (0.023 * (x - 1.0)).exp();
+    let d = -0.456 * om_z - 0.139;
+    c * x.powf(d) * (0.072 * (1.0 - x) / sigma.powf(2.130)).exp()
+}
+
+/// The fit above against the figure's stored curves: both use the same σ(M), so they agree
+/// to rounding of the exponentials.
+const WATSON_TOL: f64 = 1e-12;
+
 #[test]
 fn fig_mass_func() {
-    let rows = run_and_read("fig_mass_func");
-    for r in &rows {
-        // flat, z = 0: Δ relative to the mean matter density = Δ_crit / Ω_m
-        assert!(rel(num(r, "delta_c_mean"), num(r, "delta_c") / 0.27) < CLOSED_FORM_TOL);
+    let (rows, panels) = run_with_panels("fig_mass_func");
+    assert_eq!(rows.len(), 3 * 5, "z_c = 0, 1, 3 × five slopes");
+    let titles: Vec<&str> = panels.iter().map(|p| p.title.as_str()).collect();
+    assert_eq!(titles, ["z_c = 0", "z_c = 1", "z_c = 3"]);
+    let om = 0.27;
+    let c = cosmo::Cosmology::wmap7();
+    assert_eq!(c.omega_m(), om);
+    let spectrum = peaks::EisensteinHu::new(&c, peaks::EhForm::Wiggles).unwrap();
+    for (p, z) in panels.iter().zip([0.0, 1.0, 3.0]) {
+        assert!(p.log_y && p.log_x);
+        let growth = c.growth(1.0 / (1.0 + z)).unwrap() / c.growth(1.0).unwrap();
+        let a3 = (1.0_f64 + z).powi(3);
+        let om_z = om * a3 / (om * a3 + 1.0 - om);
+        let mut max_ours: f64 = 0.0;
+        let mut min_misread = f64::MAX;
+        for r in rows.iter().filter(|r| num(r, "z_c") == z) {
+            let beta = num(r, "beta");
+            let dc = num(r, "delta_c");
+            // Δ relative to the mean = Δ_crit / Ω_m(z)
+            assert!(rel(num(r, "delta_c_mean"), dc / om_z) < CLOSED_FORM_TOL);
+            let ours = series(p, &format!("β = {beta}"));
+            let misread = p
+                .series
+                .iter()
+                .find(|s| s.faint && s.color == ours.color && !s.points.is_empty())
+                .expect("the critical-as-mean comparison curve");
+            for (k, &(m, g)) in ours.points.iter().enumerate() {
+                let sigma = peaks::sigma_top_hat_mass(&spectrum, &c, m).unwrap() * growth;
+                let want = watson_gamma(dc / om_z, sigma, z, om);
+                assert!(
+                    rel(g, want) < WATSON_TOL,
+                    "z = {z}, β = {beta}, M = {m:e}: {g} vs {want}"
+                );
+                let wrong = watson_gamma(dc, sigma, z, om);
+                assert!(rel(misread.points[k].1, wrong) < WATSON_TOL);
+                max_ours = max_ours.max(g);
+                min_misread = min_misread.min(misread.points[k].1);
+            }
+        }
+        if z == 0.0 {
+            // errata: the correct conversion enhances by at most ~1.5 today; Δ_c(critical) read
+            // as Δ_mean gives at least 1.4 at every mass (the abstract's "factor of a few")
+            assert!(max_ours < 1.5, "{max_ours}");
+            assert!(min_misread > 1.4, "{min_misread}");
+        }
+        if z == 3.0 {
+            // "reaches ~30 at z = 3 for β = 0.1 at 10^15 M⊙/h" (issue 11)
+            let top = series(p, "β = 0.1").points.last().copied().unwrap();
+            assert_eq!(top.0, 1e15);
+            assert!(top.1 > 20.0 && top.1 < 40.0, "{}", top.1);
+        }
     }
 }
 
