@@ -544,11 +544,12 @@ fn draw_panel<DB: DrawingBackend>(
     );
     let inset = f64::from(4 * s);
     // a margin around the box: the plot-area estimate is not exact
-    let m = f64::from(8 * s);
+    let m = f64::from(12 * s);
     let free_corner = |y1: f64| {
         let to_est = |(x, y): (f64, f64)| ((x - x0) / (x1 - x0) * pw, (y1 - y) / (y1 - y0) * ph);
         legend.as_ref().and_then(|l| {
-            let (w, h) = (f64::from(l.width), f64::from(l.height()));
+            // 10% larger than drawn: the estimate of the plot area is not exact
+            let (w, h) = (1.1 * f64::from(l.width), 1.1 * f64::from(l.height()));
             [(false, false), (true, false), (false, true), (true, true)]
                 .into_iter()
                 .map(|(left, bottom)| {
