@@ -49,6 +49,7 @@ const MIN_DEPTH: u32 = 8;
 
 /// Σ_i τ_min/τ_i / N for the shells of a global-step system: the kicks that block steps
 /// would take per shell-step of the global step (1 when all shells need the same step).
+#[inline(always)]
 pub(crate) fn global_step_work(s: &ShellSystem) -> f64 {
     let (d, rule) = (&s.dynamics, &s.rule);
     let a = &s.arrays;
@@ -181,6 +182,7 @@ impl BlockSystem {
     }
 
     /// One base step: from a synchronised state to the next synchronised state.
+    #[inline(always)]
     pub(crate) fn block_step(&mut self) {
         let remaining = self.end_time - self.time;
         let d = self.dynamics;
@@ -287,6 +289,7 @@ impl BlockSystem {
     /// The shells below the split are drifted at every event, all shells at the events where
     /// a lazy one is due, at least every 2^{finest − coarse} events; the level is chosen to
     /// minimise split + N/2^{finest − coarse}, the shells drifted per event.
+    #[inline(always)]
     fn choose_split(&self, finest: u8) -> (u8, usize) {
         let n = self.radius.len();
         // One past the highest rank on each level.
@@ -313,6 +316,7 @@ impl BlockSystem {
     }
 
     /// max |u| and the finest level over the ranks at and above `split` (the lazy shells).
+    #[inline(always)]
     fn outer_stats(&self, split: usize) -> (f64, u8) {
         let speed = self.velocity[split..]
             .iter()
@@ -325,6 +329,7 @@ impl BlockSystem {
     ///
     /// The drift itself is a plain vectorised loop; the rare reflections are counted there
     /// and fixed afterwards.
+    #[inline(always)]
     fn drift(&mut self, lo: usize, hi: usize, delta: f64) {
         let rin = self.dynamics.inner_radius;
         let mut below = 0u64;
@@ -346,6 +351,7 @@ impl BlockSystem {
 
     /// Restores the radius order of the ranks below `hi`; each adjacent exchange is a
     /// crossing.
+    #[inline(always)]
     fn restore_order(&mut self, hi: usize) {
         self.descents.scan_all(&self.radius[..hi], SORT_BLOCK);
         if self.descents.is_empty() {
@@ -378,6 +384,7 @@ impl BlockSystem {
     /// Where at least 3/4 of the ranks are due, one branch-free pass over them all kicks the
     /// due ones by masks; elsewhere the due shells are found by a scan of the levels that
     /// skips chunks without one, and kicked one by one with the same arithmetic.
+    #[inline(always)]
     fn kick_pass(
         &mut self,
         below: usize,
@@ -537,6 +544,7 @@ impl BlockRun {
     }
 
     /// One global step or one base step, then the scheme for the next one.
+    #[inline(always)]
     pub(crate) fn advance(mut self) -> BlockRun {
         self.units += 1;
         let check = match &mut self.mode {
@@ -557,6 +565,7 @@ impl BlockRun {
     }
 
     /// Switches to block steps where they would skip most kicks, and back where not.
+    #[inline(always)]
     fn choose(self) -> BlockRun {
         let BlockRun {
             mode,
@@ -607,6 +616,7 @@ const LEVEL_CHUNK: usize = 32;
 
 /// The highest rank whose level is above `threshold` (0 if none), scanning whole chunks from
 /// the top with a vectorised test first.
+#[inline(always)]
 fn last_above(levels: &[u8], threshold: u8) -> usize {
     let chunks = levels.len().div_ceil(LEVEL_CHUNK);
     for c in (0..chunks).rev() {
@@ -635,6 +645,7 @@ struct Kick {
 }
 
 impl Kick {
+    #[inline(always)]
     fn new(d: &Dynamics, rule: &StepRule, base: f64, due: u8, closing: bool) -> Kick {
         Kick {
             dynamics: *d,

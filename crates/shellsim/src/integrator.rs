@@ -195,6 +195,7 @@ impl ShellArrays {
     ///
     /// On return the arrays are sorted again, accelerations and velocities use the new ranks,
     /// and `events` has been advanced by this step's crossings and reflections.
+    #[inline(always)]
     pub(crate) fn step(
         &mut self,
         dt: f64,
@@ -306,6 +307,7 @@ impl ShellArrays {
     /// the redone shells: the step rule takes the larger of a re-ranked shell's values before
     /// and after, which never gives a longer step than the exact rule and spares a pass over
     /// all shells after every re-sort.
+    #[inline(always)]
     fn restore_order(
         &mut self,
         lo: usize,

@@ -74,6 +74,7 @@ impl Descents {
     }
 
     /// Forgets the last drift's descents and scans all of `radius` in chunks of `chunk` ranks.
+    #[inline(always)]
     pub(crate) fn scan_all(&mut self, radius: &[f64], chunk: usize) {
         self.clear();
         let mut prev = f64::NEG_INFINITY;

@@ -153,32 +153,11 @@ pub fn simulate(
     let n = config.count;
     let om = cosmo.omega_m();
     let mut recorder = Recorder::new(config, om);
-    let outcome = match config.steps {
-        StepScheme::Global => {
-            let mut sys = integrator.into_system();
-            recorder.sample(&sys.view());
-            while !sys.finished() {
-                sys.step();
-                if sys.steps.is_multiple_of(config.energy_interval) && !sys.finished() {
-                    recorder.sample(&sys.view());
-                }
-            }
-            recorder.sample(&sys.view());
-            sys.outcome()
-        }
-        StepScheme::Block => {
-            let mut run = BlockRun::new(integrator.into_system());
-            recorder.sample(&run.view());
-            while !run.finished() {
-                run = run.advance();
-                if run.units().is_multiple_of(config.energy_interval) && !run.finished() {
-                    recorder.sample(&run.view());
-                }
-            }
-            recorder.sample(&run.view());
-            run.outcome()
-        }
-    };
+    let outcome = on_vector_units(Integration {
+        integrator,
+        config,
+        recorder: &mut recorder,
+    });
     let sums = softened_sums(&outcome.radius, &outcome.velocity, config.softening);
     Ok(ShellRun {
         energies: turnaround_energies(sums, n, om, &start),
@@ -197,6 +176,90 @@ pub fn simulate(
         energy_history: recorder.history,
         tracks: recorder.tracks,
     })
+}
+
+/// Work that [`on_vector_units`] runs in a copy compiled for the vector units of the CPU it
+/// finds at run time.
+///
+/// The copy holds only what is inlined into it, so `run` is `#[inline(always)]` and so are
+/// the hot functions it reaches (the fused KDK pass, the insertion sort, the block-step
+/// passes); what is not inlined runs as compiled for baseline x86-64.
+pub(crate) trait Kernel {
+    /// What the work returns.
+    type Output;
+    /// Does the work.
+    fn run(self) -> Self::Output;
+}
+
+/// The integration loop of [`simulate`]: global or block steps to the outer turn-around,
+/// with the energy samples and shell tracks.
+struct Integration<'a> {
+    integrator: ShellIntegrator,
+    config: &'a ShellConfig,
+    recorder: &'a mut Recorder,
+}
+
+impl Kernel for Integration<'_> {
+    type Output = Outcome;
+
+    #[inline(always)]
+    fn run(self) -> Outcome {
+        let Integration {
+            integrator,
+            config,
+            recorder,
+        } = self;
+        match config.steps {
+            StepScheme::Global => {
+                let mut sys = integrator.into_system();
+                recorder.sample(&sys.view());
+                while !sys.finished() {
+                    sys.step();
+                    if sys.steps.is_multiple_of(config.energy_interval) && !sys.finished() {
+                        recorder.sample(&sys.view());
+                    }
+                }
+                recorder.sample(&sys.view());
+                sys.outcome()
+            }
+            StepScheme::Block => {
+                let mut run = BlockRun::new(integrator.into_system());
+                recorder.sample(&run.view());
+                while !run.finished() {
+                    run = run.advance();
+                    if run.units().is_multiple_of(config.energy_interval) && !run.finished() {
+                        recorder.sample(&run.view());
+                    }
+                }
+                recorder.sample(&run.view());
+                run.outcome()
+            }
+        }
+    }
+}
+
+/// Runs `work` compiled for AVX2 where the CPU has it, else as compiled (baseline x86-64 in a
+/// portable build).
+///
+/// A build for one machine (`-C target-cpu=native`) needs no detection, but one built to be
+/// copied (a wheel, a cluster's login node) must not assume the vector units of the build
+/// machine. Results are bit-identical between the copies: the same IEEE operations in the
+/// same order, in wider registers (Rust never contracts a·b + c into an FMA).
+#[allow(unsafe_code)]
+pub(crate) fn on_vector_units<K: Kernel>(work: K) -> K::Output {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: `with_avx2` needs AVX2, and the CPU was found to have it just above.
+        return unsafe { with_avx2(work) };
+    }
+    work.run()
+}
+
+/// `work` compiled with AVX2 (and the AVX it implies) enabled.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn with_avx2<K: Kernel>(work: K) -> K::Output {
+    work.run()
 }
 
 /// A synchronised snapshot of a system for the diagnostics.

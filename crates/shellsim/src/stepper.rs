@@ -5,6 +5,7 @@ use profiles::InitialProfile;
 
 use crate::initial::{StartState, initial_state};
 use crate::integrator::{Dynamics, StepRule};
+use crate::run::{Kernel, on_vector_units};
 use crate::system::{CodeEnergies, ShellSystem};
 use crate::{ShellConfig, ShellError};
 
@@ -153,19 +154,16 @@ impl ShellIntegrator {
 
     /// One global step min{Δt̃_dyn, Δt̃_v, Δt̃_a, Δt̃_end}; nothing once finished.
     pub fn step(&mut self) {
-        if !self.system.finished() {
-            self.system.step();
-        }
+        self.advance(1);
     }
 
-    /// Up to `steps` steps (fewer if the end is reached).
+    /// Up to `steps` steps (fewer if the end is reached), on the CPU's vector units as in
+    /// [`crate::simulate`].
     pub fn advance(&mut self, steps: u64) {
-        for _ in 0..steps {
-            if self.system.finished() {
-                break;
-            }
-            self.system.step();
-        }
+        on_vector_units(Steps {
+            system: &mut self.system,
+            steps,
+        });
     }
 
     /// True once the clock is exactly at the outer turn-around.
@@ -226,5 +224,25 @@ impl ShellIntegrator {
 
     pub(crate) fn into_system(self) -> ShellSystem {
         self.system
+    }
+}
+
+/// Up to `steps` global steps of a system (fewer if the end is reached).
+struct Steps<'a> {
+    system: &'a mut ShellSystem,
+    steps: u64,
+}
+
+impl Kernel for Steps<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run(self) {
+        for _ in 0..self.steps {
+            if self.system.finished() {
+                break;
+            }
+            self.system.step();
+        }
     }
 }

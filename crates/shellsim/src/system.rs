@@ -73,6 +73,7 @@ impl ShellSystem {
     }
 
     /// Advances one global step; the last one lands exactly on the end time.
+    #[inline(always)]
     pub(crate) fn step(&mut self) {
         let remaining = self.end_time - self.time;
         let dt = self.rule.step(self.maxima);
