@@ -238,8 +238,8 @@ impl Kernel for Integration<'_> {
     }
 }
 
-/// Runs `work` compiled for AVX2 where the CPU has it, else as compiled (baseline x86-64 in a
-/// portable build).
+/// Runs `work` compiled for AVX-512 (F and VL) or AVX2, whichever is the widest the CPU has,
+/// else as compiled (baseline x86-64 in a portable build).
 ///
 /// A build for one machine (`-C target-cpu=native`) needs no detection, but one built to be
 /// copied (a wheel, a cluster's login node) must not assume the vector units of the build
@@ -248,10 +248,25 @@ impl Kernel for Integration<'_> {
 #[allow(unsafe_code)]
 pub(crate) fn on_vector_units<K: Kernel>(work: K) -> K::Output {
     #[cfg(target_arch = "x86_64")]
-    if std::arch::is_x86_feature_detected!("avx2") {
-        // SAFETY: `with_avx2` needs AVX2, and the CPU was found to have it just above.
-        return unsafe { with_avx2(work) };
+    {
+        use std::arch::is_x86_feature_detected as has;
+        if has!("avx512f") && has!("avx512vl") {
+            // SAFETY: `with_avx512` needs AVX-512F and VL, found on this CPU just above.
+            return unsafe { with_avx512(work) };
+        }
+        if has!("avx2") {
+            // SAFETY: `with_avx2` needs AVX2, found on this CPU just above.
+            return unsafe { with_avx2(work) };
+        }
     }
+    work.run()
+}
+
+/// `work` compiled with AVX-512F and VL enabled (the unsigned 64-bit maxima of the step
+/// criteria become one instruction).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512vl")]
+fn with_avx512<K: Kernel>(work: K) -> K::Output {
     work.run()
 }
 
