@@ -14,8 +14,12 @@ use shellsim::{ShellConfig, StartRule, StepScheme, simulate};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
-    let n = args.first().map_or(10_000, |a| a.parse().expect("N: a shell count"));
-    let c = args.get(1).map_or(1e-4, |a| a.parse().expect("c: a safety factor"));
+    let n = args
+        .first()
+        .map_or(10_000, |a| a.parse().expect("N: a shell count"));
+    let c = args
+        .get(1)
+        .map_or(1e-4, |a| a.parse().expect("c: a safety factor"));
     let steps = match args.get(2).map(String::as_str) {
         None | Some("global") => StepScheme::Global,
         Some("block") => StepScheme::Block,
