@@ -98,9 +98,9 @@ fn run_with_panels(name: &str) -> (Vec<HashMap<String, String>>, Vec<Panel>) {
     let (mut records, mut traces) = (Vec::new(), Vec::new());
     for t in loaded.run.points.as_deref().unwrap_or_default() {
         let key = t["key"].as_str().expect("point key");
-        let p = deltac_cli::points::read(&out, key)
-            .expect("point file reads")
-            .expect("point stored");
+        let path = deltac_cli::points::point_path(&out, key).expect("a valid key");
+        let text = std::fs::read_to_string(path).expect("point file reads");
+        let p: deltac_cli::points::StoredPoint = serde_json::from_str(&text).expect("point parses");
         records.push(p.record);
         traces.push(p.traces);
     }

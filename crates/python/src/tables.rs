@@ -12,11 +12,22 @@ use profiles::{TabulatedFinal, TabulatedInitial};
 
 use crate::errors::Failure;
 
-/// The tables of one call.
+/// The tables of one call, with the FNV-1a/64 hashes of their columns' bits (they take the
+/// place of a data file's contents in the point key).
 #[derive(Debug, Default)]
 pub(crate) struct Tables {
-    initial: Option<Arc<TabulatedInitial>>,
-    final_: Option<Arc<TabulatedFinal>>,
+    initial: Option<(Arc<TabulatedInitial>, u64)>,
+    final_: Option<(Arc<TabulatedFinal>, u64)>,
+}
+
+/// The hash of two columns' IEEE-754 bits.
+fn columns_hash(a: &[f64], b: &[f64]) -> u64 {
+    let bytes: Vec<u8> = a
+        .iter()
+        .chain(b)
+        .flat_map(|v| v.to_bits().to_le_bytes())
+        .collect();
+    points::fnv1a64(&bytes)
 }
 
 impl Tables {
@@ -30,15 +41,19 @@ impl Tables {
         };
         Ok(Tables {
             initial: initial
-                .map(|(x, s)| TabulatedInitial::from_points(x, s))
+                .map(|(x, s)| {
+                    let hash = columns_hash(&x, &s);
+                    TabulatedInitial::from_points(x, s).map(|t| (Arc::new(t), hash))
+                })
                 .transpose()
-                .map_err(|e| fail("TableProfile(x, shape)", e))?
-                .map(Arc::new),
+                .map_err(|e| fail("TableProfile(x, shape)", e))?,
             final_: final_
-                .map(|(w, d)| TabulatedFinal::from_points(w, d))
+                .map(|(w, d)| {
+                    let hash = columns_hash(&w, &d);
+                    TabulatedFinal::from_points(w, d).map(|t| (Arc::new(t), hash))
+                })
                 .transpose()
-                .map_err(|e| fail("TableHalo(w, density)", e))?
-                .map(Arc::new),
+                .map_err(|e| fail("TableHalo(w, density)", e))?,
         })
     }
 
@@ -47,14 +62,16 @@ impl Tables {
         if self.initial.is_none() && self.final_.is_none() {
             return p;
         }
-        if let Some(t) = &self.initial {
+        if let Some((t, hash)) = &self.initial {
             p.point.initial = InitialSpec::Table(t.clone());
+            p.point.files.contents.push(("initial_file", *hash));
         }
-        if let (Some(t), Some(f)) = (&self.final_, p.point.final_.as_mut()) {
+        if let (Some((t, hash)), Some(f)) = (&self.final_, p.point.final_.as_mut()) {
             *f = FinalSpec::Table(t.clone());
+            p.point.files.contents.push(("final_file", *hash));
         }
         p.inputs = output::inputs(&p.point);
-        p.key = points::key(&p.inputs);
+        p.key = points::key(&p.inputs, &p.point.files.contents);
         p
     }
 }
