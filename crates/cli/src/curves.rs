@@ -2,7 +2,7 @@
 //! x → y mapping, the turn-around state, the mass-function rescaling and the shell-code
 //! example.
 
-use crate::figures::{axis_label, dashes, groups, pretty, short, style, varying};
+use crate::legend::{axis_label, dashes, groups, pretty, short, style, varying};
 use crate::output::Record;
 use crate::plot::{Dash, Panel, Series};
 use crate::resolve::Loaded;

@@ -13,6 +13,7 @@ use std::path::{Path, PathBuf};
 /// records and traces, and the dependency lock.
 pub const PHYSICS_SOURCES: &[&str] = &[
     "Cargo.lock",
+    "crates/numerics",
     "crates/cosmo",
     "crates/profiles",
     "crates/peaks",

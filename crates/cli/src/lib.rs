@@ -2,7 +2,7 @@
 //! figures over the `deltac` library crate. The modules form one way: `schema` (the run
 //! file as written) → `sweep` (its points) → `resolve` (validated library inputs) →
 //! `evaluate` (the library call) → `points`/`output` (the store and the results files) →
-//! `figures`/`curves` (panels from stored results) → `plot` (PNG and SVG). `run` and
+//! `legend` (labels and line styles) → `figures`/`curves` (panels from stored results) → `plot` (PNG and SVG). `run` and
 //! `reproduce` drive them; the `deltac` binary and the Python package call `run`.
 
 pub mod atomic;
@@ -11,6 +11,8 @@ pub mod error;
 pub mod evaluate;
 pub mod figures;
 pub mod fingerprint;
+pub mod hash;
+pub mod legend;
 pub mod lock;
 pub mod output;
 pub mod plot;

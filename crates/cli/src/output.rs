@@ -13,10 +13,10 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::atomic::write_atomic;
 use crate::error::CliError;
-use deltac::{CentralRatio, FinalSpec, InitialSpec, Smoothing, SpectrumChoice};
+use deltac::{CentralRatio, FinalSpec, InitialSpec, ShellConfig, Smoothing, SpectrumChoice};
 
-use crate::resolve::Point;
-use crate::schema::{Method, Preset, SeedChoice, Stage, StepScheme};
+use crate::resolve::{Loaded, Point};
+use crate::schema::{FigureKind, Method, Preset, SeedChoice, Stage, StepScheme};
 
 /// Input columns, in order (see the README's output contract).
 pub const INPUT_COLUMNS: &[&str] = &[
@@ -420,6 +420,114 @@ pub fn write_results(
     let text = serde_json::to_string_pretty(&json).map_err(|e| CliError::output(dir, e))?;
     write_atomic(&dir.join("results.json"), text.as_bytes())?;
     write_atomic(&dir.join("results.csv"), csv_text(records)?.as_bytes())
+}
+
+/// Checks the column names of `[output]` (`x`, `color_by`, `panel_by`, `columns`,
+/// `panels`), the arity of each panel (`[x, y, …]`; `[x, mean, sigma]` for bands) and that
+/// every `record_shells` index is below every `shells.count` of the run.
+///
+/// # Errors
+/// [`CliError::Invalid`] naming the key and the offending name.
+pub fn check_output(loaded: &Loaded) -> Result<(), CliError> {
+    let out = &loaded.run.output;
+    let invalid = |key: &str, value: String, allowed: String| CliError::Invalid {
+        file: loaded.file.clone(),
+        key: key.to_string(),
+        value,
+        allowed,
+    };
+    let column = |key: &str, name: &str, inputs_only: bool| -> Result<(), CliError> {
+        let known =
+            INPUT_COLUMNS.contains(&name) || (!inputs_only && OUTPUT_COLUMNS.contains(&name));
+        if known {
+            Ok(())
+        } else {
+            let what = if inputs_only {
+                "an input column"
+            } else {
+                "a column"
+            };
+            Err(invalid(
+                key,
+                format!("\"{name}\""),
+                format!("not {what} of results.csv (see the README's output contract)"),
+            ))
+        }
+    };
+    if let Some(x) = &out.x {
+        column("output.x", x, false)?;
+    }
+    if let Some(c) = &out.color_by {
+        column("output.color_by", c, true)?;
+    }
+    for c in out.panel_by.iter().flatten() {
+        column("output.panel_by", c, true)?;
+    }
+    let kind = out.figure.unwrap_or(FigureKind::DeltaC);
+    match (&out.columns, kind) {
+        (None, FigureKind::Table) => {
+            return Err(invalid(
+                "output.columns",
+                "(missing)".to_string(),
+                "required for figure = \"table\": the columns of the table".to_string(),
+            ));
+        }
+        (Some(cols), _) if cols.is_empty() => {
+            return Err(invalid(
+                "output.columns",
+                "[]".to_string(),
+                "name at least one column".to_string(),
+            ));
+        }
+        (cols, _) => {
+            for c in cols.iter().flatten() {
+                column("output.columns", c, false)?;
+            }
+        }
+    }
+    let arity = match kind {
+        FigureKind::Bands => Some((3, 3, "[x, mean, sigma]")),
+        FigureKind::Columns => Some((2, usize::MAX, "[x, y, …] (at least two columns)")),
+        _ => None,
+    };
+    if let Some((lo, hi, shape)) = arity {
+        let panels = out.panels.clone().unwrap_or_default();
+        if panels.is_empty() {
+            return Err(invalid(
+                "output.panels",
+                "(missing)".to_string(),
+                format!("required for this figure: panels, each {shape}"),
+            ));
+        }
+        for p in &panels {
+            if !(lo..=hi).contains(&p.len()) {
+                return Err(invalid(
+                    "output.panels",
+                    format!("{p:?}"),
+                    format!("each panel is {shape}"),
+                ));
+            }
+        }
+    }
+    for c in out.panels.iter().flatten().flatten() {
+        column("output.panels", c, false)?;
+    }
+    if let Some(shells) = &out.record_shells {
+        let counts = loaded.run.shells.count.clone();
+        let counts: Vec<u64> = match &counts {
+            Some(k) => (0..k.len()).map(|i| *k.get(i)).collect(),
+            None => vec![ShellConfig::default().count as u64],
+        };
+        let n = counts.iter().copied().min().unwrap_or(0);
+        if let Some(bad) = shells.iter().find(|&&i| i >= n) {
+            return Err(invalid(
+                "output.record_shells",
+                bad.to_string(),
+                format!("allowed 0 ≤ index < shells.count = {n}"),
+            ));
+        }
+    }
+    Ok(())
 }
 
 #[cfg(test)]

@@ -17,6 +17,7 @@ use std::path::{Path, PathBuf};
 
 use crate::atomic::write_atomic;
 use crate::error::CliError;
+use crate::hash::{FNV_OFFSET, Fnv};
 use crate::output::{INPUT_COLUMNS, OUTPUT_COLUMNS, Record, Scalar};
 use crate::traces::Traces;
 
@@ -25,36 +26,6 @@ pub const PHYSICS: &str = env!("DELTAC_PHYSICS");
 
 /// Output columns that hold names; every other output column holds a number.
 const TEXT_OUTPUTS: &[&str] = &["method", "shell_start", "energy_ok"];
-
-/// FNV-1a/64 offset basis.
-const FNV_OFFSET: u64 = 0xcbf2_9ce4_8422_2325;
-/// FNV-1a/64 prime.
-const FNV_PRIME: u64 = 0x0000_0100_0000_01b3;
-
-/// FNV-1a, 64 bits.
-pub fn fnv1a64(bytes: &[u8]) -> u64 {
-    let mut h = Fnv(FNV_OFFSET);
-    h.eat(bytes);
-    h.0
-}
-
-/// An FNV-1a/64 state that text is written into (no string is built).
-struct Fnv(u64);
-
-impl Fnv {
-    fn eat(&mut self, bytes: &[u8]) {
-        for &b in bytes {
-            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(FNV_PRIME);
-        }
-    }
-}
-
-impl std::fmt::Write for Fnv {
-    fn write_str(&mut self, s: &str) -> std::fmt::Result {
-        self.eat(s.as_bytes());
-        Ok(())
-    }
-}
 
 /// Writes the canonical text (see the module doc) into `w`.
 fn write_canonical(
@@ -286,6 +257,7 @@ impl Shard {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::hash::fnv1a64;
 
     #[test]
     fn fnv1a64_reference_vectors() {

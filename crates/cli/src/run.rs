@@ -112,7 +112,7 @@ impl Plan {
     /// # Errors
     /// The first invalid key or point in sweep order.
     pub fn new(loaded: &Loaded, ov: Overrides) -> Result<Plan, CliError> {
-        resolve::check_output(loaded)?;
+        output::check_output(loaded)?;
         let file = loaded.file.clone();
         let sweep = Sweep::new(&loaded.run).map_err(|e| sweep_error(&file, e))?;
         let tables = Tables::default();
@@ -196,7 +196,7 @@ impl Plan {
         for (_, k) in &self.entries {
             let _ = writeln!(text, "{k:016x}");
         }
-        format!("{:016x}", points::fnv1a64(text.as_bytes()))
+        format!("{:016x}", crate::hash::fnv1a64(text.as_bytes()))
     }
 }
 

@@ -27,7 +27,7 @@ fn columns_hash(a: &[f64], b: &[f64]) -> u64 {
         .chain(b)
         .flat_map(|v| v.to_bits().to_le_bytes())
         .collect();
-    points::fnv1a64(&bytes)
+    deltac_cli::hash::fnv1a64(&bytes)
 }
 
 impl Tables {

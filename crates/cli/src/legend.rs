@@ -1,0 +1,239 @@
+//! How a run's swept columns become labelled, styled lines: flat column names, axis labels,
+//! the columns that vary, the groups of records that form one line, and their colours and
+//! dash patterns. Shared by every figure kind (`figures`, `curves`).
+
+use crate::output::Record;
+use crate::plot::Dash;
+use crate::resolve::Loaded;
+use crate::schema::LineStyle;
+use crate::sweep;
+
+/// Flat column of a dotted run-file key.
+pub fn flat_name(dotted: &str) -> String {
+    match dotted {
+        "cosmology.preset" => "preset".into(),
+        "collapse.seed" => "seed_method".into(),
+        "collapse.method" => "method_requested".into(),
+        "initial.profile" => "initial_profile".into(),
+        "initial.file" => "initial_file".into(),
+        "final.profile" => "final_profile".into(),
+        "final.file" => "final_file".into(),
+        "shells.count" => "shell_count".into(),
+        "shells.steps" => "step_scheme".into(),
+        "shells.safety" => "safety_dyn".into(),
+        other => other.rsplit('.').next().unwrap_or(other).to_string(),
+    }
+}
+
+/// Axis label (with units) of a column.
+pub fn axis_label(col: &str) -> String {
+    match col {
+        "z_c" => "collapse redshift z_c".into(),
+        "beta" => "initial slope β".into(),
+        "concentration" => "concentration c".into(),
+        "mass_msun_h" => "halo mass M [M⊙/h]".into(),
+        "smoothing_mass_msun_h" => "smoothing mass M_f [M⊙/h]".into(),
+        "smoothing_mass_ratio" => "M_f / M".into(),
+        "central_ratio" => "δ̄ᵢ(0) / δ̄ᵢ(Rᵢ)".into(),
+        "central_ratio_max" => "(δ̄ᵢ(0) / δ̄ᵢ(Rᵢ))ₘₐₓ".into(),
+        "radius_ratio" => "Rᵥᵢᵣ / Rₜₐ".into(),
+        "delta_c" => "Δ_c (relative to critical)".into(),
+        "delta_c_mean" => "Δ_c (relative to mean matter)".into(),
+        "u_ta" => "Uₜₐ [uniform sphere]".into(),
+        "k_ta" => "Kₜₐ [uniform sphere]".into(),
+        "u_ta_lambda" => "Uₜₐ(Λ) [uniform sphere]".into(),
+        "u_vir" => "Uᵥᵢᵣ [uniform sphere]".into(),
+        "u_vir_lambda" => "Uᵥᵢᵣ(Λ) [uniform sphere]".into(),
+        "sigma0" => "σ₀".into(),
+        "gamma" => "γ".into(),
+        "r_star" => "r∗ [Mpc/h]".into(),
+        "nu" => "peak height ν".into(),
+        "theta" => "θ".into(),
+        "seed" => "seed δ̄ᵢ(Rᵢ)/aᵢ".into(),
+        "nu_mean" => "mean peak height ν".into(),
+        "theta_mean" => "mean θ".into(),
+        other => other.to_string(),
+    }
+}
+
+pub(crate) fn short(col: &str) -> &str {
+    match col {
+        "beta" => "β",
+        "concentration" => "c",
+        "mass_msun_h" => "M",
+        "smoothing_mass_msun_h" => "M_f",
+        "smoothing_mass_ratio" => "M_f/M",
+        "central_ratio" => "δ̄(0)/δ̄(R)",
+        "preset" => "cosmology",
+        "final_profile" => "final",
+        "initial_profile" => "initial",
+        "k_ta" => "Kₜₐ",
+        "u_ta" => "Uₜₐ",
+        "u_ta_lambda" => "Uₜₐ(Λ)",
+        "u_vir" => "Uᵥᵢᵣ",
+        "u_vir_lambda" => "Uᵥᵢᵣ(Λ)",
+        other => other,
+    }
+}
+
+/// The swept columns that still vary across the run's records, in sweep order, with
+/// `output.color_by` moved last (the last column sets the colours).
+pub fn varying(loaded: &Loaded, records: &[Record]) -> Vec<String> {
+    let mut cols: Vec<String> = Vec::new();
+    for (dotted, _) in sweep::swept_keys(&loaded.run) {
+        let col = flat_name(dotted);
+        let first = records.first().map(|r| r.get(&col).csv());
+        if records.iter().any(|r| Some(r.get(&col).csv()) != first) && !cols.contains(&col) {
+            cols.push(col);
+        }
+    }
+    if let Some(c) = &loaded.run.output.color_by
+        && let Some(i) = cols.iter().position(|x| x == c)
+    {
+        let c = cols.remove(i);
+        cols.push(c);
+    }
+    cols
+}
+
+/// The varying columns other than `x` and the columns zipped with it: one line each.
+pub(crate) fn others_than(loaded: &Loaded, records: &[Record], x: &str) -> Vec<String> {
+    let partners: Vec<String> = zipped_groups(loaded)
+        .into_iter()
+        .filter(|g| g.iter().any(|c| c == x))
+        .flatten()
+        .collect();
+    varying(loaded, records)
+        .into_iter()
+        .filter(|c| c != x && !partners.contains(c))
+        .collect()
+}
+
+/// A number for a legend: plain when moderate, else in exponent form.
+pub(crate) fn pretty(v: &crate::output::Scalar) -> String {
+    match v {
+        crate::output::Scalar::Num(x) if *x != 0.0 && (x.abs() >= 1e4 || x.abs() < 1e-2) => {
+            format!("{x:e}")
+        }
+        crate::output::Scalar::Num(x) => format!("{x}"),
+        other => other.csv(),
+    }
+}
+
+/// The `[sweep] zip` groups as flat column names: zipped columns share one line style.
+fn zipped_groups(loaded: &Loaded) -> Vec<Vec<String>> {
+    loaded
+        .run
+        .sweep
+        .iter()
+        .flat_map(|s| &s.zip)
+        .map(|group| group.iter().map(|k| flat_name(k)).collect())
+        .collect()
+}
+
+/// Groups of records sharing the values of `keys`, in first-appearance order, with a label
+/// and the value index of each key that sets the style (zipped followers excluded).
+pub(crate) fn groups<'a>(
+    loaded: &Loaded,
+    records: &'a [Record],
+    keys: &[String],
+) -> Vec<(String, Vec<usize>, Vec<&'a Record>)> {
+    let zips = zipped_groups(loaded);
+    // the style value of key i: its own value, or the joint value of its zip group (led by
+    // its first member; the others are skipped)
+    let style_value = |i: usize, values: &[String]| -> Option<String> {
+        match zips.iter().find(|g| g.contains(&keys[i])) {
+            Some(g) if g[0] != keys[i] && keys.contains(&g[0]) => None,
+            Some(g) => Some(
+                keys.iter()
+                    .zip(values)
+                    .filter(|(k, _)| g.contains(k))
+                    .map(|(_, v)| v.as_str())
+                    .collect::<Vec<_>>()
+                    .join("|"),
+            ),
+            None => Some(values[i].clone()),
+        }
+    };
+    let mut out: Vec<(String, Vec<usize>, Vec<&Record>)> = Vec::new();
+    let mut seen: Vec<Vec<String>> = vec![Vec::new(); keys.len()];
+    for r in records {
+        let values: Vec<String> = keys.iter().map(|k| pretty(r.get(k))).collect();
+        let label = keys
+            .iter()
+            .zip(&values)
+            .filter(|(_, v)| !v.is_empty())
+            .map(|(k, v)| format!("{} = {v}", short(k)))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let idx: Vec<usize> = (0..keys.len())
+            .filter_map(|i| {
+                let v = style_value(i, &values)?;
+                let s = &mut seen[i];
+                Some(match s.iter().position(|x| *x == v) {
+                    Some(n) => n,
+                    None => {
+                        s.push(v);
+                        s.len() - 1
+                    }
+                })
+            })
+            .collect();
+        match out.iter_mut().find(|g| g.0 == label) {
+            Some(g) => g.2.push(r),
+            None => out.push((label, idx, vec![r])),
+        }
+    }
+    out
+}
+
+/// The pattern a run file names.
+pub(crate) fn dash_of(l: LineStyle) -> Dash {
+    match l {
+        LineStyle::Solid => Dash::Solid,
+        LineStyle::Dashed => Dash::Dashed,
+        LineStyle::Dotted => Dash::Dotted,
+        LineStyle::DotDashed => Dash::DotDashed,
+        LineStyle::DotDotDotDashed => Dash::DotDotDotDashed,
+    }
+}
+
+/// `output.dashes` as patterns (empty when absent).
+pub(crate) fn dashes(loaded: &Loaded) -> Vec<Dash> {
+    loaded
+        .run
+        .output
+        .dashes
+        .iter()
+        .flatten()
+        .map(|l| dash_of(*l))
+        .collect()
+}
+
+/// Colour and pattern of a line from the value indices of its style keys: the last key sets
+/// the colour, the first the pattern (from `dashes` when given, which also dash a lone key).
+pub(crate) fn style(idx: &[usize], dashes: &[Dash]) -> (Option<usize>, Dash) {
+    const DASHES: [Dash; 3] = [Dash::Solid, Dash::Dashed, Dash::Dotted];
+    let pick = |i: usize| {
+        if dashes.is_empty() {
+            DASHES[i % 3]
+        } else {
+            dashes[i % dashes.len()]
+        }
+    };
+    match idx {
+        [] => (Some(0), dashes.first().copied().unwrap_or_default()),
+        [one] => (
+            Some(*one),
+            if dashes.is_empty() {
+                Dash::Solid
+            } else {
+                pick(*one)
+            },
+        ),
+        [first, rest @ ..] => {
+            let colour = rest.iter().fold(0, |acc, &i| acc * 7 + i);
+            (Some(colour), pick(*first))
+        }
+    }
+}
