@@ -312,7 +312,9 @@ fn results_files(dir: &Path, stems: &[String]) -> Vec<PathBuf> {
 /// leaving the `results.incomplete` marker until every file is gone.
 fn remove_results(dir: &Path, resolved: Option<&Loaded>, stem: &str) -> Result<(), CliError> {
     let mut stems = vec![stem.to_string()];
-    if let Some(p) = resolved.and_then(|l| l.run.deltac.as_ref()) {
+    if let Some(p) = resolved.and_then(|l| l.run.deltac.as_ref())
+        && p.source != stem
+    {
         stems.push(p.source.clone());
     }
     let files: Vec<PathBuf> = results_files(dir, &stems)
@@ -329,7 +331,12 @@ fn remove_results(dir: &Path, resolved: Option<&Loaded>, stem: &str) -> Result<(
     }
     write_atomic(&marker, b"results are being removed\n")?;
     for f in files {
-        std::fs::remove_file(&f).map_err(|e| CliError::output(&f, e))?;
+        match std::fs::remove_file(&f) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(CliError::output(&f, e));
+            }
+            _ => {}
+        }
     }
     std::fs::remove_file(&marker).map_err(|e| CliError::output(&marker, e))
 }

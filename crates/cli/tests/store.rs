@@ -228,6 +228,33 @@ fn a_rejected_run_leaves_no_previous_results() {
 }
 
 #[test]
+fn a_rerun_over_its_own_results_replaces_them_byte_for_byte() {
+    // The second run reuses every point and replaces the results set and the figure, whose
+    // name (the run file's stem) is also the one resolved.toml records: removed once.
+    let dir = scratch("store-rerun");
+    let out = dir.join("out");
+    let file = write(
+        &dir,
+        "small.toml",
+        &SMALL.replace("plots = false", "plots = true"),
+    );
+    ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    let first: Vec<Vec<u8>> = ["results.csv", "results.json", "small.svg"]
+        .iter()
+        .map(|f| std::fs::read(out.join(f)).unwrap())
+        .collect();
+    let msg = ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    assert!(msg.contains("(0 evaluated"), "{msg}");
+    for (f, bytes) in ["results.csv", "results.json", "small.svg"]
+        .iter()
+        .zip(first)
+    {
+        assert_eq!(std::fs::read(out.join(f)).unwrap(), bytes, "{f}");
+    }
+    assert!(out.join("small.png").is_file());
+}
+
+#[test]
 fn a_failed_collect_leaves_no_previous_results() {
     let dir = scratch("store-collect-fail");
     let file = write(&dir, "small.toml", SMALL);
