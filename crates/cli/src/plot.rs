@@ -193,7 +193,17 @@ fn draw_all<DB: DrawingBackend>(
     let body = if title.is_empty() {
         root.clone()
     } else {
-        root.titled(title, ("sans-serif", 24 * scale))?
+        // the largest size up to 24 px at which the title fits the figure's width
+        let width = f64::from(root.dim_in_pixel().0) * 0.96;
+        let mut size = 24;
+        while size > 10
+            && root
+                .estimate_text_size(title, &("sans-serif", size * scale).into_text_style(root))
+                .is_ok_and(|(w, _)| f64::from(w) > width)
+        {
+            size -= 1;
+        }
+        root.titled(title, ("sans-serif", size * scale))?
     };
     for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
         draw_panel(area, panel, scale)?;
@@ -365,6 +375,8 @@ fn dashed(piece: &[(i32, i32)], on_off: &[f64]) -> Vec<Vec<(i32, i32)>> {
 /// A tick label with as many digits as the axis span needs, in exponent form for tiny or
 /// huge spans.
 fn tick(v: f64, span: f64) -> String {
+    // a tick at rounding distance from zero (the axis range's float arithmetic) is zero
+    let v = if v.abs() < 1e-9 * span { 0.0 } else { v };
     if span > 0.0 && !(1e-2..1e5).contains(&span) {
         return format!("{v:.1e}");
     }
@@ -715,6 +727,14 @@ fn draw_legend<DB: DrawingBackend>(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_tick_at_rounding_distance_from_zero_reads_zero() {
+        // fig:example's energy axis put a tick at 3.4e-21 on a span of 2e-5
+        assert_eq!(tick(3.4e-21, 2e-5), "0.0e0");
+        assert_eq!(tick(-2e-6, 2e-5), "-2.0e-6");
+        assert_eq!(tick(0.5, 1.0), "0.5");
+    }
 
     const BOX: Rect = Rect {
         x: (0.0, 1.0),
