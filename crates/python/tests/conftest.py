@@ -19,11 +19,11 @@ def repo() -> pathlib.Path:
 
 @pytest.fixture(scope="session")
 def cli() -> str:
-    """The CLI binary: $DELTAC_CLI (set by scripts/test-all.sh), else target/release/deltac."""
+    """The CLI binary: $DELTAC_CLI (set by scripts/test-python.sh), else target/release/deltac."""
     path = os.environ.get("DELTAC_CLI") or str(ROOT / "target" / "release" / "deltac")
     if not os.path.isfile(path):
         pytest.fail(f"no deltac binary at {path}: run `cargo build --release -p deltac-cli` "
-                    "or set DELTAC_CLI (scripts/test-all.sh does)")
+                    "or set DELTAC_CLI (scripts/test-python.sh does)")
     return path
 
 

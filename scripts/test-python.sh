@@ -1,13 +1,11 @@
 #!/usr/bin/env bash
-# The README's test command: the Rust tests, then the Python package installed into a fresh
-# virtual environment and its pytest suite. Exits non-zero on any failure, including a pytest
-# run that collects no test. Needs no terminal (CI=true, no stdin).
+# The Python half of the README's test command (`cargo test --workspace --release && bash
+# scripts/test-python.sh`): the Python package installed into a fresh virtual environment and
+# its pytest suite. Exits non-zero on any failure, including a pytest run that collects no
+# test. Needs no terminal (CI=true, no stdin).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$(pwd)
-
-echo "== cargo test --workspace --release"
-cargo test --workspace --release
 
 echo "== the deltac binary the Python tests compare against"
 cargo build --release -p deltac-cli
@@ -26,7 +24,7 @@ export MPLBACKEND=Agg
 status=0
 "$venv/bin/python" -m pytest -ra crates/python/tests </dev/null || status=$?
 if [ "$status" -eq 5 ]; then
-  echo "test-all: pytest collected no test" >&2
+  echo "test-python: pytest collected no test" >&2
   exit 1
 fi
 exit "$status"
