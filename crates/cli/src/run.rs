@@ -9,6 +9,7 @@
 use std::collections::HashSet;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 use rayon::prelude::*;
@@ -534,23 +535,33 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
     })
 }
 
-/// Every point of a loaded run evaluated in memory, in sweep order, each with every column
-/// (as the points of `results.json`), on the current rayon pool. Nothing is written.
+/// Every planned point of a loaded run evaluated in memory with `eval`, in sweep order, each
+/// with every column (as the points of `results.json`), on the current rayon pool. Nothing is
+/// written. No point starts once `cancel` is set; the result is then `None`.
 ///
 /// # Errors
-/// The first invalid input or failed point, as `deltac run` reports it.
-pub fn records(loaded: &Loaded, ov: Overrides) -> Result<Vec<Record>, CliError> {
-    let plan = plan(loaded, ov)?;
+/// The first failed point, as `deltac run` reports it.
+pub fn records(
+    loaded: &Loaded,
+    plan: &[Planned],
+    eval: &Evaluator,
+    cancel: &AtomicBool,
+) -> Result<Option<Vec<Record>>, CliError> {
     let ctx = Context {
         file: loaded.file.clone(),
     };
-    let eval = Evaluator::new();
-    plan.par_iter()
+    let records: Vec<Option<Record>> = plan
+        .par_iter()
         .enumerate()
         .map(|(i, p)| {
-            evaluate_point(&eval, &ctx, i, p, None, None).map(|s| output::full_record(&s.record))
+            if cancel.load(Ordering::Relaxed) {
+                return Ok(None);
+            }
+            evaluate_point(eval, &ctx, i, p, None, None)
+                .map(|s| Some(output::full_record(&s.record)))
         })
-        .collect()
+        .collect::<Result<_, CliError>>()?;
+    Ok(records.into_iter().collect())
 }
 
 /// Evaluates one planned point, with the curves a figure of `kind` draws when given.

@@ -15,15 +15,13 @@ mod tables;
 mod worker;
 
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::atomic::AtomicBool;
 use std::sync::{Arc, Mutex, PoisonError};
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use rayon::prelude::*;
 
-use deltac_cli::evaluate::{self, Context};
-use deltac_cli::output::{self, Record};
+use deltac_cli::output::Record;
 use deltac_cli::resolve::{self, Loaded, Overrides};
 use deltac_cli::run::{self, Planned, RunOptions};
 
@@ -52,21 +50,10 @@ fn evaluate_all(
     plan: &[Planned],
     cancel: &AtomicBool,
 ) -> Result<Vec<Record>, Failure> {
-    let ctx = Context {
-        file: loaded.file.clone(),
-    };
     let eval = shared_evaluator(plan.len());
-    plan.par_iter()
-        .enumerate()
-        .map(|(i, p)| {
-            if cancel.load(Ordering::Relaxed) {
-                return Err(Failure::Cancelled);
-            }
-            let out = evaluate::outcome(&eval, &ctx, i, &p.point).map_err(Failure::Cli)?;
-            let rec = evaluate::record(&ctx, i, &out, p.inputs.clone()).map_err(Failure::Cli)?;
-            Ok(output::full_record(&rec))
-        })
-        .collect()
+    run::records(loaded, plan, &eval, cancel)
+        .map_err(Failure::Cli)?
+        .ok_or(Failure::Cancelled)
 }
 
 /// Points an evaluator serves before it is replaced by a fresh one: it remembers every
