@@ -2,7 +2,7 @@
 //! figures over the `deltac` library crate. The modules form one way: `schema` (the run
 //! file as written) → `sweep` (its points) → `resolve` (validated library inputs) →
 //! `evaluate` (the library call) → `points`/`output` (the store and the results files) →
-//! `legend` (labels and line styles) → `figures`/`curves` (panels from stored results) → `plot` (PNG and SVG). `run` and
+//! `legend` (labels and line styles) → `figures`/`curves` (panels from stored results) → `plot` (PNG and SVG, labels set by `markup`). `run` and
 //! `reproduce` drive them; the `deltac` binary and the Python package call `run`.
 
 pub mod atomic;
@@ -14,6 +14,7 @@ pub mod fingerprint;
 pub mod hash;
 pub mod legend;
 pub mod lock;
+pub mod markup;
 pub mod output;
 pub mod plot;
 pub mod points;
