@@ -15,7 +15,7 @@ fn curve(t: &Traces, name: &str) -> Vec<(f64, f64)> {
 }
 
 /// The legend entry of the comparison curves of [`mass_function`].
-pub const CRITICAL_AS_MEAN: &str = "Δ_c(critical) used as Δ_mean (thin dashed)";
+pub const CRITICAL_AS_MEAN: &str = "Δ_{c}(critical) used as Δ_{mean} (thin dashed)";
 
 /// The panel a record goes to: "k = v, …" over the `panel_by` columns.
 fn panel_key(panel_by: &[String], rec: &Record) -> String {
@@ -63,7 +63,7 @@ pub fn mass_function(loaded: &Loaded, records: &[Record], traces: &[Traces]) -> 
         let i = slot(&mut panels, &key, || Panel {
             title: key.clone(),
             x_label: axis_label("mass_msun_h"),
-            y_label: "f_Δ / f₁₇₈ (Watson et al. 2013)".into(),
+            y_label: "f_{Δ} / f_{178} (Watson et al. 2013)".into(),
             log_x: true,
             log_y: loaded.run.output.log_y.unwrap_or(false),
             ..Panel::default()
@@ -117,10 +117,10 @@ fn group_of(
 /// of each shell-code point.
 pub fn shell_example(records: &[Record], traces: &[Traces]) -> Vec<Panel> {
     let mut panels: Vec<Panel> = [
-        ("H₀ t", "radius r / R₀"),
-        ("H₀ t", "velocity v / (R₀ H₀ Ωₘ / 2)"),
-        ("H₀ t", "enclosed mass m / M₀"),
-        ("H₀ t", "energy change (E − E₀) / |E₀|"),
+        ("H_{0} t", "radius r / R_{0}"),
+        ("H_{0} t", "velocity v / (R_{0} H_{0} Ω_{m} / 2)"),
+        ("H_{0} t", "enclosed mass m / M_{0}"),
+        ("H_{0} t", "energy change (E − E_{0}) / |E_{0}|"),
     ]
     .iter()
     .map(|(x, y)| Panel {
@@ -223,17 +223,17 @@ pub fn curves_figure(
 fn blank_panels(kind: FigureKind, n: usize, title: &str) -> Vec<Panel> {
     let labels: &[(&str, &str)] = match kind {
         FigureKind::InitialProfiles => &[(
-            "initial radius x = rᵢ/Rᵢ",
-            "δ̄ᵢ(x)/δ̄ᵢ(Rᵢ) (solid), δᵢ(x)/δ̄ᵢ(Rᵢ) (dashed)",
+            "initial radius x = r_{i}/R_{i}",
+            "δ̄_{i}(x)/δ̄_{i}(R_{i}) (solid), δ_{i}(x)/δ̄_{i}(R_{i}) (dashed)",
         )],
-        FigureKind::Mapping => &[("initial radius x = rᵢ/Rᵢ", "turn-around radius y = rₜₐ/Rₜₐ")],
+        FigureKind::Mapping => &[("initial radius x = r_{i}/R_{i}", "turn-around radius y = r_{ta}/R_{ta}")],
         _ => &[
             (
-                "y = r/Rₜₐ",
-                "squared velocity v²ₜₐ (eq:v_def; clipped near y = 1)",
+                "y = r/R_{ta}",
+                "squared velocity 𝓋^{2}_{ta} (eq:v_def; clipped near y = 1)",
             ),
-            ("y = r/Rₜₐ", "density ϱₜₐ / mean (clipped at the centre)"),
-            ("y = r/Rₜₐ", "enclosed mass Mₜₐ(y)/M"),
+            ("y = r/R_{ta}", "density ϱ_{ta} / mean (clipped at the centre)"),
+            ("y = r/R_{ta}", "enclosed mass 𝓜_{ta}(y)/M"),
         ],
     };
     labels

@@ -59,7 +59,7 @@ pub struct Piece {
 /// The pieces of a marked-up label.
 pub fn parse(s: &str) -> Vec<Piece> {
     let mut out: Vec<Piece> = Vec::new();
-    let mut push = |text: String, level: Level, out: &mut Vec<Piece>| {
+    let push = |text: String, level: Level, out: &mut Vec<Piece>| {
         if text.is_empty() {
             return;
         }

@@ -1,8 +1,11 @@
 //! Line charts with plotters, written as PNG and SVG side by side.
 //!
 //! A figure is a row (or 2×2 grid) of [`Panel`]s, each a set of labelled [`Series`]. Log axes
-//! are drawn by plotting log₁₀ of the data, with the axis label saying so. The text font is
-//! DejaVu Sans, embedded in the binary (assets/fonts, Bitstream Vera licence).
+//! are drawn by plotting log₁₀ of the data, with the axis label saying so. Titles, axis labels
+//! and legends are set by [`markup`](crate::markup) (sub- and superscripts, DejaVu Sans with
+//! STIX General for the glyphs it lacks, both embedded). A panel may have a second x axis on
+//! top ([`TopAxis`]) for the series marked `top`. A series whose points carry absolute errors
+//! is drawn with vertical error bars.
 //!
 //! Lines are clipped to their plot area, cut where they turn back sharply (plotters' joins
 //! of thick lines overshoot there) and dashed here, in pixels. The SVG is drawn
@@ -16,9 +19,11 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::error::CliError;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-static FONT: &[u8] = include_bytes!("../../../assets/fonts/DejaVuSans.ttf");
+use crate::error::CliError;
+use crate::markup;
+
 static REGISTER: Once = Once::new();
 
 /// The SVG is drawn at this multiple of the PNG's size and scaled back by its viewBox:
@@ -70,6 +75,11 @@ pub struct Series {
     pub dash: Dash,
     /// Drawn thin and pale (a comparison behind the main curves).
     pub faint: bool,
+    /// Plotted against the panel's top x axis ([`Panel::top_x`]).
+    pub top: bool,
+    /// Absolute error of each point's y (same length as `points`; `None` where it has none):
+    /// drawn as a vertical bar y ± error.
+    pub errors: Option<Vec<Option<f64>>>,
 }
 
 impl Series {
@@ -102,8 +112,19 @@ pub struct Panel {
     pub clip_quantile: Option<f64>,
     /// The y axis spans at least this range (data units, before the log): a paper's range.
     pub y_range: Option<(f64, f64)>,
+    /// A second x axis along the top, for the series marked `top`.
+    pub top_x: Option<TopAxis>,
     /// The curves.
     pub series: Vec<Series>,
+}
+
+/// The top x axis of a panel: its own variable and range, the y axis shared.
+#[derive(Debug, Clone, Default)]
+pub struct TopAxis {
+    /// Axis label, with units.
+    pub label: String,
+    /// Plot log₁₀ of it.
+    pub log: bool,
 }
 
 const PALETTE: [RGBColor; 10] = [
@@ -126,8 +147,18 @@ fn color(i: Option<usize>) -> RGBColor {
 /// Write `stem.png` and `stem.svg` holding `panels`.
 pub fn render(stem: &Path, title: &str, panels: &[Panel]) -> Result<Vec<PathBuf>, CliError> {
     REGISTER.call_once(|| {
-        // The embedded font is valid TrueType; a failure would only lose the text.
-        let _ = plotters::style::register_font("sans-serif", FontStyle::Normal, FONT);
+        // The embedded fonts are valid TrueType (markup's tests); a failure would only lose
+        // the text.
+        let _ = plotters::style::register_font(
+            markup::MAIN_FAMILY,
+            FontStyle::Normal,
+            markup::MAIN_FONT,
+        );
+        let _ = plotters::style::register_font(
+            markup::FALLBACK_FAMILY,
+            FontStyle::Normal,
+            markup::FALLBACK_FONT,
+        );
     });
     let (cols, rows) = match panels.len() {
         4 => (2, 2),
@@ -194,19 +225,56 @@ fn draw_all<DB: DrawingBackend>(
         root.clone()
     } else {
         // the largest size up to 24 px at which the title fits the figure's width
-        let width = f64::from(root.dim_in_pixel().0) * 0.96;
+        let (w, _) = root.dim_in_pixel();
+        let width = f64::from(w) * 0.96;
         let mut size = 24;
-        while size > 10
-            && root
-                .estimate_text_size(title, &("sans-serif", size * scale).into_text_style(root))
-                .is_ok_and(|(w, _)| f64::from(w) > width)
-        {
+        while size > 10 && markup::width(title, f64::from(size * scale)) > width {
             size -= 1;
         }
-        root.titled(title, ("sans-serif", size * scale))?
+        let (top, body) = root.split_vertically(40 * scale);
+        let at = (w as i32 / 2, 20 * scale as i32);
+        label(&top, title, f64::from(size * scale), at, HPos::Center, false)?;
+        body
     };
     for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
         draw_panel(area, panel, scale)?;
+    }
+    Ok(())
+}
+
+/// Draw the marked-up label `text` at `size` with its anchor `h` (left, centre or right end)
+/// and its vertical middle at `at`; `vertical`: reading upwards (a y-axis label).
+fn label<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    text: &str,
+    size: f64,
+    at: (i32, i32),
+    h: HPos,
+    vertical: bool,
+) -> DrawResult<DB> {
+    /// The baseline lies this fraction of the size below the middle of the capitals.
+    const MIDDLE_TO_BASELINE: f64 = 0.31;
+    let (runs, width) = markup::layout(text, size);
+    let start = match h {
+        HPos::Left => 0.0,
+        HPos::Center => -width / 2.0,
+        HPos::Right => -width,
+    };
+    for r in runs {
+        // the run's top-left in the label's frame (plotters puts the baseline half the size
+        // below a text's top)
+        let (u, v) = (
+            start + r.x,
+            MIDDLE_TO_BASELINE * size + r.baseline - r.size / 2.0,
+        );
+        let (dx, dy) = if vertical { (v, -u) } else { (u, v) };
+        let mut style = TextStyle::from((markup::family(r.font), r.size).into_font())
+            .pos(Pos::new(HPos::Left, VPos::Top));
+        if vertical {
+            style = style.transform(FontTransform::Rotate270);
+        }
+        let pos = (at.0 + dx.round() as i32, at.1 + dy.round() as i32);
+        area.draw(&Text::new(r.text, pos, style))?;
     }
     Ok(())
 }
@@ -398,10 +466,53 @@ struct Prepared<'a> {
     runs: Vec<Vec<(f64, f64)>>,
     /// Upper and lower edge of a band.
     band: Option<(Line, Line)>,
+    /// Error bars (x, lower end, upper end); a lower end below a log axis's zero is −∞.
+    bars: Vec<(f64, f64, f64)>,
+}
+
+impl Prepared<'_> {
+    /// Every x, y in plot coordinates (the bars' finite ends included).
+    fn values(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let band = self.band.iter().flat_map(|(u, l)| u.iter().chain(l));
+        let bars = self
+            .bars
+            .iter()
+            .flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)])
+            .filter(|v| v.1.is_finite());
+        self.runs.iter().flatten().chain(band).copied().chain(bars)
+    }
+
+    /// Move x from the range `from` of the top axis onto the range `to` of the bottom one.
+    fn onto(&mut self, from: (f64, f64), to: (f64, f64)) {
+        let f = |x: f64| to.0 + (x - from.0) / (from.1 - from.0) * (to.1 - to.0);
+        for p in self.runs.iter_mut().flatten() {
+            p.0 = f(p.0);
+        }
+        if let Some((u, l)) = &mut self.band {
+            for p in u.iter_mut().chain(l.iter_mut()) {
+                p.0 = f(p.0);
+            }
+        }
+        for b in &mut self.bars {
+            b.0 = f(b.0);
+        }
+    }
 }
 
 fn prepare<'a>(s: &'a Series, log_x: bool, log_y: bool) -> Prepared<'a> {
     let t = |&(x, y): &(f64, f64)| Some((transform(x, log_x)?, transform(y, log_y)?));
+    let bars = s
+        .errors
+        .iter()
+        .flat_map(|e| s.points.iter().zip(e))
+        .filter_map(|(&(x, y), e)| {
+            let e = e.filter(|e| e.is_finite() && *e > 0.0)?;
+            let x = transform(x, log_x)?;
+            let hi = transform(y + e, log_y)?;
+            let lo = transform(y - e, log_y).unwrap_or(f64::NEG_INFINITY);
+            transform(y, log_y).map(|_| (x, lo, hi))
+        })
+        .collect();
     let mut runs = vec![Vec::new()];
     for p in &s.points {
         match t(p) {
@@ -423,6 +534,7 @@ fn prepare<'a>(s: &'a Series, log_x: bool, log_y: bool) -> Prepared<'a> {
         series: s,
         runs,
         band,
+        bars,
     }
 }
 
@@ -441,12 +553,7 @@ impl Legend {
     }
 }
 
-fn legend<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    series: &[Series],
-    font: &TextStyle,
-    scale: u32,
-) -> Option<Legend> {
+fn legend(series: &[Series], font_size: f64, scale: u32) -> Option<Legend> {
     let rows: Vec<(String, ShapeStyle, Dash)> = series
         .iter()
         .filter(|s| !s.label.is_empty())
@@ -458,10 +565,7 @@ fn legend<DB: DrawingBackend>(
     }
     let text_w = rows
         .iter()
-        .map(|r| {
-            area.estimate_text_size(&r.0, font)
-                .map_or(0, |d| d.0 as i32)
-        })
+        .map(|r| markup::width(&r.0, font_size).ceil() as i32)
         .max()
         .unwrap_or(0);
     let (sample, pad) = (30 * scale, 6 * scale);
@@ -478,7 +582,8 @@ fn legend<DB: DrawingBackend>(
 fn crosses(prepared: &[Prepared], to_px: &dyn Fn((f64, f64)) -> (f64, f64), r: Rect) -> bool {
     let edges = prepared.iter().flat_map(|p| {
         let band = p.band.iter().flat_map(|(u, l)| [u.clone(), l.clone()]);
-        p.runs.iter().cloned().chain(band)
+        let bars = p.bars.iter().map(|&(x, lo, hi)| vec![(x, lo.max(-1e300)), (x, hi)]);
+        p.runs.iter().cloned().chain(band).chain(bars)
     });
     for line in edges {
         let px: Vec<(f64, f64)> = line.into_iter().map(to_px).collect();
@@ -499,27 +604,28 @@ fn draw_panel<DB: DrawingBackend>(
     scale: u32,
 ) -> DrawResult<DB> {
     let s = scale as i32;
-    let prepared: Vec<Prepared> = p
+    let top_log = p.top_x.as_ref().is_some_and(|t| t.log);
+    let mut prepared: Vec<Prepared> = p
         .series
         .iter()
-        .map(|s| prepare(s, p.log_x, p.log_y))
+        .map(|q| prepare(q, if q.top { top_log } else { p.log_x }, p.log_y))
         .collect();
-    let xs = || {
-        prepared.iter().flat_map(|q| {
-            let band = q.band.iter().flat_map(|(u, _)| u.iter().map(|v| v.0));
-            q.runs.iter().flatten().map(|v| v.0).chain(band)
-        })
+    let xs = |top: bool| {
+        let v: Vec<f64> = prepared
+            .iter()
+            .filter(|q| q.series.top == top)
+            .flat_map(|q| q.values().map(|v| v.0).collect::<Vec<_>>())
+            .collect();
+        range(v.into_iter())
     };
-    let ys = || {
-        prepared.iter().flat_map(|q| {
-            let band = q
-                .band
-                .iter()
-                .flat_map(|(u, l)| u.iter().chain(l).map(|v| v.1));
-            q.runs.iter().flatten().map(|v| v.1).chain(band)
-        })
-    };
-    let (x0, x1) = range(xs());
+    let (x0, x1) = xs(false);
+    let top_range = p.top_x.as_ref().map(|_| xs(true));
+    if let Some(t) = top_range {
+        for q in prepared.iter_mut().filter(|q| q.series.top) {
+            q.onto(t, (x0, x1));
+        }
+    }
+    let ys = || prepared.iter().flat_map(|q| q.values().map(|v| v.1));
     let paper = p
         .y_range
         .and_then(|(lo, hi)| Some((transform(lo, p.log_y)?, transform(hi, p.log_y)?)));
@@ -536,23 +642,23 @@ fn draw_panel<DB: DrawingBackend>(
         }
         (None, None) => range(ys()),
     };
-    let label = |l: &str, log: bool| {
+    let axis_text = |l: &str, log: bool| {
         if log {
             format!("log₁₀ {l}")
         } else {
             l.to_string()
         }
     };
-    let legend_font: TextStyle = ("sans-serif", 12 * scale).into_font().into();
-    let legend = legend(area, &p.series, &legend_font, scale);
+    let legend_size = f64::from(12 * scale);
+    let legend = legend(&p.series, legend_size, scale);
     // plot area estimate, to place the legend before the chart is built
     let (margin, x_area, y_area) = (12 * s, 44 * s, 64 * s);
+    let top_area = if p.top_x.is_some() { 44 * s } else { 0 };
     let caption = if p.title.is_empty() { 0 } else { 26 * s };
     let (aw, ah) = area.dim_in_pixel();
     let (pw, ph) = (
         f64::from(aw as i32 - 2 * margin - y_area),
-        // (plotters leaves about 17 px more above and below the plot area)
-        f64::from(ah as i32 - 2 * margin - x_area - caption - 17 * s),
+        f64::from(ah as i32 - 2 * margin - x_area - caption - top_area),
     );
     let inset = f64::from(4 * s);
     // a margin around the box: the plot-area estimate is not exact
@@ -564,21 +670,15 @@ fn draw_panel<DB: DrawingBackend>(
             let (w, h) = (1.1 * f64::from(l.width), 1.1 * f64::from(l.height()));
             [(false, false), (true, false), (false, true), (true, true)]
                 .into_iter()
-                .map(|(left, bottom)| {
+                .find(|&(left, bottom)| {
                     let x = if left { inset } else { pw - inset - w };
                     let y = if bottom { ph - inset - h } else { inset };
-                    (
-                        x,
-                        y,
-                        Rect {
-                            x: (x - m, x + w + m),
-                            y: (y - m, y + h + m),
-                        },
-                    )
+                    let r = Rect {
+                        x: (x - m, x + w + m),
+                        y: (y - m, y + h + m),
+                    };
+                    !crosses(&prepared, &to_est, r)
                 })
-                .zip([(false, false), (true, false), (false, true), (true, true)])
-                .find(|(c, _)| !crosses(&prepared, &to_est, c.2))
-                .map(|(_, side)| side)
         })
     };
     let mut corner = free_corner(y1);
@@ -599,30 +699,76 @@ fn draw_panel<DB: DrawingBackend>(
         (Some(l), None) => l.width + 3 * margin,
         _ => 0,
     };
-    let mut chart = ChartBuilder::on(area)
-        .caption(&p.title, ("sans-serif", 18 * scale))
+    let mut builder = ChartBuilder::on(area);
+    builder
         .margin(margin)
+        .margin_top(margin + caption)
         .margin_right(margin + right)
         .x_label_area_size(x_area)
-        .y_label_area_size(y_area)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
+        .y_label_area_size(y_area);
+    if p.top_x.is_some() {
+        builder.top_x_label_area_size(top_area);
+    }
+    let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1)?;
     let y_format = |v: &f64| tick(*v, y1 - y0);
     let x_format = |v: &f64| tick(*v, x1 - x0);
+    let tick_style = ("sans-serif", 13 * scale);
+    let axis_style = ShapeStyle::from(BLACK).stroke_width(scale);
     chart
         .configure_mesh()
         .x_label_formatter(&x_format)
         .y_label_formatter(&y_format)
-        .x_desc(label(&p.x_label, p.log_x))
-        .y_desc(label(&p.y_label, p.log_y))
-        .label_style(("sans-serif", 13 * scale))
-        .axis_desc_style(("sans-serif", 15 * scale))
-        .axis_style(ShapeStyle::from(BLACK).stroke_width(scale))
+        .label_style(tick_style)
+        .axis_style(axis_style)
         .bold_line_style(ShapeStyle::from(BLACK.mix(0.1)).stroke_width(scale))
         .light_line_style(WHITE.mix(0.0))
         .draw()?;
     let plot = chart.plotting_area().strip_coord_spec();
     let (px, py) = plot.get_pixel_range();
     let (w, h) = (f64::from(px.end - px.start), f64::from(py.end - py.start));
+    // titles and axis labels, in the panel's coordinates
+    let panel = area.get_base_pixel();
+    let (left, top) = (px.start - panel.0, py.start - panel.1);
+    let mid_x = left + w as i32 / 2;
+    let desc = f64::from(15 * scale);
+    label(
+        area,
+        &axis_text(&p.x_label, p.log_x),
+        desc,
+        (mid_x, top + h as i32 + 34 * s),
+        HPos::Center,
+        false,
+    )?;
+    label(
+        area,
+        &axis_text(&p.y_label, p.log_y),
+        desc,
+        (left - y_area + 10 * s, top + h as i32 / 2),
+        HPos::Center,
+        true,
+    )?;
+    if let (Some(t), Some((a0, a1))) = (&p.top_x, top_range) {
+        let top_format = |v: &f64| tick(*v, a1 - a0);
+        chart
+            .set_secondary_coord(a0..a1, y0..y1)
+            .configure_secondary_axes()
+            .x_label_formatter(&top_format)
+            .label_style(tick_style)
+            .axis_style(axis_style)
+            .draw()?;
+        label(
+            area,
+            &axis_text(&t.label, t.log),
+            desc,
+            (mid_x, top - 34 * s),
+            HPos::Center,
+            false,
+        )?;
+    }
+    if !p.title.is_empty() {
+        let at = (mid_x, top - top_area - 16 * s);
+        label(area, &p.title, f64::from(18 * scale), at, HPos::Center, false)?;
+    }
     let to_px = |(x, y): (f64, f64)| {
         (
             ((x - x0) / (x1 - x0) * w).round() as i32,
@@ -655,6 +801,10 @@ fn draw_panel<DB: DrawingBackend>(
                 }
             }
         }
+        let bar_style = ShapeStyle::from(c).stroke_width(scale);
+        for segment in error_bars(&q.bars, data, &to_px, 3 * s) {
+            plot.draw(&PathElement::new(segment, bar_style))?;
+        }
     }
     if let Some(l) = legend {
         match corner {
@@ -671,24 +821,49 @@ fn draw_panel<DB: DrawingBackend>(
                 } else {
                     inset
                 };
-                draw_legend(&plot, &l, (x, y), &legend_font, scale)?;
+                draw_legend(&plot, &l, (x, y), legend_size, scale)?;
             }
             None => {
                 // right of the plot area, in the panel's own coordinates
-                let (base, panel) = (plot.get_base_pixel(), area.get_base_pixel());
-                let at = (base.0 - panel.0 + w as i32 + 2 * margin, base.1 - panel.1);
-                draw_legend(area, &l, at, &legend_font, scale)?;
+                let at = (left + w as i32 + 2 * margin, top);
+                draw_legend(area, &l, at, legend_size, scale)?;
             }
         }
     }
     Ok(())
 }
 
+/// The pixel segments of error bars (x, lower, upper) inside `data`: the bar, and a cap of
+/// half-width `cap` at each end that lies inside.
+fn error_bars(
+    bars: &[(f64, f64, f64)],
+    data: Rect,
+    to_px: &dyn Fn((f64, f64)) -> (i32, i32),
+    cap: i32,
+) -> Vec<Vec<(i32, i32)>> {
+    let mut out = Vec::new();
+    for &(x, lo, hi) in bars {
+        let lo_in = lo.max(data.y.0 - 1.0);
+        let Some((t0, t1)) = clip_segment((x, lo_in), (x, hi), data) else {
+            continue;
+        };
+        let y = |t: f64| lo_in + t * (hi - lo_in);
+        let (a, b) = (to_px((x, y(t0))), to_px((x, y(t1))));
+        out.push(vec![a, b]);
+        for (end, inside) in [(a, t0 == 0.0 && lo.is_finite()), (b, t1 == 1.0)] {
+            if inside {
+                out.push(vec![(end.0 - cap, end.1), (end.0 + cap, end.1)]);
+            }
+        }
+    }
+    out
+}
+
 fn draw_legend<DB: DrawingBackend>(
     plot: &DrawingArea<DB, Shift>,
     l: &Legend,
     (x, y): (i32, i32),
-    font: &TextStyle,
+    font_size: f64,
     scale: u32,
 ) -> DrawResult<DB> {
     let s = scale as i32;
@@ -712,17 +887,11 @@ fn draw_legend<DB: DrawingBackend>(
             plot.draw(&PathElement::new(stroke, *style))?;
         }
         let pos = (x + 2 * l.pad + l.sample, mid);
-        plot.draw(&Text::new(
-            text.clone(),
-            pos,
-            font.pos(plotters::style::text_anchor::Pos::new(
-                plotters::style::text_anchor::HPos::Left,
-                plotters::style::text_anchor::VPos::Center,
-            )),
-        ))?;
+        label(plot, text, font_size, pos, HPos::Left, false)?;
     }
     Ok(())
 }
+
 
 #[cfg(test)]
 mod tests {

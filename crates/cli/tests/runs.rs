@@ -177,7 +177,7 @@ fn fig_physical_cond_at_ta() {
     let betas = ["7", "3", "1", "0.5", "0.1"];
     // the caption's "from top line to bottom line: β = 7, 3, 1, 0.5, 0.1" holds for 𝓋² (eq:v_def)
     // on its log axis …
-    assert!(panels[0].y_label.contains("v²") && panels[0].log_y);
+    assert!(panels[0].y_label.contains("𝓋^{2}") && panels[0].log_y);
     for y in [0.2, 0.5, 0.8] {
         let v: Vec<f64> = betas
             .iter()
