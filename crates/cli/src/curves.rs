@@ -21,7 +21,10 @@ pub const CRITICAL_AS_MEAN: &str = "Δ_{c}(critical) used as Δ_{mean} (thin das
 fn panel_key(panel_by: &[String], rec: &Record) -> String {
     panel_by
         .iter()
-        .map(|k| format!("{} = {}", short(k), pretty(rec.get(k))))
+        .map(|k| {
+            let v = crate::markup::escape(&pretty(rec.get(k)));
+            format!("{} = {v}", short(k))
+        })
         .collect::<Vec<_>>()
         .join(", ")
 }
@@ -230,7 +233,7 @@ fn blank_panels(kind: FigureKind, n: usize, title: &str) -> Vec<Panel> {
         _ => &[
             (
                 "y = r/R_{ta}",
-                "squared velocity 𝓋^{2}_{ta} (eq:v_def; clipped near y = 1)",
+                "squared velocity 𝓋^{2}_{ta} (eq:v\\_def; clipped near y = 1)",
             ),
             ("y = r/R_{ta}", "density ϱ_{ta} / mean (clipped at the centre)"),
             ("y = r/R_{ta}", "enclosed mass 𝓜_{ta}(y)/M"),

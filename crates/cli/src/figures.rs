@@ -9,7 +9,7 @@ use crate::curves;
 use crate::error::CliError;
 use crate::legend::{axis_label, dash_of, dashes, groups, others_than, short, style, varying};
 use crate::output::Record;
-use crate::plot::{Dash, Panel, Series};
+use crate::plot::{Dash, Panel, Series, TopAxis};
 use crate::resolve::Loaded;
 use crate::schema::FigureKind;
 use crate::traces::Traces;
@@ -64,6 +64,22 @@ fn x_column(loaded: &Loaded, records: &[Record]) -> String {
         })
         .cloned()
         .unwrap_or_else(|| "z_c".to_string())
+}
+
+/// Axis labels joined by commas, a bracketed suffix they all share ("[uniform sphere]")
+/// said once at the end.
+fn joined(labels: &[String]) -> String {
+    let suffix = labels
+        .first()
+        .and_then(|l| l.rfind(" [").map(|i| l[i..].to_string()))
+        .filter(|s| labels.iter().all(|l| l.ends_with(s.as_str())));
+    match suffix {
+        Some(s) if labels.len() > 1 => {
+            let heads: Vec<&str> = labels.iter().map(|l| &l[..l.len() - s.len()]).collect();
+            format!("{}{s}", heads.join(", "))
+        }
+        _ => labels.join(", "),
+    }
 }
 
 /// A black reference line of column `y` (deduplicated in x).
@@ -128,46 +144,61 @@ pub fn panels(
             let spec = out.panels.clone().unwrap_or_default();
             let styles = dashes(loaded);
             let mut k = 0;
-            spec.iter()
-                .filter_map(|cols| cols.split_first())
-                .map(|(x, ys)| {
-                    let series = ys
-                        .iter()
-                        .flat_map(|y| {
-                            let prefix = if ys.len() > 1 { short(y) } else { "" };
-                            let mut s = lines(loaded, records, x, y, prefix);
-                            // the y columns' patterns: `output.dashes` in panel order, else
-                            // solid, dashed, dotted within each panel
-                            let dash = match styles.get(k) {
-                                Some(d) => Some(*d),
-                                None if ys.len() > 1 => {
-                                    let i = ys.iter().position(|c| c == y).unwrap_or(0);
-                                    Some([Dash::Solid, Dash::Dashed, Dash::Dotted][i % 3])
-                                }
-                                None => None,
-                            };
-                            k += 1;
-                            for line in s.iter_mut().filter(|_| dash.is_some()) {
-                                line.dash = dash.unwrap_or_default();
+            let mut panels: Vec<Panel> = Vec::new();
+            for (x, ys) in spec.iter().filter_map(|cols| cols.split_first()) {
+                let mut series: Vec<Series> = ys
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(i, y)| {
+                        let prefix = if ys.len() > 1 { short(y) } else { "" };
+                        let mut s = lines(loaded, records, x, y, prefix);
+                        // the y columns' patterns: `output.dashes` in panel order, else
+                        // solid, dashed, dotted within each panel
+                        let dash = match styles.get(k) {
+                            Some(d) => Some(*d),
+                            None if ys.len() > 1 => {
+                                Some([Dash::Solid, Dash::Dashed, Dash::Dotted][i % 3])
                             }
-                            s
-                        })
-                        .collect();
-                    Panel {
-                        title: String::new(),
+                            None => None,
+                        };
+                        k += 1;
+                        for line in s.iter_mut().filter(|_| dash.is_some()) {
+                            line.dash = dash.unwrap_or_default();
+                        }
+                        s
+                    })
+                    .collect();
+                let y_labels: Vec<String> = ys.iter().map(|y| axis_label(y)).collect();
+                match panels.last_mut() {
+                    // onto the previous panel's top axis
+                    Some(prev) if out.top_x.as_deref() == Some(x.as_str()) => {
+                        let prefix = format!("{} (top axis)", short(x));
+                        for s in &mut series {
+                            s.top = true;
+                            s.label = if s.label.is_empty() {
+                                prefix.clone()
+                            } else {
+                                format!("{}, against {prefix}", s.label)
+                            };
+                        }
+                        prev.series.extend(series);
+                        prev.top_x = Some(TopAxis {
+                            label: axis_label(x),
+                            log: log_x,
+                        });
+                        prev.y_label = joined(&[prev.y_label.clone(), joined(&y_labels)]);
+                    }
+                    _ => panels.push(Panel {
                         x_label: axis_label(x),
-                        y_label: ys
-                            .iter()
-                            .map(|y| axis_label(y))
-                            .collect::<Vec<_>>()
-                            .join(", "),
+                        y_label: joined(&y_labels),
                         log_x,
                         log_y,
                         series,
                         ..Panel::default()
-                    }
-                })
-                .collect()
+                    }),
+                }
+            }
+            panels
         }
         FigureKind::InitialProfiles | FigureKind::Mapping | FigureKind::TurnaroundState => {
             curves::curves_figure(loaded, records, traces, kind)

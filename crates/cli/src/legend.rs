@@ -53,7 +53,7 @@ pub fn axis_label(col: &str) -> String {
         "nu_mean" => "mean peak height ν".into(),
         "theta_mean" => "mean θ".into(),
         // a column without a label of its own: its name, underscores literal
-        other => other.replace('_', "\\_"),
+        other => crate::markup::escape(other),
     }
 }
 
@@ -164,7 +164,7 @@ pub(crate) fn groups<'a>(
             .iter()
             .zip(&values)
             .filter(|(_, v)| !v.is_empty())
-            .map(|(k, v)| format!("{} = {v}", short(k)))
+            .map(|(k, v)| format!("{} = {}", short(k), crate::markup::escape(v)))
             .collect::<Vec<_>>()
             .join(", ");
         let idx: Vec<usize> = (0..keys.len())

@@ -114,6 +114,11 @@ pub fn parse(s: &str) -> Vec<Piece> {
     out
 }
 
+/// `s` with its `_` and `^` made literal (a value or name inside a label).
+pub fn escape(s: &str) -> String {
+    s.replace('_', "\\_").replace('^', "\\^")
+}
+
 /// The label's characters without markup (what a reader reads, in one line).
 pub fn plain(s: &str) -> String {
     parse(s).into_iter().map(|p| p.text).collect()

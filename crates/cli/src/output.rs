@@ -457,6 +457,9 @@ pub fn check_output(loaded: &Loaded) -> Result<(), CliError> {
     if let Some(x) = &out.x {
         column("output.x", x, false)?;
     }
+    if let Some(x) = &out.top_x {
+        column("output.top_x", x, false)?;
+    }
     if let Some(c) = &out.color_by {
         column("output.color_by", c, true)?;
     }

@@ -456,6 +456,23 @@ fn tick(v: f64, span: f64) -> String {
     format!("{v:.digits$}")
 }
 
+/// Round values (1, 2 or 5 times a power of ten apart, 4 to 10 of them) in [lo, hi].
+fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    let span = hi - lo;
+    if !(span > 0.0 && span.is_finite()) {
+        return Vec::new();
+    }
+    let unit = 10_f64.powf((span / 10.0).log10().ceil());
+    let step = [0.1, 0.2, 0.5, 1.0]
+        .into_iter()
+        .map(|f| f * unit)
+        .find(|s| span / s <= 10.0)
+        .unwrap_or(unit);
+    let first = (lo / step).ceil() as i64;
+    let last = (hi / step).floor() as i64;
+    (first..=last).map(|k| k as f64 * step).collect()
+}
+
 /// A polyline in plot coordinates.
 type Line = Vec<(f64, f64)>;
 
@@ -699,17 +716,13 @@ fn draw_panel<DB: DrawingBackend>(
         (Some(l), None) => l.width + 3 * margin,
         _ => 0,
     };
-    let mut builder = ChartBuilder::on(area);
-    builder
+    let mut chart = ChartBuilder::on(area)
         .margin(margin)
-        .margin_top(margin + caption)
+        .margin_top(margin + caption + top_area)
         .margin_right(margin + right)
         .x_label_area_size(x_area)
-        .y_label_area_size(y_area);
-    if p.top_x.is_some() {
-        builder.top_x_label_area_size(top_area);
-    }
-    let mut chart = builder.build_cartesian_2d(x0..x1, y0..y1)?;
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x0..x1, y0..y1)?;
     let y_format = |v: &f64| tick(*v, y1 - y0);
     let x_format = |v: &f64| tick(*v, x1 - x0);
     let tick_style = ("sans-serif", 13 * scale);
@@ -748,14 +761,16 @@ fn draw_panel<DB: DrawingBackend>(
         true,
     )?;
     if let (Some(t), Some((a0, a1))) = (&p.top_x, top_range) {
-        let top_format = |v: &f64| tick(*v, a1 - a0);
-        chart
-            .set_secondary_coord(a0..a1, y0..y1)
-            .configure_secondary_axes()
-            .x_label_formatter(&top_format)
-            .label_style(tick_style)
-            .axis_style(axis_style)
-            .draw()?;
+        // the top axis: its line, outward ticks and their values
+        let (right_x, tick_len) = (left + w as i32, 5 * s);
+        area.draw(&PathElement::new([(left, top), (right_x, top)], axis_style))?;
+        let font = TextStyle::from(tick_style.into_font()).pos(Pos::new(HPos::Center, VPos::Bottom));
+        for v in nice_ticks(a0, a1) {
+            let x = left + ((v - a0) / (a1 - a0) * w).round() as i32;
+            area.draw(&PathElement::new([(x, top), (x, top - tick_len)], axis_style))?;
+            let at = (x, top - tick_len - 2 * s);
+            area.draw(&Text::new(tick(v, a1 - a0), at, font.clone()))?;
+        }
         label(
             area,
             &axis_text(&t.label, t.log),

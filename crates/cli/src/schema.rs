@@ -374,6 +374,10 @@ pub struct OutputSection {
     /// For `figure = "columns"`: panels, each `[x_column, y_column, ...]`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub panels: Option<Vec<Vec<String>>>,
+    /// For `figure = "columns"`: a panel whose x column is this one is drawn into the panel
+    /// before it, against a second x axis on top (fig:ke_u_v_beta: β below, c above).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub top_x: Option<String>,
     /// The swept column that sets line colours (default: the last varying one); the others
     /// set the dash pattern.
     #[serde(default, skip_serializing_if = "Option::is_none")]
