@@ -14,13 +14,27 @@ use crate::resolve::Loaded;
 use crate::schema::FigureKind;
 use crate::traces::Traces;
 
+/// The column holding the absolute error of column `y` (null where it has none).
+pub fn error_column(y: &str) -> String {
+    format!("{y}_error")
+}
+
 fn curve(rs: &[&Record], x: &str, y: &str) -> Vec<(f64, f64)> {
-    let mut pts: Vec<(f64, f64)> = rs
+    with_errors(rs, x, y).0
+}
+
+/// The points (x, y) of `rs` in increasing x, and the errors of y from `<y>_error` when any
+/// record has one.
+fn with_errors(rs: &[&Record], x: &str, y: &str) -> (Vec<(f64, f64)>, Option<Vec<Option<f64>>>) {
+    let e = error_column(y);
+    let mut pts: Vec<((f64, f64), Option<f64>)> = rs
         .iter()
-        .filter_map(|r| Some((r.num(x)?, r.num(y)?)))
+        .filter_map(|r| Some(((r.num(x)?, r.num(y)?), r.num(&e))))
         .collect();
-    pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-    pts
+    pts.sort_by(|a, b| a.0.0.total_cmp(&b.0.0));
+    let (pts, errors): (Vec<(f64, f64)>, Vec<Option<f64>>) = pts.into_iter().unzip();
+    let any = errors.iter().any(Option::is_some);
+    (pts, any.then_some(errors))
 }
 
 /// Lines of column `y` against `x`, one per group of the other varying columns.
@@ -29,7 +43,7 @@ fn lines(loaded: &Loaded, records: &[Record], x: &str, y: &str, prefix: &str) ->
     let dashes = dashes(loaded);
     let mut series: Vec<Series> = Vec::new();
     for (label, idx, rs) in groups(loaded, records, &others) {
-        let points = curve(&rs, x, y);
+        let (points, errors) = with_errors(&rs, x, y);
         if points.is_empty() || series.iter().any(|s| s.points == points) {
             continue;
         }
@@ -44,6 +58,7 @@ fn lines(loaded: &Loaded, records: &[Record], x: &str, y: &str, prefix: &str) ->
             points,
             color,
             dash,
+            errors,
             ..Series::default()
         });
     }
@@ -84,13 +99,19 @@ fn joined(labels: &[String]) -> String {
 
 /// A black reference line of column `y` (deduplicated in x).
 fn reference(records: &[Record], x: &str, y: &str, label: &str, dash: Dash) -> Option<Series> {
-    let mut pts = curve(&records.iter().collect::<Vec<_>>(), x, y);
-    pts.dedup_by(|a, b| a.0 == b.0);
-    (!pts.is_empty()).then(|| Series {
+    let (pts, errors) = with_errors(&records.iter().collect::<Vec<_>>(), x, y);
+    let mut pairs: Vec<((f64, f64), Option<f64>)> = match &errors {
+        Some(e) => pts.into_iter().zip(e.iter().copied()).collect(),
+        None => pts.into_iter().map(|p| (p, None)).collect(),
+    };
+    pairs.dedup_by(|a, b| a.0.0 == b.0.0);
+    let (points, e): (Vec<(f64, f64)>, Vec<Option<f64>>) = pairs.into_iter().unzip();
+    (!points.is_empty()).then(|| Series {
         label: label.to_string(),
-        points: pts,
+        points,
         color: None,
         dash,
+        errors: errors.map(|_| e),
         ..Series::default()
     })
 }
@@ -231,7 +252,7 @@ fn bands_panel(
     for (label, idx, rs) in groups(loaded, records, &others) {
         let (color, _) = style(&idx[idx.len().saturating_sub(1)..], &[]);
         let (_, dash) = style(&idx[..idx.len().min(1)], &dashes);
-        let m = curve(&rs, x, mean);
+        let (m, errors) = with_errors(&rs, x, mean);
         let s = curve(&rs, x, sigma);
         let shifted = |sign: f64| -> Vec<(f64, f64)> {
             m.iter()
@@ -250,6 +271,7 @@ fn bands_panel(
             points: m,
             color,
             dash,
+            errors,
             ..Series::default()
         });
     }
@@ -283,7 +305,7 @@ pub fn table_csv(loaded: &Loaded, records: &[Record]) -> Option<String> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::output::INPUT_COLUMNS;
+    use crate::output::{INPUT_COLUMNS, Scalar};
     use crate::resolve::Overrides;
     use crate::schema::{Provenance, RunFile};
     use rayon::prelude::*;
@@ -350,6 +372,74 @@ mod tests {
         }
         // 14 figures, fig:density_profiles_gen in two run files (top and bottom panels)
         assert_eq!(checked, 15, "the paper has 14 figures");
+    }
+
+    /// A record of a β sweep with the given y columns (`None`: null).
+    fn rec(beta: f64, cols: &[(&str, Option<f64>)]) -> Record {
+        let mut r = Record::from(vec![("beta", Scalar::num(beta))]);
+        for (c, v) in cols {
+            r.set(c, v.map_or(Scalar::Null, Scalar::num));
+        }
+        r
+    }
+
+    fn beta_run(output: &str) -> Loaded {
+        let text = format!(
+            "[cosmology]\npreset = \"eds\"\n[initial]\nprofile = \"power-law\"\n\
+             beta = [1, 2, 3]\ncentral_ratio = 1.5\n[final]\nprofile = \"nfw\"\n\
+             concentration = 5\n[output]\n{output}"
+        );
+        crate::resolve::parse(std::path::Path::new("t.toml"), &text, ".".into()).unwrap()
+    }
+
+    #[test]
+    fn a_column_with_an_error_column_gets_error_bars_in_every_record_figure() {
+        // records out of x order, one without an error (null): the errors follow their points
+        let records = vec![
+            rec(3.0, &[("delta_c", Some(120.0)), ("delta_c_error", Some(3.0))]),
+            rec(1.0, &[("delta_c", Some(100.0)), ("delta_c_error", Some(2.0))]),
+            rec(2.0, &[("delta_c", Some(110.0)), ("delta_c_error", None)]),
+        ];
+        let with_ratio: Vec<Record> = records
+            .iter()
+            .map(|r| {
+                let mut r = r.clone();
+                r.set("radius_ratio", Scalar::num(0.5));
+                r
+            })
+            .collect();
+        let want = Some(vec![Some(2.0), None, Some(3.0)]);
+        // figure = "delta-c": the Δ_c panel has bars, the radius panel (no error column) none
+        let figs = panels(&beta_run("top_hat = false"), &with_ratio, &[])
+            .unwrap()
+            .unwrap();
+        assert_eq!(figs[1].series[0].points[0], (1.0, 100.0));
+        assert_eq!(figs[1].series[0].errors, want);
+        assert_eq!(figs[0].series[0].errors, None);
+        // figure = "columns"
+        let loaded = beta_run("figure = \"columns\"\npanels = [[\"beta\", \"delta_c\"]]");
+        let figs = panels(&loaded, &records, &[]).unwrap().unwrap();
+        assert_eq!(figs[0].series[0].errors, want);
+        // figure = "bands": the mean's errors
+        let bands: Vec<Record> = records
+            .iter()
+            .map(|r| {
+                let mut r = r.clone();
+                r.set("delta_c_sigma", Scalar::num(1.0));
+                r
+            })
+            .collect();
+        let loaded = beta_run(
+            "figure = \"bands\"\npanels = [[\"beta\", \"delta_c\", \"delta_c_sigma\"]]",
+        );
+        let p = bands_panel(&loaded, &bands, "beta", "delta_c", "delta_c_sigma", false, false);
+        assert_eq!(p.series[1].errors, want);
+        // and the figure draws
+        let dir = std::env::temp_dir().join(format!("deltac-errbars-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let files = crate::plot::render(&dir.join("f"), "Δ_{c} ± error", &figs).unwrap();
+        assert!(files.iter().all(|f| f.is_file()));
+        std::fs::remove_dir_all(&dir).unwrap();
     }
 
     #[test]

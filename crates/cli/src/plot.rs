@@ -468,8 +468,9 @@ fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
         .map(|f| f * unit)
         .find(|s| span / s <= 10.0)
         .unwrap_or(unit);
-    let first = (lo / step).ceil() as i64;
-    let last = (hi / step).floor() as i64;
+    // (an end at rounding distance from a tick keeps it)
+    let first = (lo / step - 1e-9).ceil() as i64;
+    let last = (hi / step + 1e-9).floor() as i64;
     (first..=last).map(|k| k as f64 * step).collect()
 }
 
@@ -935,6 +936,49 @@ mod tests {
         for p in pieces.iter().flatten() {
             assert!(p.0 >= 0.0 && p.0 <= 1.0 && p.1 >= 0.0 && p.1 <= 1.0);
         }
+    }
+
+    #[test]
+    fn error_bars_are_capped_inside_the_box_and_cut_at_its_edges() {
+        let to_px = |(x, y): (f64, f64)| {
+            (
+                (x * 100.0).round() as i32,
+                ((1.0 - y) * 100.0).round() as i32,
+            )
+        };
+        // 0.2 … 0.6 at x = 0.5: the bar and a cap at each end
+        let s = error_bars(&[(0.5, 0.2, 0.6)], BOX, &to_px, 3);
+        assert_eq!(
+            s,
+            vec![
+                vec![(50, 80), (50, 40)],
+                vec![(47, 80), (53, 80)],
+                vec![(47, 40), (53, 40)]
+            ]
+        );
+        // from −∞ (y − error ≤ 0 on a log axis) through the top: cut at both edges, no caps
+        let s = error_bars(&[(0.5, f64::NEG_INFINITY, 1.5)], BOX, &to_px, 3);
+        assert_eq!(s, vec![vec![(50, 100), (50, 0)]]);
+        // a log axis: y ± e with y − e ≤ 0 has its lower end at −∞
+        let series = Series {
+            points: vec![(1.0, 10.0), (2.0, 1.0)],
+            errors: Some(vec![Some(2.0), Some(2.0)]),
+            ..Series::default()
+        };
+        let bars = prepare(&series, false, true).bars;
+        assert_eq!(bars[0], (1.0, 8_f64.log10(), 12_f64.log10()));
+        assert_eq!(bars[1], (2.0, f64::NEG_INFINITY, 3_f64.log10()));
+    }
+
+    #[test]
+    fn nice_ticks_are_round_and_inside() {
+        assert_eq!(nice_ticks(0.3, 20.7), vec![5.0, 10.0, 15.0, 20.0]);
+        // a span of 0.4: steps of 0.05 (eight ticks), not 0.01
+        let t: Vec<i64> = nice_ticks(-0.05, 0.35)
+            .iter()
+            .map(|v| (v * 100.0).round() as i64)
+            .collect();
+        assert_eq!(t, vec![-5, 0, 5, 10, 15, 20, 25, 30, 35]);
     }
 
     #[test]
