@@ -125,6 +125,14 @@ enum Command {
         /// prints an estimate of the running time first.
         #[arg(long)]
         paper_resolution: bool,
+        /// Run only points K, K+N, … of the shell-code run files (point files only; 0 ≤ K < N);
+        /// then `reproduce --collect` with the same flags draws everything.
+        #[arg(long, value_name = "K/N", conflicts_with = "collect")]
+        shard: Option<String>,
+        /// Merge the shell-code run files' shards, run the others, draw every figure and
+        /// write index.html.
+        #[arg(long)]
+        collect: bool,
         #[command(flatten)]
         common: Common,
     },
@@ -191,11 +199,27 @@ fn real_main() -> Result<(), CliError> {
             only,
             resume,
             paper_resolution,
+            shard,
+            collect,
             common,
         } => {
             let runs = runs.unwrap_or_else(reproduce::default_runs_dir);
-            let opts = common_opts(&common)?;
-            reproduce::reproduce(&runs, &out, &only, resume, paper_resolution, &opts)
+            let mut opts = common_opts(&common)?;
+            let shells = match (&shard, collect) {
+                (Some(s), _) => {
+                    opts.shard = Shard::parse(s)?;
+                    reproduce::ShellRuns::Shard
+                }
+                (None, true) => reproduce::ShellRuns::Collect,
+                (None, false) => reproduce::ShellRuns::Whole,
+            };
+            let r = reproduce::Reproduce {
+                only: &only,
+                resume,
+                paper: paper_resolution,
+                shells,
+            };
+            reproduce::reproduce(&runs, &out, &r, &opts)
         }
     }
 }

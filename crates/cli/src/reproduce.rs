@@ -6,6 +6,7 @@ use std::time::Instant;
 
 use crate::atomic::write_atomic;
 use crate::error::CliError;
+use crate::points::Shard;
 use crate::resolve::{self, Loaded};
 use crate::run::{self, RunOptions};
 use crate::schema::OneOrMany;
@@ -108,19 +109,60 @@ fn resolution(loaded: &Loaded, opts: &RunOptions) -> String {
     )
 }
 
+/// How `reproduce` runs the shell-code run files.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ShellRuns {
+    /// Whole, like the others.
+    Whole,
+    /// Only this shard of each (`opts.shard`, as `deltac run --shard`): point files only; the
+    /// other run files, the figures and the index wait for [`ShellRuns::Collect`].
+    Shard,
+    /// Merge the shards' point files (`deltac collect`), run the other run files, draw
+    /// everything and write the index.
+    Collect,
+}
+
+/// What `deltac reproduce` was asked for.
+#[derive(Debug, Clone, Copy)]
+pub struct Reproduce<'a> {
+    /// Only these run files (stems; empty: all).
+    pub only: &'a [String],
+    /// Keep earlier point files.
+    pub resume: bool,
+    /// The shell-code run files at the paper's resolution.
+    pub paper: bool,
+    /// Whole, one shard, or collected from shards.
+    pub shells: ShellRuns,
+}
+
 /// Run every paper run file into `out/<name>/`, copy each figure and table to `out/`, and
 /// write `out/index.html`. Failing runs are listed in the index; the command then fails.
-/// Without `resume`, each run's earlier point files are removed first. With `paper`, the
-/// shell-code run files run at the paper's resolution (an estimate of the time is printed
-/// first); every shell-code figure's title says at which resolution it was made.
+/// Without `resume`, each run's earlier point files are removed first (never by a shard,
+/// whose directory other shards share). With `paper`, the shell-code run files run at the
+/// paper's resolution (an estimate of the time is printed first); every shell-code figure's
+/// title says at which resolution it was made. `shells` says whether the shell-code run files
+/// run whole, as one shard, or are collected from their shards.
 pub fn reproduce(
     runs: &Path,
     out: &Path,
-    only: &[String],
-    resume: bool,
-    paper: bool,
+    what: &Reproduce,
     opts: &RunOptions,
 ) -> Result<(), CliError> {
+    let Reproduce {
+        only,
+        resume,
+        paper,
+        shells,
+    } = *what;
+    if (shells == ShellRuns::Shard) == (opts.shard == Shard::WHOLE) {
+        return Err(CliError::Argument {
+            flag: "--shard",
+            value: format!("{}/{}", opts.shard.index, opts.shard.count),
+            allowed: "a shard K/N with N ≥ 2 runs the shell-code run files' points only; \
+                      without --shard, run whole or --collect"
+                .to_string(),
+        });
+    }
     let files = run_files(runs, only)?;
     if files.is_empty() {
         return Err(CliError::output(
@@ -136,27 +178,38 @@ pub fn reproduce(
         }
         all.push(loaded);
     }
-    if paper {
+    if paper && shells != ShellRuns::Collect {
         let mut points = 0;
         for l in all.iter().filter(|l| uses_shells(l)) {
-            points += run::plan(l, opts.overrides)?.len();
+            let n = run::plan(l, opts.overrides)?.len();
+            points += (0..n).filter(|&j| opts.shard.owns(j)).count();
         }
         let cores = opts
             .threads
             .unwrap_or_else(rayon::current_num_threads)
             .max(1);
         let minutes = points as f64 * PAPER_SECONDS_PER_POINT / cores as f64 / 60.0;
+        let shard = if opts.shard == Shard::WHOLE {
+            String::new()
+        } else {
+            format!(" in shard {}/{}", opts.shard.index, opts.shard.count)
+        };
         eprintln!(
             "deltac: paper resolution ({PAPER_SHELLS} shells, safety {PAPER_SAFETY:e}): \
-             {points} shell-code point(s) on {cores} thread(s), about {minutes:.0} min \
-             (--only to choose run files; --resume continues an interrupted run)"
+             {points} shell-code point(s){shard} on {cores} thread(s), about {minutes:.0} min \
+             (--only to choose run files; --resume continues an interrupted run; \
+             --shard K/N, then --collect, spreads it over machines)"
         );
     }
     let started = Instant::now();
     let mut entries = Vec::new();
     for (file, mut loaded) in files.iter().zip(all) {
         let name = run::stem(file);
-        if uses_shells(&loaded) {
+        let shell_run = uses_shells(&loaded);
+        if shells == ShellRuns::Shard && !shell_run {
+            continue;
+        }
+        if shell_run {
             let res = resolution(&loaded, opts);
             let out = &mut loaded.run.output;
             out.title = Some(format!("{} [{res}]", out.title.clone().unwrap_or_default()));
@@ -164,11 +217,22 @@ pub fn reproduce(
         let t0 = Instant::now();
         let mut o = opts.clone();
         o.out = Some(out.join(&name));
-        let points = out.join(&name).join("points");
-        if !resume && points.is_dir() {
+        let dir = out.join(&name);
+        let points = dir.join("points");
+        let collect = shell_run && shells == ShellRuns::Collect;
+        if !resume && shells == ShellRuns::Whole && points.is_dir() {
             std::fs::remove_dir_all(&points).map_err(|e| CliError::output(&points, e))?;
         }
-        let result = run::run_loaded(&loaded, &o);
+        if !shell_run {
+            o.shard = Shard::WHOLE;
+        }
+        // (points, evaluated now, complete, figure files)
+        let result = if collect {
+            run::collect(&dir, true)
+                .and_then(|figures| Ok((run::plan(&loaded, opts.overrides)?.len(), 0, true, figures)))
+        } else {
+            run::run_loaded(&loaded, &o).map(|s| (s.total, s.evaluated, s.complete, s.figures))
+        };
         let seconds = t0.elapsed().as_secs_f64();
         let mut entry = Entry {
             name: name.clone(),
@@ -186,9 +250,9 @@ pub fn reproduce(
             error: None,
         };
         match result {
-            Ok(summary) => {
-                entry.points = summary.total;
-                for f in &summary.figures {
+            Ok((total, evaluated, complete, figures)) => {
+                entry.points = total;
+                for f in &figures {
                     let Some(fname) = f.file_name() else { continue };
                     let dest = out.join(fname);
                     let bytes = std::fs::read(f).map_err(|e| CliError::output(f, e))?;
@@ -198,10 +262,14 @@ pub fn reproduce(
                     }
                     entry.files.push(PathBuf::from(fname));
                 }
-                eprintln!(
-                    "deltac: {name}: {} point(s) in {seconds:.1} s",
-                    summary.total
-                );
+                if complete {
+                    eprintln!("deltac: {name}: {total} point(s) in {seconds:.1} s");
+                } else {
+                    eprintln!(
+                        "deltac: {name}: shard {}/{}: {evaluated} of {total} point(s) in {seconds:.1} s",
+                        opts.shard.index, opts.shard.count
+                    );
+                }
             }
             Err(e) => {
                 eprintln!("deltac: {name}: FAILED: {e}");
@@ -211,6 +279,14 @@ pub fn reproduce(
         entries.push(entry);
     }
     let total = started.elapsed().as_secs_f64();
+    if shells == ShellRuns::Shard {
+        eprintln!(
+            "deltac: shard {}/{} done in {total:.1} s; when every shard is, run `deltac reproduce \
+             --collect` with the same --out and flags",
+            opts.shard.index, opts.shard.count
+        );
+        return failures(out, &entries);
+    }
     write_atomic(
         &out.join("index.html"),
         index_html(&entries, total).as_bytes(),
@@ -220,6 +296,11 @@ pub fn reproduce(
         entries.len(),
         out.join("index.html").display()
     );
+    failures(out, &entries)
+}
+
+/// Err naming the failed run files, if any.
+fn failures(out: &Path, entries: &[Entry]) -> Result<(), CliError> {
     let failed: Vec<&str> = entries
         .iter()
         .filter(|e| e.error.is_some())
@@ -270,7 +351,12 @@ fn index_html(entries: &[Entry], total: f64) -> String {
     }
     h.push_str("</table>\n");
     for e in entries {
-        let _ = writeln!(h, "<figure id=\"{}\"><h2>{}</h2>", e.name, escape(&e.title));
+        let _ = writeln!(
+            h,
+            "<figure id=\"{}\"><h2>{}</h2>",
+            e.name,
+            crate::markup::html(&e.title)
+        );
         if let Some(err) = &e.error {
             let _ = writeln!(h, "<p class=\"err\">failed: {}</p>", escape(err));
         }
@@ -325,6 +411,5 @@ The corrected form has the accuracy the paper claims (~0.25% near z<sub>c</sub> 
 <li><b>The BBKS fit to θ (BBKS eq. 6.14) is quoted as 1% accurate for 0.4 &lt; γ &lt; 0.7, 1 &lt; γν &lt; 3.</b> Against the exact integral ratio of App. B it is within 0.78% for γν ≤ 2 but reaches 2.58% at the corner γ → 0.4, γν → 3 (both θ values confirmed by 25-digit quadrature), and 5% outside the range (γ = 0.7, γν = 6). We use the exact ratio. Evidence: <code>crates/peaks/tests/statistics.rs</code> (<code>bbks_fit_inside_its_stated_range</code>, <code>theta_outside_fit_range_and_asymptote</code>); fig_nu_theta, tab_nu_table.</li>
 <li><b>fig:results_realistic.</b> As in the paper, the top-hat line is left out ("it goes significantly above 120"); we run to z<sub>c</sub> = 10 on a grid dense below z<sub>c</sub> = 2, where the curves bend. Evidence: fig_results_realistic.</li>
 <li><b>fig:density_profiles_gen's lower panels</b> compare the two smoothing scales of the 10<sup>9</sup> M<sub>⊙</sub>/h halo at z<sub>c</sub> = 0 and at z<sub>c</sub> = 10, one panel each; they are a second run file here, fig_density_profiles_gen_lower.</li>
-<li><b>fig:ke_u_v_beta</b> is one panel with two x axes in the paper; ours has two panels with the caption's line styles.</li>
 </ol></section>
 "#;
