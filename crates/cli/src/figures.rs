@@ -361,6 +361,17 @@ mod tests {
                 .unwrap()
                 .expect("a figure");
             assert!(!panels.is_empty(), "{name}: no panels");
+            // every character of every title, axis label and legend is in the embedded fonts
+            let mut texts = vec![loaded.run.output.title.clone().unwrap_or_default()];
+            for p in &panels {
+                texts.extend([p.title.clone(), p.x_label.clone(), p.y_label.clone()]);
+                texts.extend(p.top_x.iter().map(|t| t.label.clone()));
+                texts.extend(p.series.iter().map(|s| s.label.clone()));
+            }
+            for t in &texts {
+                let missing = crate::markup::missing(t);
+                assert!(missing.is_empty(), "{name}: no glyph for {missing:?} in {t:?}");
+            }
             for (k, p) in panels.iter().enumerate() {
                 assert!(
                     p.series.iter().any(|s| s.points.len() >= 2),

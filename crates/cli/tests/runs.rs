@@ -218,6 +218,41 @@ fn fig_ke_u_v_beta() {
 }
 
 #[test]
+fn fig_ke_u_v_beta_is_one_panel_with_two_x_axes() {
+    // the paper's one panel: 𝒦_ta (solid) and 𝒰_ta (dotted) against β below, 𝒰_vir (dashed)
+    // and 𝒰^Λ_vir (dot-dashed) against c on the top axis
+    let (rows, panels) = run_with_panels("fig_ke_u_v_beta");
+    assert_eq!(panels.len(), 1);
+    let p = &panels[0];
+    let top = p.top_x.as_ref().expect("a top axis");
+    assert!(top.label.contains("concentration") && p.x_label.contains("β"));
+    let want = [
+        ("𝒦_{ta}", Dash::Solid, false, "k_ta", "beta"),
+        ("𝒰_{ta}", Dash::Dotted, false, "u_ta", "beta"),
+        ("𝒰_{vir}, against c (top axis)", Dash::Dashed, true, "u_vir", "concentration"),
+        (
+            "𝒰^{Λ}_{vir}, against c (top axis)",
+            Dash::DotDashed,
+            true,
+            "u_vir_lambda",
+            "concentration",
+        ),
+    ];
+    assert_eq!(p.series.len(), want.len());
+    for (label, dash, on_top, y, x) in want {
+        let s = series(p, label);
+        assert_eq!((s.dash, s.top), (dash, on_top), "{label}");
+        // every point of the run, at its own abscissa
+        assert_eq!(s.points.len(), rows.len(), "{label}");
+        for r in &rows {
+            // results.csv writes shortest round-trip numbers: the same f64s
+            let point = s.points.iter().find(|p| p.0 == num(r, x)).map(|p| p.1);
+            assert_eq!(point, Some(num(r, y)), "{label} at {x} = {}", num(r, x));
+        }
+    }
+}
+
+#[test]
 fn fig_delta_c_v_beta() {
     let rows = run_and_read("fig_delta_c_v_beta");
     assert_eq!(
@@ -244,6 +279,18 @@ fn fig_delta_c_v_beta_draws_delta_c_on_a_log_axis() {
     let (_, panels) = run_with_panels("fig_delta_c_v_beta");
     assert_eq!(panels.len(), 2);
     assert!(!panels[0].log_y && panels[1].log_y);
+    // the caption's styles: 𝒰_vir = 1 (the uniform final sphere) blue dotted, NFW solid, the
+    // standard top-hat black dashed; four NFW lines, one each
+    for p in &panels {
+        let uniform = series(p, "final = top-hat");
+        assert_eq!((uniform.dash, uniform.color), (Dash::Dotted, Some(0)));
+        for c in [1, 5, 10, 20] {
+            assert_eq!(series(p, &format!("final = nfw, c = {c}")).dash, Dash::Solid);
+        }
+        let th = series(p, "standard top-hat");
+        assert_eq!((th.dash, th.color), (Dash::Dashed, None));
+        assert_eq!(p.series.len(), 6);
+    }
     let ys: Vec<f64> = panels[1]
         .series
         .iter()
