@@ -21,10 +21,7 @@ pub const CRITICAL_AS_MEAN: &str = "Δ_{c}(critical) used as Δ_{mean} (thin das
 fn panel_key(panel_by: &[String], rec: &Record) -> String {
     panel_by
         .iter()
-        .map(|k| {
-            let v = crate::markup::escape(&pretty(rec.get(k)));
-            format!("{} = {v}", short(k))
-        })
+        .map(|k| format!("{} = {}", short(k), pretty(rec.get(k))))
         .collect::<Vec<_>>()
         .join(", ")
 }

@@ -164,6 +164,9 @@ pub fn panels(
         FigureKind::Columns => {
             let spec = out.panels.clone().unwrap_or_default();
             let styles = dashes(loaded);
+            // `output.dashes` are the y columns' patterns when a panel has several, else
+            // those of the lines (the values of the first varying column, as elsewhere)
+            let per_column = spec.iter().any(|c| c.len() > 2);
             let mut k = 0;
             let mut panels: Vec<Panel> = Vec::new();
             for (x, ys) in spec.iter().filter_map(|cols| cols.split_first()) {
@@ -176,7 +179,8 @@ pub fn panels(
                         // the y columns' patterns: `output.dashes` in panel order, else
                         // solid, dashed, dotted within each panel
                         let dash = match styles.get(k) {
-                            Some(d) => Some(*d),
+                            Some(d) if per_column => Some(*d),
+                            Some(_) => None,
                             None if ys.len() > 1 => {
                                 Some([Dash::Solid, Dash::Dashed, Dash::Dotted][i % 3])
                             }

@@ -110,14 +110,26 @@ pub(crate) fn others_than(loaded: &Loaded, records: &[Record], x: &str) -> Vec<S
         .collect()
 }
 
-/// A number for a legend: plain when moderate, else in exponent form.
+/// A value for a legend or panel title, in [`markup`](crate::markup): a number plain when
+/// moderate, else as a power of ten (10^{15}, 2.5·10^{-3}); text verbatim.
 pub(crate) fn pretty(v: &crate::output::Scalar) -> String {
     match v {
         crate::output::Scalar::Num(x) if *x != 0.0 && (x.abs() >= 1e4 || x.abs() < 1e-2) => {
-            format!("{x:e}")
+            power_of_ten(*x)
         }
         crate::output::Scalar::Num(x) => format!("{x}"),
-        other => other.csv(),
+        other => crate::markup::escape(&other.csv()),
+    }
+}
+
+/// `x` as m·10^{e} in markup (just 10^{e} when m = 1), m with the digits `{:e}` gives.
+pub fn power_of_ten(x: f64) -> String {
+    let s = format!("{x:e}");
+    let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+    match m {
+        "1" => format!("10^{{{e}}}"),
+        "-1" => format!("−10^{{{e}}}"),
+        m => format!("{m}·10^{{{e}}}"),
     }
 }
 
@@ -164,7 +176,7 @@ pub(crate) fn groups<'a>(
             .iter()
             .zip(&values)
             .filter(|(_, v)| !v.is_empty())
-            .map(|(k, v)| format!("{} = {}", short(k), crate::markup::escape(v)))
+            .map(|(k, v)| format!("{} = {v}", short(k)))
             .collect::<Vec<_>>()
             .join(", ");
         let idx: Vec<usize> = (0..keys.len())

@@ -199,6 +199,23 @@ fn advance(text: &str, font: usize, size: f64) -> f64 {
     f64::from(w)
 }
 
+/// A combining diacritical mark (U+0300 … U+036F), drawn over the character before it.
+fn is_combining(c: char) -> bool {
+    ('\u{300}'..='\u{36f}').contains(&c)
+}
+
+/// How far the top of `c` (font `font`, at `size`) is above that of x: the fonts place their
+/// combining marks for x-height letters, so a mark over a taller one (the macron of δ̄) is
+/// raised by this much.
+fn above_x_height(c: char, font: usize, size: f64) -> f64 {
+    let f = &FONTS[font];
+    let top = |c: char| {
+        let g = f.glyph_id(c).with_scale(size as f32);
+        f.outline_glyph(g).map_or(0.0, |o| -f64::from(o.px_bounds().min.y))
+    };
+    (top(c) - top('x')).max(0.0)
+}
+
 /// The label `s` set at `size`: its runs and total width.
 pub fn layout(s: &str, size: f64) -> (Vec<Run>, f64) {
     let mut runs = Vec::new();
@@ -217,18 +234,32 @@ pub fn layout(s: &str, size: f64) -> (Vec<Run>, f64) {
         };
         let start = stack.map_or(x, |(s, _)| s);
         let mut at = start;
-        // split into runs by font (a glyph neither has is drawn, visibly wrong, in the main one)
+        // split into runs by font (a glyph neither has is drawn, visibly wrong, in the main
+        // one); a combining mark is a run of its own, over the character before it
         let mut chars = p.text.chars().peekable();
+        let mut prev: Option<char> = None;
         while let Some(c) = chars.next() {
             let font = font_of(c).unwrap_or(0);
+            if is_combining(c) {
+                let raise = prev.map_or(0.0, |b| above_x_height(b, font_of(b).unwrap_or(0), sz));
+                runs.push(Run {
+                    text: c.to_string(),
+                    font,
+                    size: sz,
+                    x: at,
+                    baseline: baseline - raise,
+                });
+                continue;
+            }
             let mut text = c.to_string();
             while let Some(&d) = chars.peek() {
-                if font_of(d).unwrap_or(0) != font {
+                if is_combining(d) || font_of(d).unwrap_or(0) != font {
                     break;
                 }
                 text.push(d);
                 chars.next();
             }
+            prev = text.chars().last();
             let w = advance(&text, font, sz);
             runs.push(Run {
                 text,
@@ -304,6 +335,19 @@ mod tests {
         let u = advance("U", 0, 20.0);
         let vir = advance("vir", 0, 14.0);
         assert!((w - (u + vir)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_macron_over_a_tall_letter_is_raised_over_it() {
+        // δ̄: the mark is its own run at δ's right edge (it has no advance and reaches back),
+        // raised by δ's height above x-height; over x it stays where the font puts it
+        let (runs, w) = layout("δ\u{304}x\u{304}", 20.0);
+        assert_eq!(runs.len(), 4);
+        let delta = advance("δ", 0, 20.0);
+        assert_eq!((runs[1].text.as_str(), runs[1].x), ("\u{304}", delta));
+        assert!(runs[1].baseline < -2.0, "raised: {}", runs[1].baseline);
+        assert_eq!(runs[3].baseline, 0.0);
+        assert!((w - delta - advance("x", 0, 20.0)).abs() < 1e-9);
     }
 
     #[test]

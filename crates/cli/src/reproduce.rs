@@ -100,11 +100,11 @@ fn resolution(loaded: &Loaded, opts: &RunOptions) -> String {
     format!(
         "{} shells, safety {}{}",
         count.map_or_else(|| "default".into(), |n| n.to_string()),
-        safety.map_or_else(|| "default".into(), |v| format!("{v:e}")),
+        safety.map_or_else(|| "default".into(), crate::legend::power_of_ten),
         if paper {
             " (the paper's resolution)"
         } else {
-            " (reduced; the paper: 10000 shells, safety 1e-4)"
+            " (reduced; the paper: 10000 shells, safety 10^{-4})"
         }
     )
 }

@@ -62,7 +62,10 @@ fn sharded_paper_resolution_collects_to_the_whole_runs_bytes() {
     }
     // the figures say their resolution
     let index = std::fs::read_to_string(dir.join("sharded/index.html")).unwrap();
-    assert!(index.contains("100 shells, safety 1e-2 (reduced"), "{index}");
+    assert!(
+        index.contains("100 shells, safety 10<sup>-2</sup> (reduced"),
+        "{index}"
+    );
     // a shard of one, or a shard with --collect, is refused
     assert!(!deltac(&args(sharded, &["--shard", "0/1"])).status.success());
     let both = deltac(&args(sharded, &["--shard", "0/2", "--collect"]));

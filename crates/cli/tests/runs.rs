@@ -321,6 +321,20 @@ fn fig_d_max_v_zc() {
 }
 
 #[test]
+fn fig_d_max_v_zc_draws_e_ds_dashed() {
+    // the caption: ΛCDM solid, E-dS dashed; one line each over all 23 redshifts
+    let (_, panels) = run_with_panels("fig_d_max_v_zc");
+    assert_eq!(panels.len(), 1);
+    for (label, dash) in [
+        ("cosmology = wmap7", Dash::Solid),
+        ("cosmology = eds", Dash::Dashed),
+    ] {
+        let s = series(&panels[0], label);
+        assert_eq!((s.dash, s.points.len()), (dash, 23), "{label}");
+    }
+}
+
+#[test]
 fn fig_y_z_mapping_gen() {
     let rows = run_and_read("fig_y_z_mapping_gen");
     assert_eq!(rows.len(), 15);
@@ -421,15 +435,15 @@ fn fig_density_profiles_gen() {
         assert_eq!(num(r, "smoothing_mass_msun_h"), mf);
         assert_eq!(num(r, "z_c"), 0.0);
     }
-    let masses: Vec<String> = ["1e15", "1e13", "1e11"]
+    let masses: Vec<String> = ["10^{15}", "10^{13}", "10^{11}"]
         .iter()
         .map(|m| format!("M = {m}"))
         .collect();
     assert_eq!(
         titles_and_labels(&panels),
         vec![
-            ("M_f/M = 1e-4".to_string(), masses.clone()),
-            ("M_f/M = 1e-6".to_string(), masses)
+            ("M_{f}/M = 10^{-4}".to_string(), masses.clone()),
+            ("M_{f}/M = 10^{-6}".to_string(), masses)
         ]
     );
 }
@@ -444,7 +458,7 @@ fn fig_density_profiles_gen_lower() {
         assert_eq!(num(r, "mass_msun_h"), 1e9);
         assert!(num(r, "central_ratio") > num(r, "central_ratio_max"));
     }
-    let smoothing = vec!["M_f = 1e5".to_string(), "M_f = 1000".to_string()];
+    let smoothing = vec!["M_{f} = 10^{5}".to_string(), "M_{f} = 1000".to_string()];
     assert_eq!(
         titles_and_labels(&panels),
         vec![
