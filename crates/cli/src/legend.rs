@@ -122,13 +122,14 @@ pub(crate) fn pretty(v: &crate::output::Scalar) -> String {
     }
 }
 
-/// `x` as m·10^{e} in markup (just 10^{e} when m = 1), m with the digits `{:e}` gives.
+/// `x` as m·10^{e} in markup (just 10^{e} when m = 1), m with the digits `{:e}` gives, a
+/// negative exponent with a minus sign (−).
 pub fn power_of_ten(x: f64) -> String {
-    let s = format!("{x:e}");
+    let s = format!("{x:e}").replace('-', "−");
     let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
     match m {
         "1" => format!("10^{{{e}}}"),
-        "-1" => format!("−10^{{{e}}}"),
+        "−1" => format!("−10^{{{e}}}"),
         m => format!("{m}·10^{{{e}}}"),
     }
 }

@@ -172,7 +172,14 @@ pub struct Run {
     pub x: f64,
     /// Baseline (positive: below the label's).
     pub baseline: f64,
+    /// Not text but a bar of this length at height `baseline` (a macron or overline, drawn
+    /// as a line: fonts place those marks for x-height letters, and the backends disagree on
+    /// where a lone combining mark goes).
+    pub bar: Option<f64>,
 }
+
+/// Thickness of a [`Run::bar`], as a fraction of its size.
+pub const BAR_THICKNESS: f64 = 0.06;
 
 /// The family a run is drawn in.
 pub fn family(font: usize) -> &'static str {
@@ -199,21 +206,17 @@ fn advance(text: &str, font: usize, size: f64) -> f64 {
     f64::from(w)
 }
 
-/// A combining diacritical mark (U+0300 … U+036F), drawn over the character before it.
-fn is_combining(c: char) -> bool {
-    ('\u{300}'..='\u{36f}').contains(&c)
+/// A combining macron or overline (δ̄), drawn as a bar over the character before it.
+fn is_bar(c: char) -> bool {
+    matches!(c, '\u{304}' | '\u{305}')
 }
 
-/// How far the top of `c` (font `font`, at `size`) is above that of x: the fonts place their
-/// combining marks for x-height letters, so a mark over a taller one (the macron of δ̄) is
-/// raised by this much.
-fn above_x_height(c: char, font: usize, size: f64) -> f64 {
+/// Height of the top of `c` (font `font`, at `size`) above the baseline.
+fn glyph_top(c: char, font: usize, size: f64) -> f64 {
     let f = &FONTS[font];
-    let top = |c: char| {
-        let g = f.glyph_id(c).with_scale(size as f32);
-        f.outline_glyph(g).map_or(0.0, |o| -f64::from(o.px_bounds().min.y))
-    };
-    (top(c) - top('x')).max(0.0)
+    let g = f.glyph_id(c).with_scale(size as f32);
+    f.outline_glyph(g)
+        .map_or(0.0, |o| -f64::from(o.px_bounds().min.y))
 }
 
 /// The label `s` set at `size`: its runs and total width.
@@ -235,38 +238,44 @@ pub fn layout(s: &str, size: f64) -> (Vec<Run>, f64) {
         let start = stack.map_or(x, |(s, _)| s);
         let mut at = start;
         // split into runs by font (a glyph neither has is drawn, visibly wrong, in the main
-        // one); a combining mark is a run of its own, over the character before it
+        // one); a macron or overline is a bar over the character before it
         let mut chars = p.text.chars().peekable();
-        let mut prev: Option<char> = None;
+        // the last character set, its font and its left edge
+        let mut prev: Option<(char, usize, f64)> = None;
         while let Some(c) = chars.next() {
-            let font = font_of(c).unwrap_or(0);
-            if is_combining(c) {
-                let raise = prev.map_or(0.0, |b| above_x_height(b, font_of(b).unwrap_or(0), sz));
-                runs.push(Run {
-                    text: c.to_string(),
-                    font,
-                    size: sz,
-                    x: at,
-                    baseline: baseline - raise,
-                });
+            if is_bar(c) {
+                if let Some((b, font, left)) = prev {
+                    let adv = advance(&b.to_string(), font, sz);
+                    runs.push(Run {
+                        text: String::new(),
+                        font,
+                        size: sz,
+                        x: left + 0.1 * adv,
+                        baseline: baseline - glyph_top(b, font, sz) - 2.0 * BAR_THICKNESS * sz,
+                        bar: Some(0.8 * adv),
+                    });
+                }
                 continue;
             }
+            let font = font_of(c).unwrap_or(0);
             let mut text = c.to_string();
             while let Some(&d) = chars.peek() {
-                if is_combining(d) || font_of(d).unwrap_or(0) != font {
+                if is_bar(d) || font_of(d).unwrap_or(0) != font {
                     break;
                 }
                 text.push(d);
                 chars.next();
             }
-            prev = text.chars().last();
             let w = advance(&text, font, sz);
+            let last = text.chars().last().unwrap_or(c);
+            prev = Some((last, font, at + w - advance(&last.to_string(), font, sz)));
             runs.push(Run {
                 text,
                 font,
                 size: sz,
                 x: at,
                 baseline,
+                bar: None,
             });
             at += w;
         }
@@ -338,16 +347,19 @@ mod tests {
     }
 
     #[test]
-    fn a_macron_over_a_tall_letter_is_raised_over_it() {
-        // δ̄: the mark is its own run at δ's right edge (it has no advance and reaches back),
-        // raised by δ's height above x-height; over x it stays where the font puts it
+    fn a_macron_is_a_bar_just_over_its_letter() {
+        // δ̄x̄: a bar over the middle 80% of each letter, two thicknesses above its top (δ is
+        // taller than x: its bar is higher); the bars take no width
         let (runs, w) = layout("δ\u{304}x\u{304}", 20.0);
-        assert_eq!(runs.len(), 4);
-        let delta = advance("δ", 0, 20.0);
-        assert_eq!((runs[1].text.as_str(), runs[1].x), ("\u{304}", delta));
-        assert!(runs[1].baseline < -2.0, "raised: {}", runs[1].baseline);
-        assert_eq!(runs[3].baseline, 0.0);
-        assert!((w - delta - advance("x", 0, 20.0)).abs() < 1e-9);
+        let bars: Vec<&Run> = runs.iter().filter(|r| r.bar.is_some()).collect();
+        assert_eq!((runs.len(), bars.len()), (4, 2));
+        let (d, x) = (advance("δ", 0, 20.0), advance("x", 0, 20.0));
+        assert!((bars[0].x - 0.1 * d).abs() < 1e-9 && bars[0].bar == Some(0.8 * d));
+        assert!((bars[1].x - (d + 0.1 * x)).abs() < 1e-9);
+        let gap = 2.0 * BAR_THICKNESS * 20.0;
+        assert!((bars[0].baseline + glyph_top('δ', 0, 20.0) + gap).abs() < 1e-9);
+        assert!(bars[0].baseline < bars[1].baseline - 2.0, "δ's bar is higher");
+        assert!((w - d - x).abs() < 1e-9);
     }
 
     #[test]

@@ -268,6 +268,19 @@ fn label<DB: DrawingBackend>(
             MIDDLE_TO_BASELINE * size + r.baseline - r.size / 2.0,
         );
         let (dx, dy) = if vertical { (v, -u) } else { (u, v) };
+        if let Some(len) = r.bar {
+            // a bar from (u, baseline) along the text
+            let y = r.baseline + MIDDLE_TO_BASELINE * size;
+            let at_px = |t: f64| {
+                let (du, dv) = (start + r.x + t, y);
+                let (dx, dy) = if vertical { (dv, -du) } else { (du, dv) };
+                (at.0 + dx.round() as i32, at.1 + dy.round() as i32)
+            };
+            let width = (markup::BAR_THICKNESS * r.size).round().max(1.0) as u32;
+            let style = ShapeStyle::from(BLACK).stroke_width(width);
+            area.draw(&PathElement::new([at_px(0.0), at_px(len)], style))?;
+            continue;
+        }
         let mut style = TextStyle::from((markup::family(r.font), r.size).into_font())
             .pos(Pos::new(HPos::Left, VPos::Top));
         if vertical {

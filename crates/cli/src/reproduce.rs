@@ -104,7 +104,7 @@ fn resolution(loaded: &Loaded, opts: &RunOptions) -> String {
         if paper {
             " (the paper's resolution)"
         } else {
-            " (reduced; the paper: 10000 shells, safety 10^{-4})"
+            " (reduced; the paper: 10000 shells, safety 10^{−4})"
         }
     )
 }

@@ -63,7 +63,7 @@ fn sharded_paper_resolution_collects_to_the_whole_runs_bytes() {
     // the figures say their resolution
     let index = std::fs::read_to_string(dir.join("sharded/index.html")).unwrap();
     assert!(
-        index.contains("100 shells, safety 10<sup>-2</sup> (reduced"),
+        index.contains("100 shells, safety 10<sup>−2</sup> (reduced"),
         "{index}"
     );
     // a shard of one, or a shard with --collect, is refused

@@ -442,8 +442,8 @@ fn fig_density_profiles_gen() {
     assert_eq!(
         titles_and_labels(&panels),
         vec![
-            ("M_{f}/M = 10^{-4}".to_string(), masses.clone()),
-            ("M_{f}/M = 10^{-6}".to_string(), masses)
+            ("M_{f}/M = 10^{−4}".to_string(), masses.clone()),
+            ("M_{f}/M = 10^{−6}".to_string(), masses)
         ]
     );
 }
