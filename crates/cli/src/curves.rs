@@ -226,13 +226,19 @@ fn blank_panels(kind: FigureKind, n: usize, title: &str) -> Vec<Panel> {
             "initial radius x = r_{i}/R_{i}",
             "δ̄_{i}(x)/δ̄_{i}(R_{i}) (solid), δ_{i}(x)/δ̄_{i}(R_{i}) (dashed)",
         )],
-        FigureKind::Mapping => &[("initial radius x = r_{i}/R_{i}", "turn-around radius y = r_{ta}/R_{ta}")],
+        FigureKind::Mapping => &[(
+            "initial radius x = r_{i}/R_{i}",
+            "turn-around radius y = r_{ta}/R_{ta}",
+        )],
         _ => &[
             (
                 "y = r/R_{ta}",
                 "squared velocity 𝓋^{2}_{ta} (eq:v\\_def; clipped near y = 1)",
             ),
-            ("y = r/R_{ta}", "density ϱ_{ta} / mean (clipped at the centre)"),
+            (
+                "y = r/R_{ta}",
+                "density ϱ_{ta} / mean (clipped at the centre)",
+            ),
             ("y = r/R_{ta}", "enclosed mass 𝓜_{ta}(y)/M"),
         ],
     };

@@ -374,7 +374,10 @@ mod tests {
             }
             for t in &texts {
                 let missing = crate::markup::missing(t);
-                assert!(missing.is_empty(), "{name}: no glyph for {missing:?} in {t:?}");
+                assert!(
+                    missing.is_empty(),
+                    "{name}: no glyph for {missing:?} in {t:?}"
+                );
             }
             for (k, p) in panels.iter().enumerate() {
                 assert!(
@@ -411,8 +414,14 @@ mod tests {
     fn a_column_with_an_error_column_gets_error_bars_in_every_record_figure() {
         // records out of x order, one without an error (null): the errors follow their points
         let records = vec![
-            rec(3.0, &[("delta_c", Some(120.0)), ("delta_c_error", Some(3.0))]),
-            rec(1.0, &[("delta_c", Some(100.0)), ("delta_c_error", Some(2.0))]),
+            rec(
+                3.0,
+                &[("delta_c", Some(120.0)), ("delta_c_error", Some(3.0))],
+            ),
+            rec(
+                1.0,
+                &[("delta_c", Some(100.0)), ("delta_c_error", Some(2.0))],
+            ),
             rec(2.0, &[("delta_c", Some(110.0)), ("delta_c_error", None)]),
         ];
         let with_ratio: Vec<Record> = records
@@ -444,10 +453,17 @@ mod tests {
                 r
             })
             .collect();
-        let loaded = beta_run(
-            "figure = \"bands\"\npanels = [[\"beta\", \"delta_c\", \"delta_c_sigma\"]]",
+        let loaded =
+            beta_run("figure = \"bands\"\npanels = [[\"beta\", \"delta_c\", \"delta_c_sigma\"]]");
+        let p = bands_panel(
+            &loaded,
+            &bands,
+            "beta",
+            "delta_c",
+            "delta_c_sigma",
+            false,
+            false,
         );
-        let p = bands_panel(&loaded, &bands, "beta", "delta_c", "delta_c_sigma", false, false);
         assert_eq!(p.series[1].errors, want);
         // and the figure draws
         let dir = std::env::temp_dir().join(format!("deltac-errbars-{}", std::process::id()));

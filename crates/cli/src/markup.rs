@@ -321,12 +321,13 @@ mod tests {
         );
         assert_eq!(
             parse("10^9 M⊙"),
-            vec![p("10", Level::Base), p("9", Level::Sup), p(" M⊙", Level::Base)]
+            vec![
+                p("10", Level::Base),
+                p("9", Level::Sup),
+                p(" M⊙", Level::Base)
+            ]
         );
-        assert_eq!(
-            parse("f_Δ"),
-            vec![p("f", Level::Base), p("Δ", Level::Sub)]
-        );
+        assert_eq!(parse("f_Δ"), vec![p("f", Level::Base), p("Δ", Level::Sub)]);
         // literal and lone marks stay text; an unclosed brace too
         assert_eq!(plain(r"mass\_msun a _ b ^{x"), "mass_msun a _ b ^{x");
         assert_eq!(html("Δ_c < 10^{-3}"), "Δ<sub>c</sub> &lt; 10<sup>-3</sup>");
@@ -358,7 +359,10 @@ mod tests {
         assert!((bars[1].x - (d + 0.1 * x)).abs() < 1e-9);
         let gap = 2.0 * BAR_THICKNESS * 20.0;
         assert!((bars[0].baseline + glyph_top('δ', 0, 20.0) + gap).abs() < 1e-9);
-        assert!(bars[0].baseline < bars[1].baseline - 2.0, "δ's bar is higher");
+        assert!(
+            bars[0].baseline < bars[1].baseline - 2.0,
+            "δ's bar is higher"
+        );
         assert!((w - d - x).abs() < 1e-9);
     }
 

@@ -233,7 +233,14 @@ fn draw_all<DB: DrawingBackend>(
         }
         let (top, body) = root.split_vertically(40 * scale);
         let at = (w as i32 / 2, 20 * scale as i32);
-        label(&top, title, f64::from(size * scale), at, HPos::Center, false)?;
+        label(
+            &top,
+            title,
+            f64::from(size * scale),
+            at,
+            HPos::Center,
+            false,
+        )?;
         body
     };
     for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
@@ -613,7 +620,10 @@ fn legend(series: &[Series], font_size: f64, scale: u32) -> Option<Legend> {
 fn crosses(prepared: &[Prepared], to_px: &dyn Fn((f64, f64)) -> (f64, f64), r: Rect) -> bool {
     let edges = prepared.iter().flat_map(|p| {
         let band = p.band.iter().flat_map(|(u, l)| [u.clone(), l.clone()]);
-        let bars = p.bars.iter().map(|&(x, lo, hi)| vec![(x, lo.max(-1e300)), (x, hi)]);
+        let bars = p
+            .bars
+            .iter()
+            .map(|&(x, lo, hi)| vec![(x, lo.max(-1e300)), (x, hi)]);
         p.runs.iter().cloned().chain(band).chain(bars)
     });
     for line in edges {
@@ -778,10 +788,14 @@ fn draw_panel<DB: DrawingBackend>(
         // the top axis: its line, outward ticks and their values
         let (right_x, tick_len) = (left + w as i32, 5 * s);
         area.draw(&PathElement::new([(left, top), (right_x, top)], axis_style))?;
-        let font = TextStyle::from(tick_style.into_font()).pos(Pos::new(HPos::Center, VPos::Bottom));
+        let font =
+            TextStyle::from(tick_style.into_font()).pos(Pos::new(HPos::Center, VPos::Bottom));
         for v in nice_ticks(a0, a1) {
             let x = left + ((v - a0) / (a1 - a0) * w).round() as i32;
-            area.draw(&PathElement::new([(x, top), (x, top - tick_len)], axis_style))?;
+            area.draw(&PathElement::new(
+                [(x, top), (x, top - tick_len)],
+                axis_style,
+            ))?;
             let at = (x, top - tick_len - 2 * s);
             area.draw(&Text::new(tick(v, a1 - a0), at, font.clone()))?;
         }
@@ -796,7 +810,14 @@ fn draw_panel<DB: DrawingBackend>(
     }
     if !p.title.is_empty() {
         let at = (mid_x, top - top_area - 16 * s);
-        label(area, &p.title, f64::from(18 * scale), at, HPos::Center, false)?;
+        label(
+            area,
+            &p.title,
+            f64::from(18 * scale),
+            at,
+            HPos::Center,
+            false,
+        )?;
     }
     let to_px = |(x, y): (f64, f64)| {
         (
@@ -920,7 +941,6 @@ fn draw_legend<DB: DrawingBackend>(
     }
     Ok(())
 }
-
 
 #[cfg(test)]
 mod tests {

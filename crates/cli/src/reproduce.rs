@@ -228,8 +228,9 @@ pub fn reproduce(
         }
         // (points, evaluated now, complete, figure files)
         let result = if collect {
-            run::collect(&dir, true)
-                .and_then(|figures| Ok((run::plan(&loaded, opts.overrides)?.len(), 0, true, figures)))
+            run::collect(&dir, true).and_then(|figures| {
+                Ok((run::plan(&loaded, opts.overrides)?.len(), 0, true, figures))
+            })
         } else {
             run::run_loaded(&loaded, &o).map(|s| (s.total, s.evaluated, s.complete, s.figures))
         };

@@ -229,7 +229,13 @@ fn fig_ke_u_v_beta_is_one_panel_with_two_x_axes() {
     let want = [
         ("𝒦_{ta}", Dash::Solid, false, "k_ta", "beta"),
         ("𝒰_{ta}", Dash::Dotted, false, "u_ta", "beta"),
-        ("𝒰_{vir}, against c (top axis)", Dash::Dashed, true, "u_vir", "concentration"),
+        (
+            "𝒰_{vir}, against c (top axis)",
+            Dash::Dashed,
+            true,
+            "u_vir",
+            "concentration",
+        ),
         (
             "𝒰^{Λ}_{vir}, against c (top axis)",
             Dash::DotDashed,
@@ -285,7 +291,10 @@ fn fig_delta_c_v_beta_draws_delta_c_on_a_log_axis() {
         let uniform = series(p, "final = top-hat");
         assert_eq!((uniform.dash, uniform.color), (Dash::Dotted, Some(0)));
         for c in [1, 5, 10, 20] {
-            assert_eq!(series(p, &format!("final = nfw, c = {c}")).dash, Dash::Solid);
+            assert_eq!(
+                series(p, &format!("final = nfw, c = {c}")).dash,
+                Dash::Solid
+            );
         }
         let th = series(p, "standard top-hat");
         assert_eq!((th.dash, th.color), (Dash::Dashed, None));
