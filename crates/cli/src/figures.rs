@@ -9,7 +9,7 @@ use crate::curves;
 use crate::error::CliError;
 use crate::legend::{axis_label, dash_of, dashes, groups, others_than, short, style, varying};
 use crate::output::Record;
-use crate::plot::{Dash, Panel, Series, TopAxis};
+use crate::plot::{Dash, Errors, Panel, Series, TopAxis};
 use crate::resolve::Loaded;
 use crate::schema::FigureKind;
 use crate::traces::Traces;
@@ -25,7 +25,7 @@ fn curve(rs: &[&Record], x: &str, y: &str) -> Vec<(f64, f64)> {
 
 /// The points (x, y) of `rs` in increasing x, and the errors of y from `<y>_error` when any
 /// record has one.
-fn with_errors(rs: &[&Record], x: &str, y: &str) -> (Vec<(f64, f64)>, Option<Vec<Option<f64>>>) {
+fn with_errors(rs: &[&Record], x: &str, y: &str) -> (Vec<(f64, f64)>, Option<Errors>) {
     let e = error_column(y);
     let mut pts: Vec<((f64, f64), Option<f64>)> = rs
         .iter()

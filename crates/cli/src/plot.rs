@@ -79,8 +79,11 @@ pub struct Series {
     pub top: bool,
     /// Absolute error of each point's y (same length as `points`; `None` where it has none):
     /// drawn as a vertical bar y ± error.
-    pub errors: Option<Vec<Option<f64>>>,
+    pub errors: Option<Errors>,
 }
+
+/// Absolute errors of a series' y values, one per point (`None`: that point has none).
+pub type Errors = Vec<Option<f64>>;
 
 impl Series {
     /// Stroke colour and width at `scale`.
