@@ -474,6 +474,16 @@ mod tests {
     }
 
     #[test]
+    fn a_top_x_that_is_no_column_is_refused_naming_the_key() {
+        let loaded =
+            beta_run("figure = \"columns\"\npanels = [[\"beta\", \"delta_c\"]]\ntop_x = \"conc\"");
+        let e = crate::output::check_output(&loaded)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("output.top_x") && e.contains("\"conc\""), "{e}");
+    }
+
+    #[test]
     fn every_sweepable_key_maps_to_an_input_column() {
         let mut run = RunFile::default();
         for (dotted, _) in run.axes() {

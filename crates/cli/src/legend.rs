@@ -251,3 +251,20 @@ pub(crate) fn style(idx: &[usize], dashes: &[Dash]) -> (Option<usize>, Dash) {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::output::Scalar;
+
+    #[test]
+    fn legend_values_beyond_1e4_or_below_1e_2_read_as_powers_of_ten() {
+        assert_eq!(pretty(&Scalar::num(1e15)), "10^{15}");
+        assert_eq!(pretty(&Scalar::num(2.5e-3)), "2.5·10^{−3}");
+        assert_eq!(pretty(&Scalar::num(-1e-4)), "−10^{−4}");
+        assert_eq!(pretty(&Scalar::num(1000.0)), "1000");
+        assert_eq!(pretty(&Scalar::num(0.5)), "0.5");
+        // text is escaped: an underscore in a value is no subscript
+        assert_eq!(crate::markup::plain(&pretty(&Scalar::text("a_b"))), "a_b");
+    }
+}
