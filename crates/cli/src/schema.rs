@@ -395,8 +395,8 @@ pub struct OutputSection {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub log_y: Option<bool>,
     /// Line patterns, in order, of the values of the column that sets the dash pattern (the
-    /// first varying one; the only one, when alone); for `figure = "columns"`, of the y
-    /// columns in the order the panels list them.
+    /// first varying one; the only one, when alone); for `figure = "columns"` with a panel of
+    /// several y columns, of the y columns in the order the panels list them.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dashes: Option<Vec<LineStyle>>,
     /// Draw the standard top-hat line in `figure = "delta-c"` (default true).
