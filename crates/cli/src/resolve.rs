@@ -10,11 +10,11 @@ use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, PoisonError};
 
 use deltac::{
-    CosmologyParams, FinalSpec, InitialSpec, PeakSpec, ShellConfig, Smoothing, SpectrumChoice,
-    StepScheme,
+    CosmologyParams, FinalSpec, InitialSpec, PeakSpec, ShellConfig, Shortest, Smoothing,
+    SpectrumChoice, StepScheme,
 };
 use peaks::TabulatedSpectrum;
-use profiles::{TabulatedFinal, TabulatedInitial};
+use profiles::{InitialProfile, TabulatedFinal, TabulatedInitial};
 
 use crate::error::CliError;
 use crate::schema::{
@@ -240,6 +240,23 @@ impl Ctx<'_> {
         }
     }
 
+    /// The library's refusal of an input, as the run file's.
+    fn library(&self, e: deltac::Error) -> CliError {
+        match e {
+            deltac::Error::Invalid {
+                name,
+                value,
+                allowed,
+            } => CliError::Invalid {
+                file: self.file.to_path_buf(),
+                key: name,
+                value,
+                allowed,
+            },
+            other => self.invalid("(input)", "", &other.to_string()),
+        }
+    }
+
     fn require<T: Clone>(&self, k: &Key<T>, key: &str, why: &str) -> Result<T, CliError> {
         one(k).ok_or_else(|| self.invalid(key, "(missing)", why))
     }
@@ -248,7 +265,7 @@ impl Ctx<'_> {
         if v.is_finite() && ok {
             Ok(v)
         } else {
-            Err(self.invalid(key, v, allowed))
+            Err(self.invalid(key, Shortest(v), allowed))
         }
     }
 
@@ -299,41 +316,30 @@ pub fn resolve(
     let preset = one(&c.preset).unwrap_or(Preset::Wmap7);
     let p = preset.params();
     let base = [p.omega_m, p.omega_lambda, p.h, p.omega_b, p.sigma8, p.n_s];
-    let omega_m = cx.check(
-        "cosmology.omega_m",
-        one(&c.omega_m).unwrap_or(base[0]),
-        one(&c.omega_m).unwrap_or(base[0]) > 0.0,
-        "allowed Ω_m > 0",
-    )?;
-    let omega_lambda = one(&c.omega_lambda).unwrap_or(base[1]);
-    cx.check(
-        "cosmology.omega_lambda",
-        omega_lambda,
-        true,
-        "must be finite",
-    )?;
-    let h = one(&c.h).unwrap_or(base[2]);
-    cx.check("cosmology.h", h, h > 0.0, "allowed h > 0")?;
+    let omega_m = one(&c.omega_m).unwrap_or(base[0]);
     // Ω_b keeps the preset's baryon fraction when only Ω_m is changed.
-    let omega_b = one(&c.omega_b).unwrap_or(base[3] / base[0] * omega_m);
-    cx.check(
-        "cosmology.omega_b",
-        omega_b,
-        (0.0..omega_m).contains(&omega_b),
-        &format!("allowed 0 ≤ Ω_b < Ω_m = {omega_m}"),
-    )?;
-    let sigma8 = one(&c.sigma8).unwrap_or(base[4]);
-    cx.check("cosmology.sigma8", sigma8, sigma8 > 0.0, "allowed σ8 > 0")?;
-    let n_s = one(&c.n_s).unwrap_or(base[5]);
-    cx.check("cosmology.n_s", n_s, true, "must be finite")?;
     let cosmology = CosmologyParams {
         omega_m,
-        omega_lambda,
-        h,
-        omega_b,
-        sigma8,
-        n_s,
+        omega_lambda: one(&c.omega_lambda).unwrap_or(base[1]),
+        h: one(&c.h).unwrap_or(base[2]),
+        omega_b: one(&c.omega_b).unwrap_or(base[3] / base[0] * omega_m),
+        sigma8: one(&c.sigma8).unwrap_or(base[4]),
+        n_s: one(&c.n_s).unwrap_or(base[5]),
     };
+    // The ranges are the background's own (`CosmologyParams::check`), named by run-file key.
+    if let Err(cosmo::CosmoError::InvalidParameter {
+        name,
+        value,
+        allowed,
+    }) = cosmology.check()
+    {
+        let allowed = if name == "omega_b" {
+            format!("allowed {allowed} = {}", Shortest(omega_m))
+        } else {
+            format!("allowed {allowed}")
+        };
+        return Err(cx.invalid(&format!("cosmology.{name}"), Shortest(value), &allowed));
+    }
 
     let k = &run.collapse;
     let z_c = one(&k.z_c).unwrap_or(0.0);
@@ -359,19 +365,9 @@ pub fn resolve(
     let initial = match kind {
         InitialKind::PowerLaw => {
             let beta = cx.require(&i.beta, "initial.beta", "required for a power law: β > 0")?;
-            cx.check("initial.beta", beta, beta > 0.0, "allowed β > 0")?;
-            let central_ratio = one(&i.central_ratio).unwrap_or_default();
-            if let CentralRatio::Value(v) = central_ratio {
-                cx.check(
-                    "initial.central_ratio",
-                    v,
-                    v >= 1.0,
-                    "allowed δ̄_i(0)/δ̄_i(R_i) ≥ 1, or \"max\"",
-                )?;
-            }
             InitialSpec::PowerLaw {
                 beta,
-                central_ratio,
+                central_ratio: one(&i.central_ratio).unwrap_or_default(),
             }
         }
         InitialKind::TopHat => InitialSpec::TopHat,
@@ -384,11 +380,27 @@ pub fn resolve(
                 TabulatedInitial::from_csv,
                 &mut files,
             )?;
+            if table.central_ratio() > deltac::MAX_SHELL_CENTRAL_RATIO
+                && method != Method::Analytic
+                && stage >= Stage::Turnaround
+            {
+                return Err(cx.invalid(
+                    "initial.file",
+                    format!("\"{name}\""),
+                    &format!(
+                        "the table's central ratio {} is above the shell code's 100",
+                        Shortest(table.central_ratio())
+                    ),
+                ));
+            }
             files.initial = Some(name);
             InitialSpec::Table(table)
         }
         InitialKind::Peak => InitialSpec::Peak(resolve_peak(&cx, run, stage, &mut files)?),
     };
+    initial
+        .validate(method, stage)
+        .map_err(|e| cx.library(e))?;
 
     let final_ = if stage == Stage::Virial {
         Some(resolve_final(&cx, run, &mut files)?)
@@ -443,7 +455,7 @@ fn resolve_peak(
             if mass.is_none() {
                 return Err(cx.invalid(
                     "initial.smoothing_mass_ratio",
-                    r,
+                    Shortest(r),
                     "needs initial.mass_msun_h",
                 ));
             }
@@ -457,7 +469,7 @@ fn resolve_peak(
         (Some(m), Some(_)) => {
             return Err(cx.invalid(
                 "initial.smoothing_mass_msun_h",
-                m,
+                Shortest(m),
                 "give either smoothing_mass_msun_h or smoothing_mass_ratio, not both",
             ));
         }
@@ -517,11 +529,8 @@ fn resolve_final(cx: &Ctx, run: &RunFile, files: &mut Files) -> Result<FinalSpec
         "final.profile",
         "required at stage = \"virial\": one of \"nfw\", \"top-hat\", \"einasto\", \"hernquist\", \"table\"",
     )?;
-    let conc = |cx: &Ctx| -> Result<f64, CliError> {
-        let c = cx.require(&f.concentration, "final.concentration", "required: c > 0")?;
-        cx.check("final.concentration", c, c > 0.0, "allowed c > 0")
-    };
-    Ok(match kind {
+    let conc = |cx: &Ctx| cx.require(&f.concentration, "final.concentration", "required: c > 0");
+    let spec = match kind {
         FinalKind::Nfw => FinalSpec::Nfw {
             concentration: conc(cx)?,
         },
@@ -531,7 +540,6 @@ fn resolve_final(cx: &Ctx, run: &RunFile, files: &mut Files) -> Result<FinalSpec
         FinalKind::TopHat => FinalSpec::TopHat,
         FinalKind::Einasto => {
             let alpha = cx.require(&f.alpha, "final.alpha", "required for Einasto: α > 0")?;
-            cx.check("final.alpha", alpha, alpha > 0.0, "allowed α > 0")?;
             FinalSpec::Einasto {
                 alpha,
                 concentration: conc(cx)?,
@@ -549,7 +557,9 @@ fn resolve_final(cx: &Ctx, run: &RunFile, files: &mut Files) -> Result<FinalSpec
             files.final_ = Some(name);
             FinalSpec::Table(table)
         }
-    })
+    };
+    spec.validate().map_err(|e| cx.library(e))?;
+    Ok(spec)
 }
 
 fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellConfig, CliError> {
@@ -563,70 +573,55 @@ fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellConfig,
         count = count.min(cap);
     }
     let common = one(&s.safety).unwrap_or(d.safety_dyn);
-    cx.check("shells.safety", common, common > 0.0, "allowed safety > 0")?;
-    let safety = |key: &str, k: &Key<f64>| -> Result<f64, CliError> {
-        let v = cx.check(
-            key,
-            one(k).unwrap_or(common),
-            one(k).unwrap_or(common) > 0.0,
-            "allowed safety > 0",
-        )?;
-        Ok(ov.shells_safety.map_or(v, |floor| v.max(floor)))
+    // Each safety factor is `shells.safety` unless given apart; the --shells-safety floor
+    // applies to all three.
+    let safety = |k: &Key<f64>| {
+        let v = one(k).unwrap_or(common);
+        ov.shells_safety.map_or(v, |floor| v.max(floor))
     };
-    let safety_dyn = safety("shells.safety_dyn", &s.safety_dyn)?;
-    let safety_v = safety("shells.safety_v", &s.safety_v)?;
-    let safety_a = safety("shells.safety_a", &s.safety_a)?;
-    let inner_radius = one(&s.inner_radius).unwrap_or(d.inner_radius);
-    cx.check(
-        "shells.inner_radius",
-        inner_radius,
-        inner_radius > 0.0 && inner_radius < 1.0,
-        "allowed 0 < r_in < 1",
-    )?;
-    let steps = one(&s.steps).unwrap_or(d.steps);
-    let softening = one(&s.softening).unwrap_or(d.softening);
-    cx.check(
-        "shells.softening",
-        softening,
-        (0.0..=inner_radius).contains(&softening),
-        &format!("allowed 0 ≤ w ≤ shells.inner_radius = {inner_radius} (0: thin shells)"),
-    )?;
-    if softening > 0.0 && steps == StepScheme::Block {
-        return Err(cx.invalid(
-            "shells.softening",
-            softening,
-            "softening needs shells.steps = \"global\"",
-        ));
-    }
-    let crossing_steps = one(&s.crossing_steps).unwrap_or(d.crossing_steps);
-    cx.check(
-        "shells.crossing_steps",
-        crossing_steps,
-        crossing_steps > 0.0,
-        "allowed n_cross > 0",
-    )?;
-    let epsilon = one(&s.epsilon).unwrap_or(d.epsilon);
-    cx.check("shells.epsilon", epsilon, epsilon > 0.0, "allowed ε > 0")?;
-    let energy_tolerance = one(&s.energy_tolerance).unwrap_or(d.energy_tolerance);
-    cx.check(
-        "shells.energy_tolerance",
-        energy_tolerance,
-        energy_tolerance > 0.0,
-        "allowed tolerance > 0",
-    )?;
-    Ok(ShellConfig {
+    let config = ShellConfig {
         count: usize::try_from(count).unwrap_or(usize::MAX),
-        safety_dyn,
-        safety_v,
-        safety_a,
-        inner_radius,
-        softening,
-        crossing_steps,
-        epsilon,
-        energy_tolerance,
-        steps,
+        safety_dyn: safety(&s.safety_dyn),
+        safety_v: safety(&s.safety_v),
+        safety_a: safety(&s.safety_a),
+        inner_radius: one(&s.inner_radius).unwrap_or(d.inner_radius),
+        softening: one(&s.softening).unwrap_or(d.softening),
+        crossing_steps: one(&s.crossing_steps).unwrap_or(d.crossing_steps),
+        epsilon: one(&s.epsilon).unwrap_or(d.epsilon),
+        energy_tolerance: one(&s.energy_tolerance).unwrap_or(d.energy_tolerance),
+        steps: one(&s.steps).unwrap_or(d.steps),
         ..d
-    })
+    };
+    // The ranges are the shell code's own (`ShellConfig::validate`), named by run-file key:
+    // a safety factor not given apart is `shells.safety`, as written.
+    match config.validate() {
+        Ok(()) => Ok(config),
+        Err(shellsim::ShellError::InvalidConfig {
+            name,
+            value,
+            allowed,
+        }) => {
+            let given_apart = match name {
+                "safety_dyn" => s.safety_dyn.is_some(),
+                "safety_v" => s.safety_v.is_some(),
+                "safety_a" => s.safety_a.is_some(),
+                _ => true,
+            };
+            let key = if given_apart {
+                format!("shells.{name}")
+            } else {
+                "shells.safety".to_string()
+            };
+            let allowed = if name == "softening" && value > 0.0 && config.steps == StepScheme::Block
+            {
+                "softening needs shells.steps = \"global\"".to_string()
+            } else {
+                format!("allowed {}", allowed.replace("inner_radius", "shells.inner_radius"))
+            };
+            Err(cx.invalid(&key, Shortest(value), &allowed))
+        }
+        Err(other) => Err(cx.invalid("shells", "(settings)", &other.to_string())),
+    }
 }
 
 /// The run file with every default that does not depend on other keys filled in.

@@ -37,12 +37,75 @@ pub struct CosmologyParams {
     pub omega_lambda: f64,
     /// Dimensionless Hubble parameter h = H0/(100 km s⁻¹ Mpc⁻¹) (> 0).
     pub h: f64,
-    /// Present-day baryon density parameter Ω_b (0 ≤ Ω_b ≤ Ω_m).
+    /// Present-day baryon density parameter Ω_b (0 ≤ Ω_b < Ω_m).
     pub omega_b: f64,
     /// Amplitude σ8 of the linear power spectrum at 8 Mpc/h, z = 0 (> 0).
     pub sigma8: f64,
     /// Scalar spectral index n_s (finite).
     pub n_s: f64,
+}
+
+impl CosmologyParams {
+    /// Largest Ω_m and Ω_Λ: ten times the critical density is far from any universe
+    /// considered (the observed values are ≈ 0.3 and 0.7), and keeps Ω_k = 1 − Ω_m − Ω_Λ and
+    /// the background's cubic Ω_Λa³ + Ω_k a + Ω_m far from overflow (Ω_m = 10³⁰⁸ made a
+    /// "bouncing universe" of rounding).
+    pub const MAX_DENSITY: f64 = 10.0;
+    /// Allowed h: H₀ from 10 to 200 km/s/Mpc covers every value ever proposed.
+    pub const H_RANGE: (f64, f64) = (0.1, 2.0);
+    /// Largest σ8: 5 (observed ≈ 0.8); beyond, halos of every mass are ν ≪ 1 fluctuations
+    /// of a field non-linear far above 8 Mpc/h, and peaks lose their meaning.
+    pub const MAX_SIGMA8: f64 = 5.0;
+    /// Allowed n_s: 0 to 2 (observed 0.965), every tilt considered for the primordial
+    /// spectrum P ∝ k^{n_s}.
+    pub const N_S_RANGE: (f64, f64) = (0.0, 2.0);
+
+    /// Checks every parameter against its range: 0 < Ω_m ≤ [`Self::MAX_DENSITY`],
+    /// 0 ≤ Ω_Λ ≤ [`Self::MAX_DENSITY`] (a negative Λ is not supported), h in
+    /// [`Self::H_RANGE`], 0 ≤ Ω_b < Ω_m, 0 < σ8 ≤ [`Self::MAX_SIGMA8`], n_s in
+    /// [`Self::N_S_RANGE`]; NaN and infinities are outside every range.
+    ///
+    /// # Errors
+    /// [`CosmoError::InvalidParameter`] naming the first parameter outside its range.
+    pub fn check(&self) -> Result<(), CosmoError> {
+        let p = self;
+        check(
+            "omega_m",
+            p.omega_m,
+            p.omega_m > 0.0 && p.omega_m <= Self::MAX_DENSITY,
+            "0 < Ω_m ≤ 10",
+        )?;
+        check(
+            "omega_lambda",
+            p.omega_lambda,
+            (0.0..=Self::MAX_DENSITY).contains(&p.omega_lambda),
+            "0 ≤ Ω_Λ ≤ 10 (a negative Λ is not supported)",
+        )?;
+        check(
+            "h",
+            p.h,
+            (Self::H_RANGE.0..=Self::H_RANGE.1).contains(&p.h),
+            "0.1 ≤ h ≤ 2",
+        )?;
+        check(
+            "omega_b",
+            p.omega_b,
+            p.omega_b >= 0.0 && p.omega_b < p.omega_m,
+            "0 ≤ Ω_b < Ω_m",
+        )?;
+        check(
+            "sigma8",
+            p.sigma8,
+            p.sigma8 > 0.0 && p.sigma8 <= Self::MAX_SIGMA8,
+            "0 < σ8 ≤ 5",
+        )?;
+        check(
+            "n_s",
+            p.n_s,
+            (Self::N_S_RANGE.0..=Self::N_S_RANGE.1).contains(&p.n_s),
+            "0 ≤ n_s ≤ 2",
+        )
+    }
 }
 
 /// A validated Friedmann–Lemaître background with matter, a cosmological constant and
@@ -78,26 +141,10 @@ impl Cosmology {
     /// Validates the parameters and builds the cosmology.
     ///
     /// # Errors
-    /// [`CosmoError::InvalidParameter`] naming the first offending parameter (non-finite, or
-    /// Ω_m ≤ 0, Ω_Λ < 0, h ≤ 0, Ω_b ∉ [0, Ω_m], σ8 ≤ 0); [`CosmoError::NoBigBang`] for a
-    /// bouncing universe.
+    /// [`CosmoError::InvalidParameter`] naming the first parameter outside its range
+    /// ([`CosmologyParams::check`]); [`CosmoError::NoBigBang`] for a bouncing universe.
     pub fn new(p: CosmologyParams) -> Result<Cosmology, CosmoError> {
-        check("omega_m", p.omega_m, p.omega_m > 0.0, "finite and > 0")?;
-        check(
-            "omega_lambda",
-            p.omega_lambda,
-            p.omega_lambda >= 0.0,
-            "finite and >= 0 (negative Λ is not supported)",
-        )?;
-        check("h", p.h, p.h > 0.0, "finite and > 0")?;
-        check(
-            "omega_b",
-            p.omega_b,
-            p.omega_b >= 0.0 && p.omega_b <= p.omega_m,
-            "finite, 0 <= omega_b <= omega_m",
-        )?;
-        check("sigma8", p.sigma8, p.sigma8 > 0.0, "finite and > 0")?;
-        check("n_s", p.n_s, true, "finite")?;
+        p.check()?;
         let c = Cosmology { p };
         // H²(a)·a³/H0² = Ω_Λa³ + Ω_k a + Ω_m (eq:cubic_ta with zero seed): a root below 1 means
         // the background was contracting before it expanded (no big bang).

@@ -8,7 +8,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum CosmoError {
     /// A parameter is non-finite or outside its physical range.
-    #[error("invalid parameter `{name}` = {value}: allowed {allowed}")]
+    #[error("invalid parameter `{name}` = {}: allowed {allowed}", numerics::Shortest(*.value))]
     InvalidParameter {
         /// Name of the parameter (as in the API).
         name: &'static str,

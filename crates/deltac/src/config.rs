@@ -5,6 +5,9 @@
 use std::sync::Arc;
 
 use cosmo::{Cosmology, CosmologyParams};
+use numerics::Shortest;
+
+use crate::error::Error;
 
 /// A named starting cosmology (`cosmology.preset`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -232,6 +235,37 @@ impl PeakSpec {
         }
     }
 
+    /// Smallest M_f/M ([`PeakSpec::validate`]). The paper's peaks use 10⁻⁴–10⁻⁶; at 10⁻¹⁰
+    /// the central ratio is 17 (10⁹ M_⊙/h) to 177 (10¹⁵ M_⊙/h) at z_c = 0, above the shell
+    /// code's 100 for the heavy end, and the ν solve's cost grows about ×2.5 per decade below
+    /// (1 s at 10⁻⁸, 5 s at 10⁻¹⁰, 25 s at 10⁻¹², 70 s at 10⁻¹³ for 10¹⁵ M_⊙/h).
+    pub const MIN_SMOOTHING_RATIO: f64 = 1e-10;
+
+    /// Checks the smoothing scale where it is known: 10⁻¹⁰ ≤ M_f/M (the upper end, M_f < M,
+    /// is checked by the ν solve).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming `initial.smoothing_mass_ratio` or
+    /// `initial.smoothing_mass_msun_h`, as given, and its value.
+    pub fn validate(&self) -> Result<(), Error> {
+        let Some(ratio) = self.smoothing_ratio() else {
+            return Ok(());
+        };
+        if ratio >= Self::MIN_SMOOTHING_RATIO || ratio.is_nan() {
+            return Ok(());
+        }
+        let (name, value) = match self.smoothing {
+            Smoothing::Mass(m) => ("initial.smoothing_mass_msun_h", m),
+            Smoothing::Ratio(r) => ("initial.smoothing_mass_ratio", r),
+        };
+        Err(Error::invalid(
+            name,
+            Shortest(value),
+            "allowed M_f/M ≥ 1e-10 (the paper's peaks: 1e-4 to 1e-6; below, the ν solve takes \
+             minutes and the profile's central ratio exceeds the shell code's 100)",
+        ))
+    }
+
     /// M_f / M, when it can be known.
     pub fn smoothing_ratio(&self) -> Option<f64> {
         match self.smoothing {
@@ -297,7 +331,129 @@ pub enum FinalSpec {
     Table(Arc<profiles::TabulatedFinal>),
 }
 
+/// Largest concentration c of an NFW, Einasto or Hernquist halo (`final.concentration`).
+/// Simulated halos have c ≈ 3–30 over 10⁶–10¹⁵ M_⊙ (and microhalos up to ~60); at c = 100
+/// the scale radius is 1 % of R_vir. Higher c only makes the halo more bound than any
+/// turn-around sphere can become: NFW and Hernquist at c ≥ 100 already have no virial radius
+/// (eq:cubic_gen has no positive root) for the paper's power laws at the limit, and Einasto
+/// (α = 1) at c = 1000 gave R_vir/R_ta = 245.
+pub const MAX_CONCENTRATION: f64 = 100.0;
+
+/// Allowed Einasto shape index α (`final.alpha`): simulated halos have α ≈ 0.12–0.3
+/// (Navarro et al. 2004, Gao et al. 2008); α = 1 is already an exponential sphere, and a
+/// larger α a nearly uniform core cut by a steep wall, no halo. The lower end is where the
+/// incomplete gamma function of the mass stays accurate (a = 3/α ≤ 60).
+pub const EINASTO_ALPHA_RANGE: (f64, f64) = (0.05, 1.0);
+
+/// Largest central ratio δ̄_i(0)/δ̄_i(R_i) the shell code is run for
+/// ([`shellsim::ShellConfig::MAX_CENTRAL_RATIO`], which gives the reasons).
+pub const MAX_SHELL_CENTRAL_RATIO: f64 = shellsim::ShellConfig::MAX_CENTRAL_RATIO;
+
+impl InitialSpec {
+    /// Checks what can be checked before any physics runs: a power law's central ratio is
+    /// at least 1 and, where the shell code may run (method `shells` or `auto`, stage
+    /// `turnaround` or later), at most [`MAX_SHELL_CENTRAL_RATIO`]. A peak's central ratio
+    /// is known only after the ν solve and is checked there; its smoothing scale is checked
+    /// by [`PeakSpec::validate`].
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming `initial.beta` or `initial.central_ratio` and the value.
+    pub fn validate(&self, method: Method, stage: Stage) -> Result<(), Error> {
+        let (beta, central_ratio) = match self {
+            InitialSpec::PowerLaw {
+                beta,
+                central_ratio,
+            } => (beta, central_ratio),
+            InitialSpec::Peak(peak) => return peak.validate(),
+            InitialSpec::TopHat | InitialSpec::Table(_) => return Ok(()),
+        };
+        if !(beta.is_finite() && *beta > 0.0) {
+            return Err(Error::invalid("initial.beta", Shortest(*beta), "allowed β > 0"));
+        }
+        let CentralRatio::Value(v) = *central_ratio else {
+            return Ok(());
+        };
+        if !(v.is_finite() && v >= 1.0) {
+            return Err(Error::invalid(
+                "initial.central_ratio",
+                Shortest(v),
+                "allowed δ̄_i(0)/δ̄_i(R_i) ≥ 1, or \"max\"",
+            ));
+        }
+        if v > MAX_SHELL_CENTRAL_RATIO && method != Method::Analytic && stage >= Stage::Turnaround
+        {
+            return Err(shell_central_ratio_error(
+                "initial.central_ratio",
+                Shortest(v).to_string(),
+                v,
+                false,
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The error for a profile of central ratio `ratio` above [`MAX_SHELL_CENTRAL_RATIO`],
+/// blamed on the input `name` = `value` that made it (`derived`: the input is not the
+/// central ratio itself, so the message gives the ratio it led to).
+pub(crate) fn shell_central_ratio_error(
+    name: &str,
+    value: String,
+    ratio: f64,
+    derived: bool,
+) -> Error {
+    let gives = if derived {
+        format!("gives the central ratio δ̄_i(0)/δ̄_i(R_i) = {}, but ", Shortest(ratio))
+    } else {
+        String::new()
+    };
+    Error::Invalid {
+        name: name.to_string(),
+        value,
+        allowed: format!(
+            "{gives}the shell code runs central ratios ≤ 100 (above, the core collapses \
+             thousands of its dynamical times before the outer turn-around: the steps grow as \
+             (ratio − 1)^1.5 and the inner sphere sets the result)"
+        ),
+    }
+}
+
 impl FinalSpec {
+    /// Checks the parameters against their ranges: 0 < c ≤ [`MAX_CONCENTRATION`], Einasto α
+    /// in [`EINASTO_ALPHA_RANGE`] (tables are checked when read).
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming `final.concentration` or `final.alpha` and the value.
+    pub fn validate(&self) -> Result<(), Error> {
+        let (alpha, concentration) = match *self {
+            FinalSpec::Nfw { concentration } | FinalSpec::Hernquist { concentration } => {
+                (None, concentration)
+            }
+            FinalSpec::Einasto {
+                alpha,
+                concentration,
+            } => (Some(alpha), concentration),
+            FinalSpec::TopHat | FinalSpec::Table(_) => return Ok(()),
+        };
+        if let Some(alpha) = alpha
+            && !(EINASTO_ALPHA_RANGE.0..=EINASTO_ALPHA_RANGE.1).contains(&alpha)
+        {
+            return Err(Error::invalid(
+                "final.alpha",
+                Shortest(alpha),
+                "allowed 0.05 ≤ α ≤ 1 (simulated halos: 0.12–0.3)",
+            ));
+        }
+        if !(concentration > 0.0 && concentration <= MAX_CONCENTRATION) {
+            return Err(Error::invalid(
+                "final.concentration",
+                Shortest(concentration),
+                "allowed 0 < c ≤ 100 (simulated halos: 3–30)",
+            ));
+        }
+        Ok(())
+    }
+
     /// The `final.profile` name.
     pub fn kind_name(&self) -> &'static str {
         match self {

@@ -67,9 +67,13 @@ impl CollapseContext {
     /// turns around.
     pub fn new(cosmology: Cosmology, z_c: f64, choice: SeedChoice) -> Result<Self, Error> {
         if !(z_c.is_finite() && z_c >= 0.0) {
-            return Err(Error::invalid("collapse.z_c", z_c, "allowed z_c ≥ 0"));
+            return Err(Error::invalid(
+                "collapse.z_c",
+                numerics::Shortest(z_c),
+                "allowed z_c ≥ 0",
+            ));
         }
-        let at_z = format!("collapse.z_c = {z_c}");
+        let at_z = format!("collapse.z_c = {}", numerics::Shortest(z_c));
         let name = match choice {
             SeedChoice::Exact => "exact",
             SeedChoice::Fit => "fit",

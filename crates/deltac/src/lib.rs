@@ -29,8 +29,9 @@ mod outcome;
 mod pipeline;
 
 pub use config::{
-    CentralRatio, EMBEDDED_SPECTRA, FinalSpec, GROWTH_CHOICES, InitialSpec, Method, PeakSpec,
-    Preset, Smoothing, Solver, SpectrumChoice, Stage, growth_choice,
+    CentralRatio, EINASTO_ALPHA_RANGE, EMBEDDED_SPECTRA, FinalSpec, GROWTH_CHOICES, InitialSpec,
+    MAX_CONCENTRATION, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec, Preset, Smoothing, Solver,
+    SpectrumChoice, Stage, growth_choice,
 };
 pub use context::{CollapseContext, Seed, TopHatValues};
 pub use error::{Error, PhysicsError};
@@ -38,5 +39,6 @@ pub use outcome::{ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnosti
 pub use pipeline::{Evaluator, Request};
 
 pub use cosmo::{Cosmology, CosmologyParams};
+pub use numerics::Shortest;
 pub use peaks::{GrowthChoice, SeedChoice};
 pub use shellsim::{ShellConfig, StepScheme};

@@ -20,12 +20,13 @@ use shellsim::ShellConfig;
 use virial::VirialEnergies;
 
 use crate::config::{
-    CentralRatio, FinalSpec, InitialSpec, Method, PeakSpec, Smoothing, Solver, SpectrumChoice,
-    Stage,
+    CentralRatio, FinalSpec, InitialSpec, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec, Smoothing,
+    Solver, SpectrumChoice, Stage, shell_central_ratio_error,
 };
 use crate::context::CollapseContext;
 use crate::error::{Error, PhysicsError, Step};
 use crate::memo::Memo;
+use numerics::Shortest;
 use crate::outcome::{ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics};
 
 /// What to evaluate at one collapse context: the profiles, the solver, how far to go and
@@ -132,6 +133,12 @@ impl Evaluator {
     /// # Errors
     /// The first step that fails, naming its inputs.
     pub fn collapse(&self, context: &CollapseContext, request: &Request) -> Result<Outcome, Error> {
+        request.initial.validate(request.method, request.stage)?;
+        if request.stage == Stage::Virial
+            && let Some(final_spec) = &request.final_profile
+        {
+            final_spec.validate()?;
+        }
         let top_hat = context.top_hat();
         let mut out = Outcome {
             context: Some(ContextValues {
@@ -162,6 +169,9 @@ impl Evaluator {
             Method::Auto if context.no_crossing(central) => Solver::Analytic,
             Method::Auto => Solver::Shells,
         };
+        if solver == Solver::Shells && central > MAX_SHELL_CENTRAL_RATIO {
+            return Err(central_ratio_too_high(&request.initial, central));
+        }
         let key = TurnaroundKey {
             initial: initial_key,
             solver,
@@ -181,7 +191,7 @@ impl Evaluator {
         };
         let virial_energies = virial_energies(final_spec)?;
         out.virial = Some(virial_energies);
-        let at_z = format!("collapse.z_c = {}", context.z_c());
+        let at_z = format!("collapse.z_c = {}", Shortest(context.z_c()));
         let what = format!(
             "virial radius (final.profile = \"{}\", {at_z})",
             final_spec.kind_name()
@@ -238,9 +248,10 @@ impl Evaluator {
                 "spectral moments (smoothing mass {mf:e} M_⊙/h)"
             )))?;
         let nu_th = peaks::threshold_height(cosmology, z_c, &moments, peak.growth)
-            .map_err(Step::at(format!("ν_th (collapse.z_c = {z_c})")))?;
+            .map_err(Step::at(format!("ν_th (collapse.z_c = {})", Shortest(z_c))))?;
         let averages = peaks::peak_averages(&moments, nu_th).map_err(Step::at(format!(
-            "peak averages (ν_th = {nu_th}, collapse.z_c = {z_c})"
+            "peak averages (ν_th = {nu_th}, collapse.z_c = {})",
+            Shortest(z_c)
         )))?;
         Ok(Outcome {
             moments: Some(moments),
@@ -295,7 +306,9 @@ impl Evaluator {
                     CentralRatio::Max => context.max_central_ratio(),
                 };
                 let profile = profiles::PowerLaw::new(*beta, ratio).map_err(Step::at(format!(
-                    "initial profile (initial.beta = {beta}, initial.central_ratio = {ratio})"
+                    "initial profile (initial.beta = {}, initial.central_ratio = {})",
+                    Shortest(*beta),
+                    Shortest(ratio)
                 )))?;
                 plain(Arc::new(profile))
             }
@@ -318,7 +331,8 @@ impl Evaluator {
                         smoothing_mass_msun_h: mf,
                     })
                     .map_err(Step::at(format!(
-                        "peak profile (initial.mass_msun_h = {m:e}, smoothing mass {mf:e}, collapse.z_c = {z_c})"
+                        "peak profile (initial.mass_msun_h = {m:e}, smoothing mass {mf:e}, collapse.z_c = {})",
+                        Shortest(z_c)
                     )))?;
                 let quantities = PeakQuantities {
                     nu: solution.nu,
@@ -335,6 +349,25 @@ impl Evaluator {
     }
 }
 
+/// The error for an initial profile whose central ratio is too high for the shell code,
+/// blamed on the input that set it: the power law's central ratio, the peak's smoothing scale
+/// (a smaller M_f/M gives a more peaked profile) or the table.
+fn central_ratio_too_high(spec: &InitialSpec, central: f64) -> Error {
+    let (name, value, derived) = match spec {
+        InitialSpec::Peak(peak) => match peak.smoothing {
+            Smoothing::Mass(m) => ("initial.smoothing_mass_msun_h", Shortest(m), true),
+            Smoothing::Ratio(r) => ("initial.smoothing_mass_ratio", Shortest(r), true),
+        },
+        InitialSpec::Table(_) => {
+            return shell_central_ratio_error("initial.file", "(the table)".into(), central, true);
+        }
+        InitialSpec::PowerLaw { .. } | InitialSpec::TopHat => {
+            ("initial.central_ratio", Shortest(central), false)
+        }
+    };
+    shell_central_ratio_error(name, value.to_string(), central, derived)
+}
+
 /// The linear power spectrum of a peak (normalised to the cosmology's σ8, cut at k_max).
 fn spectrum(
     cosmology: &Cosmology,
@@ -346,7 +379,7 @@ fn spectrum(
     };
     let cut = peak
         .k_max_h_mpc
-        .map(|k| format!(", initial.k_max_h_mpc = {k}"))
+        .map(|k| format!(", initial.k_max_h_mpc = {}", Shortest(k)))
         .unwrap_or_default();
     let what = format!("power spectrum (initial.power_spectrum = \"{name}\"{cut})");
     let k_max = peak.k_max_h_mpc;
@@ -399,9 +432,10 @@ fn turnaround(
                 AnalyticCollapse::with_limit(cosmology, profile, seed, context.max_central_ratio())
                     .and_then(|a| a.energies())
                 .map_err(Step::at(format!(
-                    "analytic collapse (initial.central_ratio = {central}, limit {}, collapse.z_c = {})",
+                    "analytic collapse (initial.central_ratio = {}, limit {}, collapse.z_c = {})",
+                    Shortest(central),
                     context.max_central_ratio(),
-                    context.z_c()
+                    Shortest(context.z_c())
                 )))?;
             Ok(Turnaround {
                 solver,
@@ -413,8 +447,11 @@ fn turnaround(
             let run = shellsim::simulate(cosmology, profile, seed, shells).map_err(|e| {
                 Error::Physics {
                     step: format!(
-                        "shell simulation (shells.count = {}, shells.safety = {}, shells.inner_radius = {}, central ratio {central})",
-                        shells.count, shells.safety_dyn, shells.inner_radius
+                        "shell simulation (shells.count = {}, shells.safety = {}, shells.inner_radius = {}, central ratio {})",
+                        shells.count,
+                        Shortest(shells.safety_dyn),
+                        Shortest(shells.inner_radius),
+                        Shortest(central)
                     ),
                     source: PhysicsError::Shells(e),
                 }
@@ -442,14 +479,17 @@ fn turnaround(
 fn virial_energies(spec: &FinalSpec) -> Result<VirialEnergies, Error> {
     let what = match spec {
         FinalSpec::Nfw { concentration } | FinalSpec::Hernquist { concentration } => format!(
-            "final profile (final.profile = \"{}\", final.concentration = {concentration})",
-            spec.kind_name()
+            "final profile (final.profile = \"{}\", final.concentration = {})",
+            spec.kind_name(),
+            Shortest(*concentration)
         ),
         FinalSpec::Einasto {
             alpha,
             concentration,
         } => format!(
-            "final profile (final.profile = \"einasto\", final.alpha = {alpha}, final.concentration = {concentration})"
+            "final profile (final.profile = \"einasto\", final.alpha = {}, final.concentration = {})",
+            Shortest(*alpha),
+            Shortest(*concentration)
         ),
         FinalSpec::TopHat => return Ok(VirialEnergies::TOP_HAT),
         FinalSpec::Table(t) => return Ok(VirialEnergies::of(t.as_ref())),

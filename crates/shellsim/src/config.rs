@@ -61,7 +61,7 @@ pub struct ShellConfig {
     pub epsilon: f64,
     /// f = R_in/𝔛_c, the reflecting inner sphere (paper: 0.01) as a fraction of 𝔛_c, the
     /// outer shell's radius when the centre collapses (the orbit with seed central_ratio·seed;
-    /// at t_ta where that comes later). In (0, 1).
+    /// at t_ta where that comes later). In [10⁻⁴, 0.1] ([`Self::INNER_RADIUS_RANGE`]).
     ///
     /// App. C puts the sphere at 0.01 R₀, R₀ the outer radius at its start t₀, which depends
     /// on the start and on N; 𝔛_c is what R₀ tends to as the innermost shell nears the centre
@@ -139,14 +139,42 @@ impl ShellConfig {
         }
     }
 
-    /// Checks every field.
+    /// Allowed c_dyn, c_v, c_a: the steps grow as 1/c, so 10⁻⁷ (10³ times the paper's
+    /// 10⁻⁴ steps) is the finest that ends in hours; above 0.1 a step is more than a tenth
+    /// of the shortest dynamical time and the leapfrog no longer follows the orbits.
+    pub const SAFETY_RANGE: (f64, f64) = (1e-7, 0.1);
+    /// Allowed ε: the floor regularises Δt̃_v, Δt̃_a where |ṽ| or |ã| passes through zero
+    /// and must stay far below the |ṽ|, |ã| of the shells (≳ 10⁻² in these units away from
+    /// a turning point); a large ε shrinks every step (ε = 10³⁰⁰ never ends).
+    pub const EPSILON_RANGE: (f64, f64) = (f64::MIN_POSITIVE, 1e-3);
+    /// Allowed f = R_in/𝔛_c: Δ_c is stable to 4·10⁻⁴ for f in 0.003–0.03 (see
+    /// [`ShellConfig::inner_radius`]); the steps grow as 1/f, so 10⁻⁴ costs 100× the default,
+    /// and a sphere beyond a tenth of 𝔛_c reflects shells that have not collapsed.
+    pub const INNER_RADIUS_RANGE: (f64, f64) = (1e-4, 0.1);
+    /// Allowed n_cross: at least one step per overlap; the steps of a softened run grow as
+    /// n_cross, and 1024 (64× the default) resolves any overlap far below the leapfrog's
+    /// own error.
+    pub const CROSSING_STEPS_RANGE: (f64, f64) = (1.0, 1024.0);
+    /// Allowed energy tolerance: a relative drift, at most 1 (100 %).
+    pub const ENERGY_TOLERANCE_RANGE: (f64, f64) = (f64::MIN_POSITIVE, 1.0);
+    /// Largest central ratio δ̄_i(0)/δ̄_i(R_i) the shell code is run for. The centre collapses
+    /// at ≈ (ratio)^{−3/2} of the outer turn-around time, so above 100 the core has bounced
+    /// on the inner sphere for thousands of its own dynamical times before the outer shell
+    /// turns around: the steps grow as (ratio − 1)^{1.5} (10⁸ at the paper's c = 10⁻⁴, about
+    /// 20 min for 10⁴ shells on one core at 100; 10 h at 1000) and the result is set by the
+    /// artificial inner sphere (the energy drift of a ratio-200 run with 300 shells is 8 %).
+    pub const MAX_CENTRAL_RATIO: f64 = 100.0;
+
+    /// Checks every field against the ranges above.
     ///
     /// # Errors
-    /// [`ShellError::InvalidConfig`] for a shell count below 2 or above 2³¹ − 1, a safety
-    /// factor, ε, tolerance, n_cross or interval that is not finite and positive, `inner_radius`
-    /// outside (0, 1), a softening outside [0, `inner_radius`] or softening with block steps;
-    /// [`ShellError::RecordedShellOutOfRange`] for a recorded
-    /// index ≥ N.
+    /// [`ShellError::InvalidConfig`] naming the field and the value for a shell count below 2
+    /// or above 2³¹ − 1, a safety factor outside [`Self::SAFETY_RANGE`], ε outside
+    /// [`Self::EPSILON_RANGE`], `inner_radius` outside [`Self::INNER_RADIUS_RANGE`], n_cross
+    /// outside [`Self::CROSSING_STEPS_RANGE`], an energy tolerance outside
+    /// [`Self::ENERGY_TOLERANCE_RANGE`], a softening outside [0, `inner_radius`] or softening
+    /// with block steps, an energy interval of 0, a start or stop that is not finite and
+    /// positive; [`ShellError::RecordedShellOutOfRange`] for a recorded index ≥ N.
     pub fn validate(&self) -> Result<(), ShellError> {
         if self.count < 2 || self.count > i32::MAX as usize {
             return Err(ShellError::InvalidConfig {
@@ -155,29 +183,38 @@ impl ShellConfig {
                 allowed: "an integer in [2, 2^31 - 1]",
             });
         }
-        let positive = [
-            ("safety_dyn", self.safety_dyn),
-            ("safety_v", self.safety_v),
-            ("safety_a", self.safety_a),
-            ("epsilon", self.epsilon),
-            ("energy_tolerance", self.energy_tolerance),
-            ("crossing_steps", self.crossing_steps),
+        let ranged = [
+            ("safety_dyn", self.safety_dyn, Self::SAFETY_RANGE, "1e-7 <= c <= 0.1"),
+            ("safety_v", self.safety_v, Self::SAFETY_RANGE, "1e-7 <= c <= 0.1"),
+            ("safety_a", self.safety_a, Self::SAFETY_RANGE, "1e-7 <= c <= 0.1"),
+            (
+                "inner_radius",
+                self.inner_radius,
+                Self::INNER_RADIUS_RANGE,
+                "1e-4 <= r_in <= 0.1 (a fraction of the outer radius at the centre's collapse)",
+            ),
+            ("epsilon", self.epsilon, Self::EPSILON_RANGE, "0 < epsilon <= 1e-3"),
+            (
+                "crossing_steps",
+                self.crossing_steps,
+                Self::CROSSING_STEPS_RANGE,
+                "1 <= n_cross <= 1024",
+            ),
+            (
+                "energy_tolerance",
+                self.energy_tolerance,
+                Self::ENERGY_TOLERANCE_RANGE,
+                "0 < tolerance <= 1",
+            ),
         ];
-        for (name, value) in positive {
-            if !(value.is_finite() && value > 0.0) {
+        for (name, value, (low, high), allowed) in ranged {
+            if !(low..=high).contains(&value) {
                 return Err(ShellError::InvalidConfig {
                     name,
                     value,
-                    allowed: "finite and > 0",
+                    allowed,
                 });
             }
-        }
-        if !(self.inner_radius > 0.0 && self.inner_radius < 1.0) {
-            return Err(ShellError::InvalidConfig {
-                name: "inner_radius",
-                value: self.inner_radius,
-                allowed: "0 < r_in < 1 (units of the outer radius at the centre's collapse)",
-            });
         }
         if !(self.softening >= 0.0 && self.softening <= self.inner_radius) {
             return Err(ShellError::InvalidConfig {
