@@ -71,7 +71,7 @@ pub enum CollapseError {
         what: &'static str,
     },
     /// A non-finite or out-of-range argument.
-    #[error("{name} = {value} is out of range: {allowed}")]
+    #[error("{name} = {} is out of range: {allowed}", numerics::Shortest(*.value))]
     InvalidArgument {
         /// The argument's name.
         name: &'static str,

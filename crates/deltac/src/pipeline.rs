@@ -169,8 +169,22 @@ impl Evaluator {
             Method::Auto if context.no_crossing(central) => Solver::Analytic,
             Method::Auto => Solver::Shells,
         };
-        if solver == Solver::Shells && central > MAX_SHELL_CENTRAL_RATIO {
-            return Err(central_ratio_too_high(&request.initial, central));
+        if solver == Solver::Shells {
+            if let Err(shellsim::ShellError::InvalidConfig {
+                name,
+                value,
+                allowed,
+            }) = request.shells.validate()
+            {
+                return Err(Error::invalid(
+                    &format!("shells.{name}"),
+                    Shortest(value),
+                    &format!("allowed {allowed}"),
+                ));
+            }
+            if central > MAX_SHELL_CENTRAL_RATIO {
+                return Err(central_ratio_too_high(&request.initial, central));
+            }
         }
         let key = TurnaroundKey {
             initial: initial_key,

@@ -1,10 +1,11 @@
 //! Numbers in messages: the shortest text that reads back to the same f64, with an exponent
-//! where plain decimals would be long (`1e308`, not 309 digits; `1e-300`, not 300 zeros).
+//! where plain decimals would be long (`1e308`, not 309 digits; `1e-300`, not 300 zeros; `1e12`, not 13 digits).
 
 use std::fmt;
 
-/// Plain decimals are used for 10⁻⁴ ≤ |v| < 10¹⁶ (and 0); outside, the exponent form.
-const PLAIN_BELOW: f64 = 1e16;
+/// Plain decimals are used for 10⁻⁴ ≤ |v| < 10⁶ (and 0); outside, the exponent form, which
+/// reads better for masses in M_⊙/h (`1e12`, not `1000000000000`).
+const PLAIN_BELOW: f64 = 1e6;
 /// See [`PLAIN_BELOW`].
 const PLAIN_FROM: f64 = 1e-4;
 
@@ -38,8 +39,10 @@ mod tests {
             (f64::MAX, "1.7976931348623157e308"),
             (1e-300, "1e-300"),
             (2.5e-7, "2.5e-7"),
-            (1e16, "1e16"),
-            (9999999999999998.0, "9999999999999998"),
+            (1e12, "1e12"),
+            (1e6, "1e6"),
+            (999999.5, "999999.5"),
+            (1234567.0, "1.234567e6"),
             (1.5, "1.5"),
             (-1.0, "-1"),
             (0.0, "0"),

@@ -1,13 +1,34 @@
 //! The crate's error type: one variant per physical or input situation, carrying the numbers.
 
+use numerics::Shortest;
 use thiserror::Error;
+
+/// "outside the spectrum's valid range [min, max] unit", or, where the spectrum's k range is
+/// too narrow for any radius (min > max), says so instead of printing a reversed interval.
+fn outside(min: f64, max: f64, unit: &str) -> String {
+    if min <= max {
+        format!(
+            "outside the spectrum's valid range [{}, {}] {unit}",
+            Shortest(min),
+            Shortest(max)
+        )
+    } else {
+        format!(
+            "cannot be integrated: the spectrum's k range is too narrow for any scale (the \
+             integrals need at least {} and at most {} {unit}; k_max/k_min must exceed {})",
+            Shortest(min),
+            Shortest(max),
+            crate::spectrum::RADIUS_HIGH_K_FACTOR / crate::spectrum::RADIUS_LOW_K_FACTOR
+        )
+    }
+}
 
 /// Everything that can go wrong in `peaks`.
 #[derive(Debug, Error)]
 #[non_exhaustive]
 pub enum PeaksError {
     /// A scalar input outside its allowed range (or not finite).
-    #[error("invalid parameter {name} = {value}: allowed {allowed}")]
+    #[error("invalid parameter {name} = {}: allowed {allowed}", Shortest(*.value))]
     InvalidParameter {
         /// Parameter name.
         name: &'static str,
@@ -36,7 +57,11 @@ pub enum PeaksError {
         text: String,
     },
     /// k does not increase strictly from one data line to the next.
-    #[error("{path}:{line}: k = {k} h/Mpc is not larger than the previous k = {previous} h/Mpc")]
+    #[error(
+        "{path}:{line}: k = {} h/Mpc is not larger than the previous k = {} h/Mpc",
+        Shortest(*.k),
+        Shortest(*.previous)
+    )]
     SpectrumNotIncreasing {
         /// File path.
         path: String,
@@ -48,7 +73,11 @@ pub enum PeaksError {
         previous: f64,
     },
     /// A k or P(k) value that is not finite and positive (a log-log table needs both > 0).
-    #[error("{path}:{line}: k = {k} h/Mpc, P = {power} (Mpc/h)^3: both must be finite and > 0")]
+    #[error(
+        "{path}:{line}: k = {} h/Mpc, P = {} (Mpc/h)^3: both must be finite and > 0",
+        Shortest(*.k),
+        Shortest(*.power)
+    )]
     SpectrumNonPositive {
         /// File path.
         path: String,
@@ -105,7 +134,7 @@ pub enum PeaksError {
         mass_msun_h: f64,
     },
     /// A smoothing / top-hat radius for which the spectrum's k range does not cover the integrals.
-    #[error("{what} = {radius} Mpc/h outside the spectrum's valid range [{min}, {max}] Mpc/h")]
+    #[error("{what} = {} Mpc/h {}", Shortest(*.radius), outside(*.min, *.max, "Mpc/h"))]
     RadiusOutOfRange {
         /// Which radius (smoothing radius R_f, top-hat radius, Lagrangian radius).
         what: &'static str,
@@ -117,9 +146,7 @@ pub enum PeaksError {
         max: f64,
     },
     /// A mass whose radius lies outside the spectrum's valid range (no silent extrapolation).
-    #[error(
-        "{what} = {mass:e} M_sun/h outside the spectrum's valid range [{min:e}, {max:e}] M_sun/h"
-    )]
+    #[error("{what} = {} M_sun/h {}", Shortest(*.mass), outside(*.min, *.max, "M_sun/h"))]
     MassOutOfRange {
         /// Which mass (smoothing mass M_f, halo mass M, top-hat mass).
         what: &'static str,

@@ -45,6 +45,9 @@ impl TabulatedSpectrum {
 
     /// Parses table text; `source` names it in errors (a path or `<memory>`).
     pub fn parse(text: &str, source: &str) -> Result<Self> {
+        // A byte-order mark (as some editors write) is not part of the first line; other
+        // invisible characters are shown escaped in the error.
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let mut ks = Vec::new();
         let mut ps = Vec::new();
         for (i, raw) in text.lines().enumerate() {
@@ -60,7 +63,7 @@ impl TabulatedSpectrum {
                     return Err(PeaksError::SpectrumParse {
                         path: source.to_string(),
                         line,
-                        text: raw.to_string(),
+                        text: raw.escape_debug().to_string(),
                     });
                 }
             };

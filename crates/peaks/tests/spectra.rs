@@ -348,3 +348,40 @@ fn eisenstein_hu_without_baryons() {
     assert!(EisensteinHu::new(&c0, EhForm::NoWiggle).is_ok());
     assert!(Bbks::new(&c0).is_ok());
 }
+
+/// A table from k = 1 to 10 h/Mpc: its integrals need R ≥ 8/10 and R ≤ 0.01/1 Mpc/h
+/// (RADIUS_HIGH_K_FACTOR/k_hi, RADIUS_LOW_K_FACTOR/k_lo), an empty range.
+const NARROW_TABLE: &str = "1 1\n2 0.5\n5 0.2\n10 0.1\n";
+
+#[test]
+fn an_empty_valid_range_is_named_not_printed_reversed() {
+    let table = TabulatedSpectrum::parse(NARROW_TABLE, "<narrow>").unwrap();
+    let moments = SpectralMoments::new(&table);
+    let e = moments
+        .smoothed_mass(&cosmo::Cosmology::wmap7(), 1e12)
+        .expect_err("no mass can be integrated")
+        .to_string();
+    assert!(e.starts_with("smoothing mass M_f = 1e12 M_sun/h cannot be integrated: the spectrum's k range is too narrow"), "{e}");
+    assert!(e.contains("k_max/k_min must exceed 800"), "{e}");
+    // A wide spectrum's range is printed in order, the smaller end first.
+    let camb = TabulatedSpectrum::from_file(&camb_path()).unwrap();
+    let e = SpectralMoments::new(&camb)
+        .smoothed_mass(&cosmo::Cosmology::wmap7(), 1e-30)
+        .expect_err("far below the range")
+        .to_string();
+    let range = e.split_once('[').unwrap().1.split_once(']').unwrap().0;
+    let (lo, hi) = range.split_once(", ").unwrap();
+    assert!(lo.parse::<f64>().unwrap() < hi.parse::<f64>().unwrap(), "{e}");
+}
+
+#[test]
+fn a_byte_order_mark_before_the_first_row_is_skipped() {
+    let plain = TabulatedSpectrum::parse(NARROW_TABLE, "<plain>").unwrap();
+    let bom = TabulatedSpectrum::parse(&format!("\u{feff}{NARROW_TABLE}"), "<bom>").unwrap();
+    assert_eq!(plain.power(3.0), bom.power(3.0));
+    // Elsewhere, the invisible character is shown escaped.
+    let e = TabulatedSpectrum::parse("1 1\n\u{feff}2 0.5\n5 0.2\n10 0.1\n", "<t>")
+        .expect_err("a BOM inside a number")
+        .to_string();
+    assert!(e.contains("\\u{feff}2 0.5"), "{e}");
+}

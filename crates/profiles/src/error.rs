@@ -7,7 +7,10 @@
 #[non_exhaustive]
 pub enum ProfileError {
     /// A profile parameter lies outside its allowed range (or is not finite).
-    #[error("profile parameter `{name}` = {value} is out of range: allowed {allowed}")]
+    #[error(
+        "profile parameter `{name}` = {} is out of range: allowed {allowed}",
+        numerics::Shortest(*.value)
+    )]
     InvalidParameter {
         /// Parameter name as in the constructor (`beta`, `central_ratio`, `concentration`, …).
         name: &'static str,

@@ -4,7 +4,8 @@
 //! first non-blank character is `#` are skipped. The first remaining line may be a header:
 //! two comma-separated fields of which *neither* parses as a number (`x, shape`); a line with
 //! one number and one word (`x, 1.0`) is an error, not a header. Every other line must hold
-//! exactly two finite numbers.
+//! exactly two finite numbers. A byte-order mark at the start of the file is skipped; any
+//! other invisible character in a field is shown escaped (`\u{feff}`) in the error.
 
 use std::path::Path;
 
@@ -55,6 +56,7 @@ pub(crate) fn read_csv(path: &Path) -> Result<Columns, ProfileError> {
         path: name.clone(),
         reason: e.to_string(),
     })?;
+    let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
     let (mut a, mut b, mut lines) = (Vec::new(), Vec::new(), Vec::new());
     let mut header_allowed = true;
     for (i, raw) in text.lines().enumerate() {
@@ -85,7 +87,12 @@ pub(crate) fn read_csv(path: &Path) -> Result<Columns, ProfileError> {
         for (slot, (field, value)) in values.iter_mut().zip(fields.iter().zip(parsed)) {
             match value {
                 Some(v) if v.is_finite() => *slot = v,
-                _ => return Err(table_error(format!("`{field}` is not a finite number"))),
+                _ => {
+                    return Err(table_error(format!(
+                        "`{}` is not a finite number",
+                        field.escape_debug()
+                    )));
+                }
             }
         }
         a.push(values[0]);

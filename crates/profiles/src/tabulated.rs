@@ -127,7 +127,8 @@ impl InitialProfile for TabulatedInitial {
 /// Final profile interpolated from a table of (w, density) in any units.
 ///
 /// Rules checked on load: at least [`MIN_POINTS`] finite points; w strictly increasing, the
-/// first w > 0 and the last w = 1 (within [`END_TOLERANCE`], then snapped); density > 0.
+/// first w > 0 and the last w = 1 (within [`END_TOLERANCE`], then snapped); density > 0 and
+/// non-increasing outward (a virialized halo is densest at its centre).
 ///
 /// * Interpolation: Steffen's monotone cubic in (ln w, ln ρ), so the density stays positive
 ///   and power laws are exact.
@@ -160,8 +161,8 @@ impl TabulatedFinal {
     /// Reads and validates a CSV table of (w, density).
     ///
     /// # Errors
-    /// [`ProfileError::Io`], [`ProfileError::Table`] naming the file and line,
-    /// [`ProfileError::TooFewPoints`].
+    /// [`ProfileError::Io`], [`ProfileError::Table`] naming the file and line (a density
+    /// that rises outward among them), [`ProfileError::TooFewPoints`].
     pub fn from_csv(path: &Path) -> Result<Self, ProfileError> {
         let (w, density, source) = read_csv(path)?;
         Self::build(w, density, &source)
@@ -198,6 +199,21 @@ impl TabulatedFinal {
         check_increasing(&w, source, "w")?;
         if let Some(k) = density.iter().position(|&d| d <= 0.0) {
             return Err(source.error(k, format!("density = {} must be > 0", density[k])));
+        }
+        // A virialized halo is densest at its centre: a density that rises outward is no
+        // equilibrium profile (and its mass would not be the halo's), so it is refused.
+        if let Some(k) = (1..density.len()).find(|&k| density[k] > density[k - 1]) {
+            return Err(source.error(
+                k,
+                format!(
+                    "density = {} at w = {} rises above the previous density = {} at w = {}: \
+                     a virialized profile must not increase outward",
+                    density[k],
+                    w[k],
+                    density[k - 1],
+                    w[k - 1]
+                ),
+            ));
         }
         let log_density = MonotoneCubic::new(
             w.iter().map(|v| v.ln()).collect(),

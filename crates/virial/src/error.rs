@@ -62,7 +62,7 @@ pub enum VirialError {
         omega_lambda: f64,
     },
     /// An argument outside its range.
-    #[error("{name} = {value} is out of range: {allowed}")]
+    #[error("{name} = {} is out of range: {allowed}", numerics::Shortest(*.value))]
     InvalidArgument {
         /// The argument's name.
         name: &'static str,
