@@ -5,7 +5,21 @@
 //!
 //! The long runs of the issue (10⁴ shells, safety 10⁻⁴, from a = 10⁻³: 3·10⁶ steps) are
 //! `#[ignore]`d; run them with `cargo test --release -p deltac-suite --test
-//! shellsim_crosscheck -- --ignored`.
+//! shellsim_crosscheck -- --ignored`. Their CI-sized versions run by default (10⁴ shells at
+//! safety 10⁻³ and 5·10⁻⁴, ~40 s in all on the loaded 2-core machine), with tolerances from
+//! the convergence measured on this grid (load average 7, 2 cores, release):
+//!
+//! | run (no crossing, from a = 10⁻³) | steps | Δ𝒰 | Δ𝒦 | Δ𝒰^Λ | drift |
+//! |---|---|---|---|---|---|
+//! | N = 10⁴, c = 10⁻³ | 2.99·10⁵ | 1.8·10⁻⁴ | 1.10·10⁻³ | −9.8·10⁻⁵ | 6.32·10⁻⁵ |
+//! | N = 10⁴, c = 5·10⁻⁴ | 5.98·10⁵ | 1.0·10⁻⁴ | 2.65·10⁻⁴ | 5.3·10⁻⁵ | 1.58·10⁻⁵ |
+//! | N = 10⁴, c = 10⁻⁴ (paper) | 2.99·10⁶ | 7.4·10⁻⁵ | −1.0·10⁻⁶ | 1.0·10⁻⁴ | 6.3·10⁻⁷ |
+//! | N = 5000 / 20000, c = 10⁻³ | | 2.6 / 1.5·10⁻⁴ | 1.08 / 1.10·10⁻³ | 0.05 / −1.5·10⁻⁴ | 6.32·10⁻⁵ |
+//!
+//! 𝒦 and the drift follow the leapfrog's c² law (×4.14 and ×4.00 per halving of c); 𝒰 and
+//! 𝒰^Λ sit at the mass-binning floor of ~10⁻⁴ at N = 10⁴. Block against global steps on the
+//! crossing case (central ratio 3, from t₀): |Δ𝒦| = 1.5·10⁻², 2.7·10⁻³, 4.1·10⁻⁴ at
+//! N = 2000, 4000, 10⁴ (c = 10⁻³) and 7.6·10⁻⁵ at the paper's resolution; 𝒰 about half that.
 
 use collapse::TurnaroundEnergies;
 use cosmo::Cosmology;
@@ -112,6 +126,71 @@ fn crossing_case_block_steps_agree_with_global_steps() {
     let d = differences(b.energies, g.energies);
     // The run's energy tolerance (10⁻³) bounds how well either run knows its energies.
     assert!(d.iter().all(|x| x.abs() < 1e-3), "{d:?}");
+}
+
+/// The mass-binning floor of 𝒰 and 𝒰^Λ at N = 10⁴ (measured ≤ 1.8·10⁻⁴, table above),
+/// with a margin of 1.7.
+const BINNING_FLOOR: f64 = 3e-4;
+/// The leapfrog's c² law: halving c divides the 𝒦 error and the drift by 4 (measured 4.14
+/// and 4.00); a first-order error would give 2, a third-order one 8.
+const SECOND_ORDER: (f64, f64) = (3.5, 4.7);
+
+#[test]
+fn reduced_resolution_converges_to_the_analytic_mapping_as_c_squared() {
+    // The CI version of `paper_resolution_matches_the_analytic_mapping`: the same start and
+    // shells at c = 10⁻³ and 5·10⁻⁴. 𝒰 and 𝒰^Λ are at the binning floor already; 𝒦 and the
+    // drift converge as c², so their Richardson extrapolation to c → 0, (4 Δ(c/2) − Δ(c))/3,
+    // must meet the analytic value to the floor, and the drift extrapolated to the paper's
+    // c = 10⁻⁴ must be within issue 5's 10⁻⁵.
+    let (coarse, analytic) = no_crossing(10_000, 1e-3, 1e-3);
+    let (fine, _) = no_crossing(10_000, 5e-4, 1e-3);
+    assert_eq!((coarse.crossings, fine.crossings), (0, 0));
+    let (dc, df) = (
+        differences(coarse.energies, analytic),
+        differences(fine.energies, analytic),
+    );
+    for k in [0, 2] {
+        assert!(dc[k].abs() < BINNING_FLOOR && df[k].abs() < BINNING_FLOOR, "{k}: {dc:?} {df:?}");
+    }
+    let ratio = dc[1] / df[1];
+    assert!((SECOND_ORDER.0..SECOND_ORDER.1).contains(&ratio), "𝒦: {dc:?} → {df:?}");
+    let extrapolated = (4.0 * df[1] - dc[1]) / 3.0;
+    assert!(extrapolated.abs() < BINNING_FLOOR, "𝒦 extrapolated: {extrapolated:e}");
+    let drift_ratio = coarse.energy_error / fine.energy_error;
+    assert!(
+        (SECOND_ORDER.0..SECOND_ORDER.1).contains(&drift_ratio),
+        "drift {:e} → {:e}",
+        coarse.energy_error,
+        fine.energy_error
+    );
+    let drift_at_paper = fine.energy_error * (1e-4f64 / 5e-4).powi(2);
+    assert!(drift_at_paper < ENERGY_DRIFT_TOL, "{drift_at_paper:e}");
+}
+
+/// Block against global steps at N = 10⁴, c = 10⁻³ on the crossing case: measured |Δ𝒦| =
+/// 4.1·10⁻⁴, |Δ𝒰| = 1.9·10⁻⁴ (table above); the runs' own energy tolerance, 10⁻³, bounds it.
+const BLOCK_GLOBAL_TOL: f64 = 1e-3;
+
+#[test]
+fn reduced_resolution_block_steps_agree_with_global_steps() {
+    // The CI version of `crossing_case_block_steps_agree_with_global_steps` at c = 10⁻³
+    // (3.3·10⁴ global, 5.2·10⁴ block steps measured). The block run must not be the global
+    // run under another name, or the comparison could not fail: its step count differs.
+    let (cosmo, seed) = lcdm();
+    let profile = PowerLaw::new(1.0, 3.0).expect("profile");
+    let run = |steps| {
+        let config = ShellConfig {
+            start: StartRule::Paper,
+            steps,
+            ..ShellConfig::with_resolution(10_000, 1e-3)
+        };
+        simulate(&cosmo, &profile, seed, &config).expect("crossing run")
+    };
+    let (g, b) = (run(StepScheme::Global), run(StepScheme::Block));
+    assert!(g.energy_within_tolerance() && b.energy_within_tolerance());
+    assert!(g.crossings > 0 && b.steps != g.steps, "{} {}", g.steps, b.steps);
+    let d = differences(b.energies, g.energies);
+    assert!(d.iter().all(|x| x.abs() < BLOCK_GLOBAL_TOL), "{d:?}");
 }
 
 #[test]

@@ -151,10 +151,11 @@ impl ShellConfig {
     /// [`ShellConfig::inner_radius`]); the steps grow as 1/f, so 10⁻⁴ costs 100× the default,
     /// and a sphere beyond a tenth of 𝔛_c reflects shells that have not collapsed.
     pub const INNER_RADIUS_RANGE: (f64, f64) = (1e-4, 0.1);
-    /// Allowed n_cross: at least one step per overlap; the steps of a softened run grow as
-    /// n_cross, and 1024 (64× the default) resolves any overlap far below the leapfrog's
-    /// own error.
-    pub const CROSSING_STEPS_RANGE: (f64, f64) = (1.0, 1024.0);
+    /// Allowed n_cross: the steps of a softened run grow as n_cross, and 1024 (64× the
+    /// default) resolves any overlap far below the leapfrog's own error. Any positive value
+    /// below is allowed: a small n_cross only loosens the crossing criterion (the other
+    /// criteria still bound the step; the thin-shell limit test uses 10⁻³⁰ to switch it off).
+    pub const CROSSING_STEPS_RANGE: (f64, f64) = (f64::MIN_POSITIVE, 1024.0);
     /// Allowed energy tolerance: a relative drift, at most 1 (100 %).
     pub const ENERGY_TOLERANCE_RANGE: (f64, f64) = (f64::MIN_POSITIVE, 1.0);
     /// Largest central ratio δ̄_i(0)/δ̄_i(R_i) the shell code is run for. The centre collapses
@@ -198,7 +199,7 @@ impl ShellConfig {
                 "crossing_steps",
                 self.crossing_steps,
                 Self::CROSSING_STEPS_RANGE,
-                "1 <= n_cross <= 1024",
+                "0 < n_cross <= 1024",
             ),
             (
                 "energy_tolerance",
