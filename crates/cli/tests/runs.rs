@@ -37,7 +37,7 @@ const EDS_LIMIT: f64 = 1.587_401_051_968_199_4;
 const CLOSED_FORM_TOL: f64 = 1e-9;
 /// The energy integrals of `collapse` are tanh-sinh to 1e-12, and the energy identities hold
 /// to that: measured 3.1e-15 (fig_ke_u_v_beta) and 3.8e-15 (fig_non_dim_energies) on energies
-/// up to 13, i.e. rounding; 1e-12 is the quadrature's own promise, 1e-9 of a 1% Λ error.
+/// up to 13, i.e. rounding; 1e-12 is the quadrature's own promise.
 const IDENTITY_TOL: f64 = 1e-12;
 /// Bryan & Norman's fit is good to about 1% (issue 3 allows 1.2%).
 const BRYAN_NORMAN_TOL: f64 = 0.012;
