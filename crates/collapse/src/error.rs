@@ -47,8 +47,10 @@ pub enum CollapseError {
     /// ([`crate::energy_identity`]), but the energies themselves do not exist.
     #[error(
         "the turn-around energies diverge at the no-crossing limit: near the centre the \
-         integrands fall off as x^{exponent:.4} (≤ −1), as for a power law with β ≥ 7.5; \
-         use a central ratio below the limit ({central_ratio} is at it)"
+         integrands fall off as x^{exponent:.4} (≤ −1), as for a power law with β ≥ 7.5, so \
+         𝒰_ta and 𝒦_ta are infinite (their difference, and Δ_c, stay finite and continuous); \
+         use a central ratio just below the limit ({central_ratio} is at it): Δ_c at \
+         limit·(1 − 1e-9) is within ~1e-9 of its value at the limit"
     )]
     DivergentAtLimit {
         /// The measured power q of the energy integrands at small x.

@@ -84,3 +84,41 @@ fn central_shells_at_the_limit_follow_the_derived_power_law() {
         );
     }
 }
+
+/// β ≥ 15/2 at the limit is refused ([`CollapseError::DivergentAtLimit`]): 𝒰_ta and 𝒦_ta are
+/// infinite there. Approached from below they grow without bound while the binding energy
+/// 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ, all that eq:cubic_gen (hence R_vir/R_ta and Δ_c) uses, tends to
+/// the energy identity's value at the limit itself, linearly in the distance: so a central
+/// ratio limit·(1 − 10⁻⁹) gives the limit's Δ_c to ~10⁻⁹ and the refusal loses nothing.
+#[test]
+fn divergent_limit_is_approached_from_below_with_a_finite_binding_energy() {
+    let cosmo = Cosmology::wmap7();
+    let seed = cosmo::seed_exact(&cosmo, 0.0).unwrap();
+    let max = max_central_ratio(&cosmo, seed).unwrap();
+    for beta in DIVERGENT_BETAS {
+        let at_limit = PowerLaw::new(beta, max).unwrap();
+        let refused = AnalyticCollapse::new(&cosmo, &at_limit, seed).and_then(|c| c.energies());
+        assert!(
+            matches!(refused, Err(CollapseError::DivergentAtLimit { .. })),
+            "β {beta}: {refused:?}"
+        );
+        // The identity needs the initial profile only: it exists at the limit.
+        let limit_binding = energy_identity(&cosmo, &at_limit, seed).unwrap();
+        let mut previous: Option<(f64, f64)> = None;
+        for k in [3, 6, 9] {
+            let distance = 10f64.powi(-k);
+            let profile = PowerLaw::new(beta, max * (1.0 - distance)).unwrap();
+            let collapse = AnalyticCollapse::new(&cosmo, &profile, seed).unwrap();
+            let e = collapse.energies().unwrap();
+            let binding = e.potential - e.kinetic + collapse.zeta() * e.lambda_potential;
+            // Linear in the distance: the identity's integrand is linear in the central ratio.
+            let miss = (binding / limit_binding - 1.0).abs();
+            assert!(miss < 10.0 * distance, "β {beta}, 1 − C/limit = {distance:e}: {miss:e}");
+            if let Some((potential, previous_miss)) = previous {
+                assert!(e.potential > potential, "β {beta}: 𝒰_ta must grow towards the limit");
+                assert!(miss < 2e-3 * previous_miss.max(1e-15), "β {beta}: {previous_miss:e} → {miss:e}");
+            }
+            previous = Some((e.potential, miss));
+        }
+    }
+}
