@@ -3,7 +3,8 @@
 //! Format: UTF-8 text, one `a, b` pair per line, comma-separated. Blank lines and lines whose
 //! first non-blank character is `#` are skipped. The first remaining line may be a header:
 //! two comma-separated fields of which *neither* parses as a number (`x, shape`); a line with
-//! one number and one word (`x, 1.0`) is an error, not a header. Every other line must hold
+//! one number and one word (`x, 1.0`) is an error, not a header, and so is `nan, inf` (both
+//! parse as non-finite numbers); only the first data line may be a header. Every other line must hold
 //! exactly two finite numbers. A byte-order mark at the start of the file is skipped; any
 //! other invisible character in a field is shown escaped (`\u{feff}`) in the error.
 
@@ -145,4 +146,49 @@ pub(crate) fn check_increasing(a: &[f64], source: &Source, what: &str) -> Result
         }
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Reads `text` as a table file; the error's line and reason, or the columns.
+    fn read(name: &str, text: &str) -> Result<(Vec<f64>, Vec<f64>), (usize, String)> {
+        let dir = std::env::temp_dir().join(format!("profiles-table-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(name);
+        std::fs::write(&path, text).unwrap();
+        match read_csv(&path) {
+            Ok((a, b, _)) => Ok((a, b)),
+            Err(ProfileError::Table { line, reason, .. }) => Err((line, reason)),
+            Err(other) => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn the_header_rule_is_the_documented_one() {
+        // Two words on the first line after comments and blanks: a header, skipped.
+        let ok = read("header.csv", "# note\n\nx, shape\n0, 2\n1, 1\n").unwrap();
+        assert_eq!(ok, (vec![0.0, 1.0], vec![2.0, 1.0]));
+        // One number and one word is an error, not a header, naming the word.
+        assert_eq!(
+            read("mixed.csv", "x, 1.0\n0, 2\n1, 1\n"),
+            Err((1, "`x` is not a finite number".to_string()))
+        );
+        // Only the first data line may be a header.
+        assert_eq!(
+            read("late.csv", "0, 2\nx, shape\n1, 1\n"),
+            Err((2, "`x` is not a finite number".to_string()))
+        );
+        // `nan` and `inf` parse as (non-finite) numbers: no header, an error.
+        assert_eq!(
+            read("nan.csv", "nan, inf\n0, 2\n1, 1\n"),
+            Err((1, "`nan` is not a finite number".to_string()))
+        );
+        // A third field is an error, header or not.
+        assert_eq!(
+            read("three.csv", "x, shape, extra\n0, 2\n"),
+            Err((1, "expected 2 comma-separated fields, found 3".to_string()))
+        );
+    }
 }
