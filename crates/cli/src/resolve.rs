@@ -714,9 +714,86 @@ mod tests {
             let e = resolve(Path::new("f.toml"), Path::new("."), &Tables::default(), &run, Overrides::default())
                 .expect_err("β ≤ 0 is out of range")
                 .to_string();
-            proptest::prop_assert!(e.starts_with(&format!("f.toml: initial.beta = {beta}: ")), "{}", e);
+            proptest::prop_assert!(e.starts_with(&format!("f.toml: initial.beta = {}: ", Shortest(beta))), "{}", e);
             proptest::prop_assert!(!e.contains('\n'));
         }
+    }
+
+    /// Resolves `text` and returns its error, one line.
+    fn resolve_err(text: &str) -> String {
+        let run: RunFile = toml::from_str(text).unwrap();
+        let e = resolve(
+            Path::new("f.toml"),
+            Path::new("."),
+            &Tables::default(),
+            &run,
+            Overrides::default(),
+        )
+        .expect_err("must be refused")
+        .to_string();
+        assert!(!e.contains('\n'), "{e}");
+        e
+    }
+
+    /// A power law with shells settings `shells` (a TOML fragment).
+    fn with_shells(shells: &str) -> String {
+        format!(
+            "[initial]\nprofile = \"power-law\"\nbeta = 1\ncentral_ratio = 3\n[final]\n\
+             profile = \"nfw\"\nconcentration = 5\n[shells]\n{shells}\n"
+        )
+    }
+
+    #[test]
+    fn unbounded_shell_settings_are_refused_by_key_and_value() {
+        // The issue's inputs that ran for minutes without bound, and the ends of each range.
+        let cases = [
+            ("inner_radius = 1e-300", "shells.inner_radius = 1e-300: allowed 1e-4 <= r_in <= 0.1 (a fraction of the outer radius at the centre's collapse)"),
+            ("inner_radius = 0.2", "shells.inner_radius = 0.2: allowed 1e-4 <= r_in <= 0.1 (a fraction of the outer radius at the centre's collapse)"),
+            ("epsilon = 1e300", "shells.epsilon = 1e300: allowed 0 < epsilon <= 1e-3"),
+            ("epsilon = 0", "shells.epsilon = 0: allowed 0 < epsilon <= 1e-3"),
+            ("softening = 1e-3\ncrossing_steps = 1e300", "shells.crossing_steps = 1e300: allowed 0 < n_cross <= 1024"),
+            ("safety = 1e-300", "shells.safety = 1e-300: allowed 1e-7 <= c <= 0.1"),
+            ("safety = 0.5", "shells.safety = 0.5: allowed 1e-7 <= c <= 0.1"),
+            ("safety_v = -1", "shells.safety_v = -1: allowed 1e-7 <= c <= 0.1"),
+            ("energy_tolerance = 2", "shells.energy_tolerance = 2: allowed 0 < tolerance <= 1"),
+            ("softening = 0.02", "shells.softening = 0.02: allowed 0 <= w <= shells.inner_radius"),
+            ("softening = 1e-3\nsteps = \"block\"", "shells.softening = 0.001: softening needs shells.steps = \"global\""),
+            ("count = 1", "shells.count = 1: allowed N_shells ≥ 2"),
+        ];
+        for (shells, expected) in cases {
+            assert_eq!(resolve_err(&with_shells(shells)), format!("f.toml: {expected}"), "{shells}");
+        }
+    }
+
+    #[test]
+    fn profile_and_cosmology_ranges_name_the_key_in_shortest_form() {
+        let power_law = |central: &str, final_: &str| {
+            format!("[initial]\nprofile = \"power-law\"\nbeta = 1\ncentral_ratio = {central}\n[final]\n{final_}\n")
+        };
+        let nfw = "profile = \"nfw\"\nconcentration = 5";
+        let shell_cap = "the shell code runs central ratios ≤ 100 (above, the core collapses thousands of its dynamical times before the outer turn-around: the steps grow as (ratio − 1)^1.5 and the inner sphere sets the result)";
+        let cases = [
+            (power_law("1e308", nfw), format!("initial.central_ratio = 1e308: {shell_cap}")),
+            (power_law("1000", nfw), format!("initial.central_ratio = 1000: {shell_cap}")),
+            (power_law("0.5", nfw), "initial.central_ratio = 0.5: allowed δ̄_i(0)/δ̄_i(R_i) ≥ 1, or \"max\"".to_string()),
+            (power_law("2", "profile = \"nfw\"\nconcentration = 1000"), "final.concentration = 1000: allowed 0 < c ≤ 100 (simulated halos: 3–30)".to_string()),
+            (power_law("2", "profile = \"hernquist\"\nconcentration = 0"), "final.concentration = 0: allowed 0 < c ≤ 100 (simulated halos: 3–30)".to_string()),
+            (power_law("2", "profile = \"einasto\"\nalpha = 2\nconcentration = 5"), "final.alpha = 2: allowed 0.05 ≤ α ≤ 1 (simulated halos: 0.12–0.3)".to_string()),
+            (format!("[cosmology]\nomega_m = 1e308\n{}", power_law("2", nfw)), "cosmology.omega_m = 1e308: allowed 0 < Ω_m ≤ 10".to_string()),
+            (format!("[cosmology]\nomega_lambda = -0.1\n{}", power_law("2", nfw)), "cosmology.omega_lambda = -0.1: allowed 0 ≤ Ω_Λ ≤ 10 (a negative Λ is not supported)".to_string()),
+            (format!("[cosmology]\nomega_b = 0.3\n{}", power_law("2", nfw)), "cosmology.omega_b = 0.3: allowed 0 ≤ Ω_b < Ω_m = 0.27".to_string()),
+            (format!("[cosmology]\nn_s = 100\n{}", power_law("2", nfw)), "cosmology.n_s = 100: allowed 0 ≤ n_s ≤ 2".to_string()),
+            ("[initial]\nprofile = \"power-law\"\nbeta = -1e308\n".to_string(), "initial.beta = -1e308: allowed β > 0".to_string()),
+            ("[collapse]\nstage = \"profile\"\n[initial]\nprofile = \"peak\"\nmass_msun_h = 1e15\nsmoothing_mass_ratio = 1e-15\n".to_string(), "initial.smoothing_mass_ratio = 1e-15: allowed M_f/M ≥ 1e-10 (the paper's peaks: 1e-4 to 1e-6; below, the ν solve takes minutes and the profile's central ratio exceeds the shell code's 100)".to_string()),
+            ("[collapse]\nstage = \"profile\"\n[initial]\nprofile = \"peak\"\nmass_msun_h = 1e15\nsmoothing_mass_msun_h = 1e3\n".to_string(), "initial.smoothing_mass_msun_h = 1000: allowed M_f/M ≥ 1e-10 (the paper's peaks: 1e-4 to 1e-6; below, the ν solve takes minutes and the profile's central ratio exceeds the shell code's 100)".to_string()),
+        ];
+        for (text, expected) in cases {
+            assert_eq!(resolve_err(&text), format!("f.toml: {expected}"), "{text}");
+        }
+        // With the analytic method the shell code's cap does not apply (the mapping refuses
+        // a ratio above the no-crossing limit itself, at evaluation).
+        let run: RunFile = toml::from_str(&format!("[collapse]\nmethod = \"analytic\"\n{}", power_law("1000", nfw))).unwrap();
+        assert!(resolve(Path::new("f.toml"), Path::new("."), &Tables::default(), &run, Overrides::default()).is_ok());
     }
 
     #[test]
