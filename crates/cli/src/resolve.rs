@@ -747,16 +747,16 @@ mod tests {
     fn unbounded_shell_settings_are_refused_by_key_and_value() {
         // The inputs that ran for minutes without bound, and the ends of each range.
         let cases = [
-            ("inner_radius = 1e-300", "shells.inner_radius = 1e-300: allowed 1e-4 <= r_in <= 0.1 (a fraction of the outer radius at the centre's collapse)"),
-            ("inner_radius = 0.2", "shells.inner_radius = 0.2: allowed 1e-4 <= r_in <= 0.1 (a fraction of the outer radius at the centre's collapse)"),
-            ("epsilon = 1e300", "shells.epsilon = 1e300: allowed 0 < epsilon <= 1e-3"),
-            ("epsilon = 0", "shells.epsilon = 0: allowed 0 < epsilon <= 1e-3"),
-            ("softening = 1e-3\ncrossing_steps = 1e300", "shells.crossing_steps = 1e300: allowed 0 < n_cross <= 1024"),
-            ("safety = 1e-300", "shells.safety = 1e-300: allowed 1e-7 <= c <= 0.1"),
-            ("safety = 0.5", "shells.safety = 0.5: allowed 1e-7 <= c <= 0.1"),
-            ("safety_v = -1", "shells.safety_v = -1: allowed 1e-7 <= c <= 0.1"),
-            ("energy_tolerance = 2", "shells.energy_tolerance = 2: allowed 0 < tolerance <= 1"),
-            ("softening = 0.02", "shells.softening = 0.02: allowed 0 <= w <= shells.inner_radius"),
+            ("inner_radius = 1e-300", "shells.inner_radius = 1e-300: allowed 1e-4 ≤ r_in ≤ 0.1 (a fraction of the outer radius at the centre's collapse)"),
+            ("inner_radius = 0.2", "shells.inner_radius = 0.2: allowed 1e-4 ≤ r_in ≤ 0.1 (a fraction of the outer radius at the centre's collapse)"),
+            ("epsilon = 1e300", "shells.epsilon = 1e300: allowed 0 < ε ≤ 1e-3"),
+            ("epsilon = 0", "shells.epsilon = 0: allowed 0 < ε ≤ 1e-3"),
+            ("softening = 1e-3\ncrossing_steps = 1e300", "shells.crossing_steps = 1e300: allowed 0 < n_cross ≤ 1024"),
+            ("safety = 1e-300", "shells.safety = 1e-300: allowed 1e-7 ≤ c ≤ 0.1"),
+            ("safety = 0.5", "shells.safety = 0.5: allowed 1e-7 ≤ c ≤ 0.1"),
+            ("safety_v = -1", "shells.safety_v = -1: allowed 1e-7 ≤ c ≤ 0.1"),
+            ("energy_tolerance = 2", "shells.energy_tolerance = 2: allowed 0 < tolerance ≤ 1"),
+            ("softening = 0.02", "shells.softening = 0.02: allowed 0 ≤ w ≤ shells.inner_radius"),
             ("softening = 1e-3\nsteps = \"block\"", "shells.softening = 0.001: softening needs shells.steps = \"global\""),
             ("count = 1", "shells.count = 1: allowed N_shells ≥ 2"),
         ];

@@ -185,27 +185,27 @@ impl ShellConfig {
             });
         }
         let ranged = [
-            ("safety_dyn", self.safety_dyn, Self::SAFETY_RANGE, "1e-7 <= c <= 0.1"),
-            ("safety_v", self.safety_v, Self::SAFETY_RANGE, "1e-7 <= c <= 0.1"),
-            ("safety_a", self.safety_a, Self::SAFETY_RANGE, "1e-7 <= c <= 0.1"),
+            ("safety_dyn", self.safety_dyn, Self::SAFETY_RANGE, "1e-7 ≤ c ≤ 0.1"),
+            ("safety_v", self.safety_v, Self::SAFETY_RANGE, "1e-7 ≤ c ≤ 0.1"),
+            ("safety_a", self.safety_a, Self::SAFETY_RANGE, "1e-7 ≤ c ≤ 0.1"),
             (
                 "inner_radius",
                 self.inner_radius,
                 Self::INNER_RADIUS_RANGE,
-                "1e-4 <= r_in <= 0.1 (a fraction of the outer radius at the centre's collapse)",
+                "1e-4 ≤ r_in ≤ 0.1 (a fraction of the outer radius at the centre's collapse)",
             ),
-            ("epsilon", self.epsilon, Self::EPSILON_RANGE, "0 < epsilon <= 1e-3"),
+            ("epsilon", self.epsilon, Self::EPSILON_RANGE, "0 < ε ≤ 1e-3"),
             (
                 "crossing_steps",
                 self.crossing_steps,
                 Self::CROSSING_STEPS_RANGE,
-                "0 < n_cross <= 1024",
+                "0 < n_cross ≤ 1024",
             ),
             (
                 "energy_tolerance",
                 self.energy_tolerance,
                 Self::ENERGY_TOLERANCE_RANGE,
-                "0 < tolerance <= 1",
+                "0 < tolerance ≤ 1",
             ),
         ];
         for (name, value, (low, high), allowed) in ranged {
@@ -221,7 +221,7 @@ impl ShellConfig {
             return Err(ShellError::InvalidConfig {
                 name: "softening",
                 value: self.softening,
-                allowed: "0 <= w <= inner_radius",
+                allowed: "0 ≤ w ≤ inner_radius",
             });
         }
         if self.softening > 0.0 && self.steps == StepScheme::Block {
