@@ -150,12 +150,21 @@ fn reduced_resolution_converges_to_the_analytic_mapping_as_c_squared() {
         differences(fine.energies, analytic),
     );
     for k in [0, 2] {
-        assert!(dc[k].abs() < BINNING_FLOOR && df[k].abs() < BINNING_FLOOR, "{k}: {dc:?} {df:?}");
+        assert!(
+            dc[k].abs() < BINNING_FLOOR && df[k].abs() < BINNING_FLOOR,
+            "{k}: {dc:?} {df:?}"
+        );
     }
     let ratio = dc[1] / df[1];
-    assert!((SECOND_ORDER.0..SECOND_ORDER.1).contains(&ratio), "𝒦: {dc:?} → {df:?}");
+    assert!(
+        (SECOND_ORDER.0..SECOND_ORDER.1).contains(&ratio),
+        "𝒦: {dc:?} → {df:?}"
+    );
     let extrapolated = (4.0 * df[1] - dc[1]) / 3.0;
-    assert!(extrapolated.abs() < BINNING_FLOOR, "𝒦 extrapolated: {extrapolated:e}");
+    assert!(
+        extrapolated.abs() < BINNING_FLOOR,
+        "𝒦 extrapolated: {extrapolated:e}"
+    );
     let drift_ratio = coarse.energy_error / fine.energy_error;
     assert!(
         (SECOND_ORDER.0..SECOND_ORDER.1).contains(&drift_ratio),
@@ -188,7 +197,12 @@ fn reduced_resolution_block_steps_agree_with_global_steps() {
     };
     let (g, b) = (run(StepScheme::Global), run(StepScheme::Block));
     assert!(g.energy_within_tolerance() && b.energy_within_tolerance());
-    assert!(g.crossings > 0 && b.steps != g.steps, "{} {}", g.steps, b.steps);
+    assert!(
+        g.crossings > 0 && b.steps != g.steps,
+        "{} {}",
+        g.steps,
+        b.steps
+    );
     let d = differences(b.energies, g.energies);
     assert!(d.iter().all(|x| x.abs() < BLOCK_GLOBAL_TOL), "{d:?}");
 }

@@ -398,9 +398,7 @@ pub fn resolve(
         }
         InitialKind::Peak => InitialSpec::Peak(resolve_peak(&cx, run, stage, &mut files)?),
     };
-    initial
-        .validate(method, stage)
-        .map_err(|e| cx.library(e))?;
+    initial.validate(method, stage).map_err(|e| cx.library(e))?;
 
     let final_ = if stage == Stage::Virial {
         Some(resolve_final(&cx, run, &mut files)?)
@@ -616,7 +614,10 @@ fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellConfig,
             {
                 "softening needs shells.steps = \"global\"".to_string()
             } else {
-                format!("allowed {}", allowed.replace("inner_radius", "shells.inner_radius"))
+                format!(
+                    "allowed {}",
+                    allowed.replace("inner_radius", "shells.inner_radius")
+                )
             };
             Err(cx.invalid(&key, Shortest(value), &allowed))
         }
@@ -747,28 +748,64 @@ mod tests {
     fn unbounded_shell_settings_are_refused_by_key_and_value() {
         // The inputs that ran for minutes without bound, and the ends of each range.
         let cases = [
-            ("inner_radius = 1e-300", "shells.inner_radius = 1e-300: allowed 1e-4 ≤ r_in ≤ 0.1 (a fraction of the outer radius at the centre's collapse)"),
-            ("inner_radius = 0.2", "shells.inner_radius = 0.2: allowed 1e-4 ≤ r_in ≤ 0.1 (a fraction of the outer radius at the centre's collapse)"),
-            ("epsilon = 1e300", "shells.epsilon = 1e300: allowed 0 < ε ≤ 1e-3"),
+            (
+                "inner_radius = 1e-300",
+                "shells.inner_radius = 1e-300: allowed 1e-4 ≤ r_in ≤ 0.1 (a fraction of the outer radius at the centre's collapse)",
+            ),
+            (
+                "inner_radius = 0.2",
+                "shells.inner_radius = 0.2: allowed 1e-4 ≤ r_in ≤ 0.1 (a fraction of the outer radius at the centre's collapse)",
+            ),
+            (
+                "epsilon = 1e300",
+                "shells.epsilon = 1e300: allowed 0 < ε ≤ 1e-3",
+            ),
             ("epsilon = 0", "shells.epsilon = 0: allowed 0 < ε ≤ 1e-3"),
-            ("softening = 1e-3\ncrossing_steps = 1e300", "shells.crossing_steps = 1e300: allowed 0 < n_cross ≤ 1024"),
-            ("safety = 1e-300", "shells.safety = 1e-300: allowed 1e-7 ≤ c ≤ 0.1"),
-            ("safety = 0.5", "shells.safety = 0.5: allowed 1e-7 ≤ c ≤ 0.1"),
-            ("safety_v = -1", "shells.safety_v = -1: allowed 1e-7 ≤ c ≤ 0.1"),
-            ("energy_tolerance = 2", "shells.energy_tolerance = 2: allowed 0 < tolerance ≤ 1"),
-            ("softening = 0.02", "shells.softening = 0.02: allowed 0 ≤ w ≤ shells.inner_radius"),
-            ("softening = 1e-3\nsteps = \"block\"", "shells.softening = 0.001: softening needs shells.steps = \"global\""),
+            (
+                "softening = 1e-3\ncrossing_steps = 1e300",
+                "shells.crossing_steps = 1e300: allowed 0 < n_cross ≤ 1024",
+            ),
+            (
+                "safety = 1e-300",
+                "shells.safety = 1e-300: allowed 1e-7 ≤ c ≤ 0.1",
+            ),
+            (
+                "safety = 0.5",
+                "shells.safety = 0.5: allowed 1e-7 ≤ c ≤ 0.1",
+            ),
+            (
+                "safety_v = -1",
+                "shells.safety_v = -1: allowed 1e-7 ≤ c ≤ 0.1",
+            ),
+            (
+                "energy_tolerance = 2",
+                "shells.energy_tolerance = 2: allowed 0 < tolerance ≤ 1",
+            ),
+            (
+                "softening = 0.02",
+                "shells.softening = 0.02: allowed 0 ≤ w ≤ shells.inner_radius",
+            ),
+            (
+                "softening = 1e-3\nsteps = \"block\"",
+                "shells.softening = 0.001: softening needs shells.steps = \"global\"",
+            ),
             ("count = 1", "shells.count = 1: allowed N_shells ≥ 2"),
         ];
         for (shells, expected) in cases {
-            assert_eq!(resolve_err(&with_shells(shells)), format!("f.toml: {expected}"), "{shells}");
+            assert_eq!(
+                resolve_err(&with_shells(shells)),
+                format!("f.toml: {expected}"),
+                "{shells}"
+            );
         }
     }
 
     #[test]
     fn profile_and_cosmology_ranges_name_the_key_in_shortest_form() {
         let power_law = |central: &str, final_: &str| {
-            format!("[initial]\nprofile = \"power-law\"\nbeta = 1\ncentral_ratio = {central}\n[final]\n{final_}\n")
+            format!(
+                "[initial]\nprofile = \"power-law\"\nbeta = 1\ncentral_ratio = {central}\n[final]\n{final_}\n"
+            )
         };
         let nfw = "profile = \"nfw\"\nconcentration = 5";
         let shell_cap = "the shell code runs central ratios ≤ 100 (above, the core collapses thousands of its dynamical times before the outer turn-around: the steps grow as (ratio − 1)^1.5 and the inner sphere sets the result)";
@@ -792,8 +829,21 @@ mod tests {
         }
         // With the analytic method the shell code's cap does not apply (the mapping refuses
         // a ratio above the no-crossing limit itself, at evaluation).
-        let run: RunFile = toml::from_str(&format!("[collapse]\nmethod = \"analytic\"\n{}", power_law("1000", nfw))).unwrap();
-        assert!(resolve(Path::new("f.toml"), Path::new("."), &Tables::default(), &run, Overrides::default()).is_ok());
+        let run: RunFile = toml::from_str(&format!(
+            "[collapse]\nmethod = \"analytic\"\n{}",
+            power_law("1000", nfw)
+        ))
+        .unwrap();
+        assert!(
+            resolve(
+                Path::new("f.toml"),
+                Path::new("."),
+                &Tables::default(),
+                &run,
+                Overrides::default()
+            )
+            .is_ok()
+        );
     }
 
     #[test]

@@ -113,10 +113,19 @@ fn divergent_limit_is_approached_from_below_with_a_finite_binding_energy() {
             let binding = e.potential - e.kinetic + collapse.zeta() * e.lambda_potential;
             // Linear in the distance: the identity's integrand is linear in the central ratio.
             let miss = (binding / limit_binding - 1.0).abs();
-            assert!(miss < 10.0 * distance, "β {beta}, 1 − C/limit = {distance:e}: {miss:e}");
+            assert!(
+                miss < 10.0 * distance,
+                "β {beta}, 1 − C/limit = {distance:e}: {miss:e}"
+            );
             if let Some((potential, previous_miss)) = previous {
-                assert!(e.potential > potential, "β {beta}: 𝒰_ta must grow towards the limit");
-                assert!(miss < 2e-3 * previous_miss.max(1e-15), "β {beta}: {previous_miss:e} → {miss:e}");
+                assert!(
+                    e.potential > potential,
+                    "β {beta}: 𝒰_ta must grow towards the limit"
+                );
+                assert!(
+                    miss < 2e-3 * previous_miss.max(1e-15),
+                    "β {beta}: {previous_miss:e} → {miss:e}"
+                );
             }
             previous = Some((e.potential, miss));
         }

@@ -368,7 +368,11 @@ impl InitialSpec {
             InitialSpec::TopHat | InitialSpec::Table(_) => return Ok(()),
         };
         if !(beta.is_finite() && *beta > 0.0) {
-            return Err(Error::invalid("initial.beta", Shortest(*beta), "allowed β > 0"));
+            return Err(Error::invalid(
+                "initial.beta",
+                Shortest(*beta),
+                "allowed β > 0",
+            ));
         }
         let CentralRatio::Value(v) = *central_ratio else {
             return Ok(());
@@ -380,8 +384,7 @@ impl InitialSpec {
                 "allowed δ̄_i(0)/δ̄_i(R_i) ≥ 1, or \"max\"",
             ));
         }
-        if v > MAX_SHELL_CENTRAL_RATIO && method != Method::Analytic && stage >= Stage::Turnaround
-        {
+        if v > MAX_SHELL_CENTRAL_RATIO && method != Method::Analytic && stage >= Stage::Turnaround {
             return Err(shell_central_ratio_error(
                 "initial.central_ratio",
                 Shortest(v).to_string(),
@@ -403,7 +406,10 @@ pub(crate) fn shell_central_ratio_error(
     derived: bool,
 ) -> Error {
     let gives = if derived {
-        format!("gives the central ratio δ̄_i(0)/δ̄_i(R_i) = {}, but ", Shortest(ratio))
+        format!(
+            "gives the central ratio δ̄_i(0)/δ̄_i(R_i) = {}, but ",
+            Shortest(ratio)
+        )
     } else {
         String::new()
     };

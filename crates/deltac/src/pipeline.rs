@@ -26,8 +26,8 @@ use crate::config::{
 use crate::context::CollapseContext;
 use crate::error::{Error, PhysicsError, Step};
 use crate::memo::Memo;
-use numerics::Shortest;
 use crate::outcome::{ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics};
+use numerics::Shortest;
 
 /// What to evaluate at one collapse context: the profiles, the solver, how far to go and
 /// the shell code's settings (used only where the shell code runs).
@@ -442,15 +442,19 @@ fn turnaround(
     let central = profile.central_ratio();
     match solver {
         Solver::Analytic => {
-            let energies =
-                AnalyticCollapse::with_limit(cosmology, profile, seed, context.max_central_ratio())
-                    .and_then(|a| a.energies())
-                .map_err(Step::at(format!(
-                    "analytic collapse (initial.central_ratio = {}, limit {}, collapse.z_c = {})",
-                    Shortest(central),
-                    context.max_central_ratio(),
-                    Shortest(context.z_c())
-                )))?;
+            let energies = AnalyticCollapse::with_limit(
+                cosmology,
+                profile,
+                seed,
+                context.max_central_ratio(),
+            )
+            .and_then(|a| a.energies())
+            .map_err(Step::at(format!(
+                "analytic collapse (initial.central_ratio = {}, limit {}, collapse.z_c = {})",
+                Shortest(central),
+                context.max_central_ratio(),
+                Shortest(context.z_c())
+            )))?;
             Ok(Turnaround {
                 solver,
                 energies,

@@ -371,7 +371,10 @@ fn an_empty_valid_range_is_named_not_printed_reversed() {
         .to_string();
     let range = e.split_once('[').unwrap().1.split_once(']').unwrap().0;
     let (lo, hi) = range.split_once(", ").unwrap();
-    assert!(lo.parse::<f64>().unwrap() < hi.parse::<f64>().unwrap(), "{e}");
+    assert!(
+        lo.parse::<f64>().unwrap() < hi.parse::<f64>().unwrap(),
+        "{e}"
+    );
 }
 
 #[test]

@@ -69,7 +69,9 @@ fn a_byte_order_mark_is_skipped_and_other_invisible_characters_are_shown() {
     );
     assert_eq!(a.potential_energy(), b.potential_energy());
     // A BOM before a number further down is named, escaped, with its line.
-    let inner = edited_fixture("inner_bom.csv", |t| t.replacen("0.01, 7000.0", "\u{feff}0.01, 7000.0", 1));
+    let inner = edited_fixture("inner_bom.csv", |t| {
+        t.replacen("0.01, 7000.0", "\u{feff}0.01, 7000.0", 1)
+    });
     match TabulatedFinal::from_csv(&inner) {
         Err(ProfileError::Table { line, reason, .. }) => {
             assert_eq!(line, 4);

@@ -185,9 +185,24 @@ impl ShellConfig {
             });
         }
         let ranged = [
-            ("safety_dyn", self.safety_dyn, Self::SAFETY_RANGE, "1e-7 ≤ c ≤ 0.1"),
-            ("safety_v", self.safety_v, Self::SAFETY_RANGE, "1e-7 ≤ c ≤ 0.1"),
-            ("safety_a", self.safety_a, Self::SAFETY_RANGE, "1e-7 ≤ c ≤ 0.1"),
+            (
+                "safety_dyn",
+                self.safety_dyn,
+                Self::SAFETY_RANGE,
+                "1e-7 ≤ c ≤ 0.1",
+            ),
+            (
+                "safety_v",
+                self.safety_v,
+                Self::SAFETY_RANGE,
+                "1e-7 ≤ c ≤ 0.1",
+            ),
+            (
+                "safety_a",
+                self.safety_a,
+                Self::SAFETY_RANGE,
+                "1e-7 ≤ c ≤ 0.1",
+            ),
             (
                 "inner_radius",
                 self.inner_radius,
