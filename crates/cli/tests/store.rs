@@ -415,8 +415,15 @@ fn sweeps_are_checked_before_any_point_runs() {
             .join(", ")
     };
     let mut text = String::from("[cosmology]\n");
-    for k in ["omega_m", "h", "sigma8", "n_s", "omega_lambda"] {
-        text.push_str(&format!("{k} = [{}]\n", list(0.05)));
+    // every value inside its range (h ≥ 0.1, ε ≤ 1e-3): only the count is wrong
+    for (k, scale) in [
+        ("omega_m", 0.05),
+        ("h", 0.1),
+        ("sigma8", 0.05),
+        ("n_s", 0.05),
+        ("omega_lambda", 0.05),
+    ] {
+        text.push_str(&format!("{k} = [{}]\n", list(scale)));
     }
     text.push_str(&format!(
         "[collapse]\nz_c = [{}]\n[initial]\nprofile = \"power-law\"\n",
@@ -429,16 +436,16 @@ fn sweeps_are_checked_before_any_point_runs() {
     ));
     text.push_str("[final]\nprofile = \"nfw\"\n");
     text.push_str(&format!("concentration = [{}]\n[shells]\n", list(1.0)));
-    for k in [
-        "safety",
-        "safety_dyn",
-        "safety_v",
-        "safety_a",
-        "crossing_steps",
-        "epsilon",
-        "energy_tolerance",
+    for (k, scale) in [
+        ("safety", 1e-3),
+        ("safety_dyn", 1e-3),
+        ("safety_v", 1e-3),
+        ("safety_a", 1e-3),
+        ("crossing_steps", 1e-3),
+        ("epsilon", 1e-5),
+        ("energy_tolerance", 1e-3),
     ] {
-        text.push_str(&format!("{k} = [{}]\n", list(1e-3)));
+        text.push_str(&format!("{k} = [{}]\n", list(scale)));
     }
     let file = write(&dir, "huge.toml", &text);
     let msg = fails(&["run", s(&file), "--out", s(&out), "--quiet"]);

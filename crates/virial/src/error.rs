@@ -17,7 +17,9 @@ pub enum VirialError {
     /// turn-around cannot be matched by any virialized configuration of the given profile.
     #[error(
         "no virial radius: eq:cubic_gen has no positive real root for 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ = \
-         {binding}, ζ = {zeta}, 𝒰_vir = {potential}, 𝒰_vir^Λ = {lambda_potential}"
+         {binding}, ζ = {zeta}, 𝒰_vir = {potential}, 𝒰_vir^Λ = {lambda_potential}: the final \
+         profile is more bound than this turn-around sphere can become (with the Λ term no \
+         radius balances the energies); a less concentrated final profile gives one"
     )]
     NoVirialRoot {
         /// 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ.
