@@ -246,7 +246,7 @@ class Peak(_Initial):
     """The average profile of a BBKS peak of the Gaussian random field (App. B).
 
     ``mass`` M in M_⊙/h; the smoothing scale as ``smoothing_mass`` M_f in M_⊙/h or
-    ``smoothing_ratio`` M_f/M in (0, 1) (exactly one); ``power_spectrum`` one of
+    ``smoothing_ratio`` M_f/M in [1e-10, 1) (exactly one); ``power_spectrum`` one of
     ``"eisenstein-hu"`` (default), ``"eisenstein-hu-no-wiggle"``, ``"bbks"`` or a file
     (k [h/Mpc], P [(Mpc/h)³]) renormalised to σ8; ``k_max`` the upper end of the k integrals
     in h/Mpc (default: the spectrum's range); ``growth`` the growth factor of the ν solve,
@@ -289,7 +289,7 @@ class TableProfile(_Initial):
 
 
 class NFW(_Final):
-    """Navarro–Frenk–White halo ϱ ∝ 1/[cw(1 + cw)²] with concentration c > 0
+    """Navarro–Frenk–White halo ϱ ∝ 1/[cw(1 + cw)²] with concentration 0 < c ≤ 100
     (eq:u_vir_nfw)."""
 
     def __init__(self, concentration: float) -> None:
@@ -299,7 +299,7 @@ class NFW(_Final):
 
 
 class Einasto(_Final):
-    """Einasto halo ϱ ∝ exp[−(2/α)((cw)^α − 1)] with shape α > 0 and concentration c > 0."""
+    """Einasto halo ϱ ∝ exp[−(2/α)((cw)^α − 1)], shape 0.05 ≤ α ≤ 1, concentration 0 < c ≤ 100."""
 
     def __init__(self, alpha: float, concentration: float) -> None:
         self._section = {"profile": "einasto", "alpha": _number("alpha", alpha),
@@ -308,7 +308,7 @@ class Einasto(_Final):
 
 
 class Hernquist(_Final):
-    """Hernquist halo ϱ ∝ 1/[cw(1 + cw)³] with concentration c > 0."""
+    """Hernquist halo ϱ ∝ 1/[cw(1 + cw)³] with concentration 0 < c ≤ 100."""
 
     def __init__(self, concentration: float) -> None:
         self._section = {"profile": "hernquist",
