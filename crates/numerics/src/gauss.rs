@@ -91,7 +91,7 @@ const ROUNDOFF_ULPS: f64 = 16.0;
 
 /// ∫_a^b f by recursive bisection with the 20-point rule until a panel and its two halves
 /// agree to `abs_tol` (halved at each level). Returns `None` if a panel fails to settle at
-/// [`MAX_DEPTH`] or the integrand is not finite.
+/// depth 40 (`MAX_DEPTH`) or the integrand is not finite.
 pub fn adaptive(f: &impl Fn(f64) -> f64, a: f64, b: f64, rel_tol: f64) -> Option<f64> {
     let gl = rule20();
     let whole = gl.integrate(a, b, f);
