@@ -240,16 +240,25 @@ impl ConvergenceEstimate {
         &self,
         f: impl Fn(&TurnaroundEnergies) -> Result<f64, E>,
     ) -> Result<Estimate, E> {
-        let q = f(&self.run.energies)?;
-        let q_shells = f(&self.fewer_shells.energies)?;
-        let q_step = f(&self.larger_step.energies)?;
+        Ok(self.estimate(
+            f(&self.run.energies)?,
+            f(&self.fewer_shells.energies)?,
+            f(&self.larger_step.energies)?,
+        ))
+    }
+
+    /// The estimate of a quantity Q from its values on the run (`q`), on the fewer-shells
+    /// companion (`q_shells`) and on the larger-step companion (`q_step`), however they were
+    /// computed (e.g. Δ_c of each run as a pipeline reports it): the formulas of the module
+    /// documentation.
+    pub fn estimate(&self, q: f64, q_shells: f64, q_step: f64) -> Estimate {
         let shells_ratio = self.run.count as f64 / self.fewer_shells.count as f64;
         let step_ratio = self.larger_step.safety / self.run.safety;
-        Ok(Estimate {
+        Estimate {
             value: q,
             shells_error: (q_shells - q) / (shells_ratio.powf(self.orders.shells) - 1.0),
             step_error: (q_step - q) / (step_ratio.powf(self.orders.step) - 1.0),
-        })
+        }
     }
 
     /// [`ConvergenceEstimate::quantity`] of a function that cannot fail.
@@ -442,6 +451,159 @@ pub struct Refined {
     pub refinements: Vec<Resolution>,
 }
 
+/// The outcome of [`refine_with`]: the last run `R`, its companions, their estimate and why
+/// the refinement stopped.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Refinement<R> {
+    /// The configuration of the last run.
+    pub config: ShellConfig,
+    /// The last run.
+    pub run: R,
+    /// Its companion with half the shells.
+    pub fewer_shells: R,
+    /// Its companion with twice the safety factors.
+    pub larger_step: R,
+    /// The estimate from the three.
+    pub estimate: ConvergenceEstimate,
+    /// The estimate of the target quantity for the last run.
+    pub target: Estimate,
+    /// Why the refinement stopped.
+    pub stop: RefineStop,
+    /// The resolutions doubled on the way, in order.
+    pub refinements: Vec<Resolution>,
+}
+
+/// Checks the settings of a refinement starting at `config`.
+fn check_refine(config: &ShellConfig, options: &RefineOptions) -> Result<(), ShellError> {
+    for (name, value) in [
+        ("tolerance", options.tolerance),
+        ("min_safety", options.min_safety),
+    ] {
+        if !(value.is_finite() && value > 0.0) {
+            return Err(ShellError::InvalidConfig {
+                name,
+                value,
+                allowed: "finite and > 0",
+            });
+        }
+    }
+    if options.max_shells < config.count {
+        return Err(ShellError::InvalidConfig {
+            name: "max_shells",
+            value: options.max_shells as f64,
+            allowed: ">= the starting shell count",
+        });
+    }
+    Ok(())
+}
+
+/// Why a refinement stops at `target` for a run made with `config`, if it does.
+fn stop_reason(
+    target: &Estimate,
+    config: &ShellConfig,
+    options: &RefineOptions,
+) -> Option<RefineStop> {
+    if target.relative_error() <= options.tolerance {
+        return Some(RefineStop::Converged);
+    }
+    match target.dominant() {
+        Resolution::Shells if 2 * config.count > options.max_shells => Some(RefineStop::ShellCap),
+        Resolution::Step if 0.5 * config.safety_dyn < options.min_safety => {
+            Some(RefineStop::SafetyCap)
+        }
+        _ => None,
+    }
+}
+
+/// `config` with the resolution `which` doubled: N → 2N, or every safety factor halved.
+fn finer(config: &ShellConfig, which: Resolution) -> ShellConfig {
+    match which {
+        Resolution::Shells => ShellConfig {
+            count: 2 * config.count,
+            ..config.clone()
+        },
+        Resolution::Step => ShellConfig {
+            safety_dyn: 0.5 * config.safety_dyn,
+            safety_v: 0.5 * config.safety_v,
+            safety_a: 0.5 * config.safety_a,
+            ..config.clone()
+        },
+    }
+}
+
+/// [`refine`] over any way of making runs: `run` makes the runs of a list of configurations
+/// (in parallel if it likes, results in order), `energies` reads a run's turn-around energies
+/// and `target` the quantity to converge (e.g. Δ_c as a pipeline computes it from the run).
+/// A caller that remembers runs (a memo keyed by the configuration) shares them with other
+/// work; [`refine`] is this with [`simulate`] on the rayon pool.
+///
+/// # Errors
+/// As [`refine`]; whatever `run` and `target` return.
+pub fn refine_with<R, E: From<ShellError>>(
+    config: &ShellConfig,
+    options: &RefineOptions,
+    run: impl Fn(&[&ShellConfig]) -> Result<Vec<R>, E>,
+    energies: impl Fn(&R) -> TurnaroundEnergies,
+    target: impl Fn(&R) -> Result<f64, E>,
+) -> Result<Refinement<R>, E> {
+    check_refine(config, options)?;
+    let sample = |r: &R, c: &ShellConfig| Sample {
+        energies: energies(r),
+        count: c.count,
+        safety: c.safety_dyn,
+    };
+    let three = |runs: Vec<R>| -> [R; 3] {
+        runs.try_into()
+            .unwrap_or_else(|_| unreachable!("one run per configuration"))
+    };
+    let mut config = config.clone();
+    let [shells, step] = companion_configs(&config)?;
+    let [mut run_, mut fewer, mut larger] = three(run(&[&config, &shells, &step])?);
+    let mut companions = (shells, step);
+    let mut refinements = Vec::new();
+    loop {
+        let estimate = ConvergenceEstimate::combine(
+            sample(&run_, &config),
+            sample(&fewer, &companions.0),
+            sample(&larger, &companions.1),
+            options.orders,
+        )?;
+        let value = estimate.estimate(target(&run_)?, target(&fewer)?, target(&larger)?);
+        if let Some(stop) = stop_reason(&value, &config, options) {
+            return Ok(Refinement {
+                config,
+                run: run_,
+                fewer_shells: fewer,
+                larger_step: larger,
+                estimate,
+                target: value,
+                stop,
+                refinements,
+            });
+        }
+        // The old run is a companion of the refined one ((N, c) has fewer shells than
+        // (2N, c) and a larger step than (N, c/2)): two new runs a round.
+        let which = value.dominant();
+        refinements.push(which);
+        let next = finer(&config, which);
+        let [shells, step] = companion_configs(&next)?;
+        let new = match which {
+            Resolution::Shells => &step,
+            Resolution::Step => &shells,
+        };
+        let [a, b]: [R; 2] = run(&[&next, new])?
+            .try_into()
+            .unwrap_or_else(|_| unreachable!("one run per configuration"));
+        let old = std::mem::replace(&mut run_, a);
+        match which {
+            Resolution::Shells => (fewer, larger) = (old, b),
+            Resolution::Step => (fewer, larger) = (b, old),
+        }
+        config = next;
+        companions = (shells, step);
+    }
+}
+
 /// Refines a run until the target quantity (e.g. Δ_c from the energies) has an estimated
 /// relative error within `options.tolerance`: at each round the resolution that dominates
 /// the target's error is doubled (N → 2N or c → c/2), until the tolerance is met or the
@@ -461,89 +623,29 @@ pub fn refine<E: From<ShellError>>(
     options: &RefineOptions,
     target: impl Fn(&TurnaroundEnergies) -> Result<f64, E>,
 ) -> Result<Refined, E> {
-    for (name, value) in [
-        ("tolerance", options.tolerance),
-        ("min_safety", options.min_safety),
-    ] {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(ShellError::InvalidConfig {
-                name,
-                value,
-                allowed: "finite and > 0",
-            }
-            .into());
-        }
-    }
-    if options.max_shells < config.count {
-        return Err(ShellError::InvalidConfig {
-            name: "max_shells",
-            value: options.max_shells as f64,
-            allowed: ">= the starting shell count",
-        }
-        .into());
-    }
-    let mut current = simulate_with_estimate(cosmo, profile, seed, config, options.orders)?;
-    let mut refinements = Vec::new();
-    loop {
-        let estimate = current.estimate.quantity(&target)?;
-        let stop = if estimate.relative_error() <= options.tolerance {
-            Some(RefineStop::Converged)
-        } else {
-            match estimate.dominant() {
-                Resolution::Shells if 2 * current.config.count > options.max_shells => {
-                    Some(RefineStop::ShellCap)
-                }
-                Resolution::Step if 0.5 * current.config.safety_dyn < options.min_safety => {
-                    Some(RefineStop::SafetyCap)
-                }
-                _ => None,
-            }
-        };
-        if let Some(stop) = stop {
-            return Ok(Refined {
-                estimated: current,
-                target: estimate,
-                stop,
-                refinements,
-            });
-        }
-        let dominant = estimate.dominant();
-        refinements.push(dominant);
-        current = refined(cosmo, profile, seed, current, dominant, options.orders)?;
-    }
-}
-
-/// The next run of [`refine`]: the old run becomes a companion of the refined one.
-fn refined(
-    cosmo: &Cosmology,
-    profile: &dyn InitialProfile,
-    seed: f64,
-    old: EstimatedRun,
-    which: Resolution,
-    orders: Orders,
-) -> Result<EstimatedRun, ShellError> {
-    let base = old.config;
-    let finer = match which {
-        Resolution::Shells => ShellConfig {
-            count: 2 * base.count,
-            ..base.clone()
+    let r = refine_with(
+        config,
+        options,
+        |configs| {
+            configs
+                .par_iter()
+                .map(|c| simulate(cosmo, profile, seed, c))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(E::from)
         },
-        Resolution::Step => ShellConfig {
-            safety_dyn: 0.5 * base.safety_dyn,
-            safety_v: 0.5 * base.safety_v,
-            safety_a: 0.5 * base.safety_a,
-            ..base.clone()
+        |run: &ShellRun| run.energies,
+        |run| target(&run.energies),
+    )?;
+    Ok(Refined {
+        estimated: EstimatedRun {
+            run: r.run,
+            config: r.config,
+            fewer_shells: r.fewer_shells,
+            larger_step: r.larger_step,
+            estimate: r.estimate,
         },
-    };
-    let [shells, step] = companion_configs(&finer)?;
-    // The companion that is the old run is not run again.
-    let new = match which {
-        Resolution::Shells => &step,
-        Resolution::Step => &shells,
-    };
-    let [run, other] = simulate_all(cosmo, profile, seed, [&finer, new])?;
-    match which {
-        Resolution::Shells => assemble(&finer, run, (old.run, &base), (other, &step), orders),
-        Resolution::Step => assemble(&finer, run, (other, &shells), (old.run, &base), orders),
-    }
+        target: r.target,
+        stop: r.stop,
+        refinements: r.refinements,
+    })
 }

@@ -41,7 +41,7 @@ mod system;
 pub use config::{ShellConfig, StartRule, StepScheme};
 pub use convergence::{
     ConvergenceEstimate, Estimate, EstimatedRun, Orders, RefineOptions, RefineStop, Refined,
-    Resolution, Sample, companion_configs, refine, simulate_with_estimate,
+    Refinement, Resolution, Sample, companion_configs, refine, refine_with, simulate_with_estimate,
 };
 pub use cost::{CostEstimate, SPHERE_EXPONENT, expected_cost};
 pub use error::ShellError;
