@@ -3,9 +3,12 @@
 //! turn-around energies between the points of a run; this module only translates.
 
 use std::path::PathBuf;
+use std::time::Instant;
 
-use deltac::{Error, Evaluator, Outcome, Request};
+use deltac::{Error, Evaluator, Outcome, Request, ShellConfig};
+use rayon::prelude::*;
 
+use crate::convergence::{self, Convergence, ConvergenceMode};
 use crate::error::CliError;
 use crate::output::{Record, Scalar};
 use crate::resolve::Point;
@@ -74,6 +77,149 @@ pub fn outcome(
     })?;
     eval.evaluate(&cosmology, p.z_c, p.seed, &request(p))
         .map_err(|e| cli_error(ctx, index, e))
+}
+
+/// Evaluates point `index` into its record (`inputs` and every output column, `seconds`
+/// the wall time it took): with `shells.convergence = "refine"` and the shell code, the
+/// refined run with its estimate and `refine_stop` ([`refined`]). Returns the outcome
+/// the record reports too.
+///
+/// # Errors
+/// As [`outcome`] and [`record`].
+pub fn evaluate(
+    eval: &Evaluator,
+    ctx: &Context,
+    index: usize,
+    p: &Point,
+    inputs: Record,
+) -> Result<(Outcome, Record), CliError> {
+    let started = Instant::now();
+    let out = outcome(eval, ctx, index, p)?;
+    let (out, mut rec) = match (p.convergence, &p.shells, &out.shells) {
+        (Some(c), Some(config), Some(_)) if c.mode == ConvergenceMode::Refine => {
+            refined(eval, ctx, index, p, config, c, inputs)?
+        }
+        _ => {
+            let rec = shell_record(ctx, index, &out, p.shells.as_ref(), inputs)?;
+            (out, rec)
+        }
+    };
+    rec.set("seconds", Scalar::Num(started.elapsed().as_secs_f64()));
+    Ok((out, rec))
+}
+
+/// [`record`], with `shell_safety` (the c_dyn of `config`) where the shell code ran.
+fn shell_record(
+    ctx: &Context,
+    index: usize,
+    out: &Outcome,
+    config: Option<&ShellConfig>,
+    mut rec: Record,
+) -> Result<Record, CliError> {
+    if let (Some(c), Some(_)) = (config, &out.shells) {
+        rec.set("shell_safety", Scalar::Num(c.safety_dyn));
+    }
+    record(ctx, index, out, rec)
+}
+
+/// Why a refinement failed: the shell code's combination, or a point's evaluation.
+enum RefineError {
+    Shells(shellsim::ShellError),
+    Cli(CliError),
+}
+
+impl From<shellsim::ShellError> for RefineError {
+    fn from(e: shellsim::ShellError) -> Self {
+        RefineError::Shells(e)
+    }
+}
+
+/// `shells.convergence = "refine"` on a shell point: `shellsim::refine_with` over the
+/// library's evaluator (so every run is remembered and shared), Δ_c as the pipeline gives it
+/// the target. Returns the outcome of the last run and its record, with the estimate from its
+/// two companions and `refine_stop`.
+fn refined(
+    eval: &Evaluator,
+    ctx: &Context,
+    index: usize,
+    p: &Point,
+    config: &ShellConfig,
+    c: Convergence,
+    inputs: Record,
+) -> Result<(Outcome, Record), CliError> {
+    let at = |config: &ShellConfig| -> Result<Outcome, RefineError> {
+        let q = Point {
+            shells: Some(config.clone()),
+            ..p.clone()
+        };
+        outcome(eval, ctx, index, &q).map_err(RefineError::Cli)
+    };
+    let missing = |what: &str| {
+        RefineError::Cli(CliError::Physics {
+            file: ctx.file.clone(),
+            index,
+            what: "shells.convergence = \"refine\"".to_string(),
+            message: format!("a shell run gave no {what}"),
+        })
+    };
+    let refinement = shellsim::refine_with(
+        config,
+        &c.refine_options(),
+        |configs| configs.par_iter().map(|c| at(c)).collect(),
+        |o: &Outcome| {
+            o.turnaround.unwrap_or(shellsim::TurnaroundEnergies {
+                potential: f64::NAN,
+                kinetic: f64::NAN,
+                lambda_potential: f64::NAN,
+            })
+        },
+        |o| o.delta_c.map(|d| d.critical).ok_or_else(|| missing("Δ_c")),
+    )
+    .map_err(|e| match e {
+        RefineError::Cli(e) => e,
+        RefineError::Shells(e) => CliError::Physics {
+            file: ctx.file.clone(),
+            index,
+            what: "shells.convergence = \"refine\"".to_string(),
+            message: e.to_string(),
+        },
+    })?;
+    let [shells, step] = shellsim::companion_configs(&refinement.config).map_err(|e| {
+        CliError::Physics {
+            file: ctx.file.clone(),
+            index,
+            what: "shells.convergence = \"refine\"".to_string(),
+            message: e.to_string(),
+        }
+    })?;
+    let mut rec = shell_record(
+        ctx,
+        index,
+        &refinement.run,
+        Some(&refinement.config),
+        inputs.clone(),
+    )?;
+    let fewer = shell_record(
+        ctx,
+        index,
+        &refinement.fewer_shells,
+        Some(&shells),
+        inputs.clone(),
+    )?;
+    let larger = shell_record(ctx, index, &refinement.larger_step, Some(&step), inputs)?;
+    convergence::add_estimate(&mut rec, &fewer, &larger, c.tolerance).map_err(|message| {
+        CliError::Physics {
+            file: ctx.file.clone(),
+            index,
+            what: "convergence estimate".to_string(),
+            message,
+        }
+    })?;
+    rec.set(
+        "refine_stop",
+        Scalar::text(convergence::stop_name(refinement.stop)),
+    );
+    Ok((refinement.run, rec))
 }
 
 /// Writes the outputs of `out` into `rec` (the point's input columns); warns on stderr when

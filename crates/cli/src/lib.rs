@@ -6,6 +6,7 @@
 //! `reproduce` drive them; the `deltac` binary and the Python package call `run`.
 
 pub mod atomic;
+pub mod convergence;
 pub mod curves;
 pub mod error;
 pub mod evaluate;
@@ -19,6 +20,7 @@ pub mod plot;
 pub mod points;
 pub mod progress;
 pub mod reproduce;
+pub mod schedule;
 pub mod resolve;
 pub mod run;
 pub mod schema;

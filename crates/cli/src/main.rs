@@ -51,6 +51,10 @@ struct Common {
     /// No progress bar.
     #[arg(long, short)]
     quiet: bool,
+    /// Refuse a run whose shell runs are estimated at more than SECONDS of CPU time
+    /// (default 3600; the estimate is printed for runs above a minute).
+    #[arg(long, value_name = "SECONDS")]
+    max_cost: Option<f64>,
 }
 
 impl Common {
@@ -77,6 +81,17 @@ impl Common {
             shells_count: self.shells_count,
             shells_safety: self.shells_safety,
         })
+    }
+
+    fn max_cost(&self) -> Result<Option<f64>, CliError> {
+        match self.max_cost {
+            Some(s) if !(s.is_finite() && s >= 0.0) => Err(CliError::Argument {
+                flag: "--max-cost",
+                value: s.to_string(),
+                allowed: "allowed 0 ≤ SECONDS < ∞ (estimated CPU seconds)".to_string(),
+            }),
+            other => Ok(other),
+        }
     }
 }
 
@@ -157,22 +172,25 @@ fn real_main() -> Result<(), CliError> {
                 overrides: common.overrides()?,
                 no_plots,
                 quiet: common.quiet,
+                max_cost: common.max_cost()?,
             };
             let s = run::run(&file, &opts)?;
             if s.complete {
                 eprintln!(
-                    "deltac: {} points ({} evaluated in {:.2} s) -> {}",
+                    "deltac: {} points ({} evaluated{} in {:.2} s) -> {}",
                     s.total,
                     s.evaluated,
+                    companions(s.companions),
                     s.elapsed.as_secs_f64(),
                     s.dir.join("results.csv").display()
                 );
             } else {
                 eprintln!(
-                    "deltac: shard {}: {} of {} points evaluated in {:.2} s -> {}; run `deltac collect {}` when all shards are done",
+                    "deltac: shard {}: {} of {} points evaluated{} in {:.2} s -> {}; run `deltac collect {}` when all shards are done",
                     shard.unwrap_or_default(),
                     s.evaluated,
                     s.total,
+                    companions(s.companions),
                     s.elapsed.as_secs_f64(),
                     s.dir.join("points").display(),
                     s.dir.display()
@@ -200,6 +218,15 @@ fn real_main() -> Result<(), CliError> {
     }
 }
 
+/// ", with N companion runs" where convergence companions were evaluated.
+fn companions(n: usize) -> String {
+    if n == 0 {
+        String::new()
+    } else {
+        format!(", with {n} companion run(s)")
+    }
+}
+
 fn common_opts(c: &Common) -> Result<run::RunOptions, CliError> {
     Ok(run::RunOptions {
         out: None,
@@ -208,5 +235,6 @@ fn common_opts(c: &Common) -> Result<run::RunOptions, CliError> {
         overrides: c.overrides()?,
         no_plots: false,
         quiet: c.quiet,
+        max_cost: c.max_cost()?,
     })
 }

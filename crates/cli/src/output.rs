@@ -16,7 +16,7 @@ use crate::error::CliError;
 use deltac::{CentralRatio, FinalSpec, InitialSpec, ShellConfig, Smoothing, SpectrumChoice};
 
 use crate::resolve::{Loaded, Point};
-use crate::schema::{FigureKind, Method, Preset, SeedChoice, Stage, StepScheme};
+use crate::schema::{ConvergenceMode, FigureKind, Method, Preset, SeedChoice, Stage, StepScheme};
 
 /// Input columns, in order (see the README's output contract).
 pub const INPUT_COLUMNS: &[&str] = &[
@@ -56,6 +56,10 @@ pub const INPUT_COLUMNS: &[&str] = &[
     "epsilon",
     "energy_tolerance",
     "step_scheme",
+    "convergence",
+    "tolerance",
+    "max_shells",
+    "min_safety",
 ];
 
 /// Output columns, in order (see the README's output contract).
@@ -89,13 +93,30 @@ pub const OUTPUT_COLUMNS: &[&str] = &[
     "delta_c_top_hat",
     "delta_c_bryan_norman",
     "shells",
+    "shell_safety",
     "steps",
     "energy_error",
     "crossings",
     "reflections",
     "shell_start",
     "energy_ok",
+    "delta_c_error",
+    "delta_c_error_shells",
+    "delta_c_error_safety",
+    "delta_c_extrapolated",
+    "delta_c_mean_error",
+    "radius_ratio_error",
+    "u_ta_error",
+    "k_ta_error",
+    "u_ta_lambda_error",
+    "converged",
+    "refine_stop",
+    "seconds",
 ];
+
+/// Output columns that differ between two evaluations of the same point (the wall time):
+/// left out of every comparison of results.
+pub const TIMING_COLUMNS: &[&str] = &["seconds"];
 
 /// One cell.
 #[derive(Debug, Clone, PartialEq)]
@@ -363,6 +384,13 @@ pub fn inputs(p: &Point) -> Record {
         "step_scheme",
         s.map_or(Scalar::Null, |s| name::<StepScheme>(&s.steps)),
     );
+    // Only `refine`'s points depend on the policy (see `convergence::add_policy`).
+    if let Some(c) = p.convergence.filter(|c| c.mode == ConvergenceMode::Refine) {
+        r.set("convergence", crate::convergence::mode_name(c.mode));
+        r.set("tolerance", Scalar::Num(c.tolerance));
+        r.set("max_shells", Scalar::Int(c.max_shells as u64));
+        r.set("min_safety", Scalar::Num(c.min_safety));
+    }
     r
 }
 

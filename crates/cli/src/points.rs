@@ -25,7 +25,13 @@ use crate::traces::Traces;
 pub const PHYSICS: &str = env!("DELTAC_PHYSICS");
 
 /// Output columns that hold names; every other output column holds a number.
-const TEXT_OUTPUTS: &[&str] = &["method", "shell_start", "energy_ok"];
+const TEXT_OUTPUTS: &[&str] = &[
+    "method",
+    "shell_start",
+    "energy_ok",
+    "converged",
+    "refine_stop",
+];
 
 /// Writes the canonical text (see the module doc) into `w`.
 fn write_canonical(

@@ -16,9 +16,10 @@ use deltac::{
 use peaks::TabulatedSpectrum;
 use profiles::{TabulatedFinal, TabulatedInitial};
 
+use crate::convergence::{self, Convergence};
 use crate::error::CliError;
 use crate::schema::{
-    CentralRatio, FigureKind, FinalKind, InitialKind, Key, Method, OneOrMany, Preset, RunFile,
+    CentralRatio, ConvergenceMode, FigureKind, FinalKind, InitialKind, Key, Method, OneOrMany, Preset, RunFile,
     SeedChoice, Stage,
 };
 
@@ -169,6 +170,8 @@ pub struct Point {
     pub final_: Option<FinalSpec>,
     /// Shell settings (only where the shell code may run).
     pub shells: Option<ShellConfig>,
+    /// The convergence policy of its shell runs (with `shells` only).
+    pub convergence: Option<Convergence>,
     /// The files read.
     pub files: Files,
 }
@@ -401,6 +404,10 @@ pub fn resolve(
     } else {
         None
     };
+    let convergence = match &shells {
+        Some(config) => Some(resolve_convergence(&cx, run, ov, config, stage)?),
+        None => None,
+    };
     Ok(Point {
         preset,
         cosmology,
@@ -411,6 +418,7 @@ pub fn resolve(
         initial,
         final_,
         shells,
+        convergence,
         files,
     })
 }
@@ -629,6 +637,84 @@ fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellConfig,
     })
 }
 
+/// The `[shells]` convergence keys of a point whose shell settings are `config`; the
+/// command-line caps apply to `refine`'s caps too (`--shells-count` bounds `max_shells`,
+/// `--shells-safety` raises `min_safety`).
+fn resolve_convergence(
+    cx: &Ctx,
+    run: &RunFile,
+    ov: Overrides,
+    config: &ShellConfig,
+    stage: Stage,
+) -> Result<Convergence, CliError> {
+    let s = &run.shells;
+    let mode = s.convergence.unwrap_or_default();
+    let tolerance = s.tolerance.unwrap_or(convergence::defaults::TOLERANCE);
+    cx.check(
+        "shells.tolerance",
+        tolerance,
+        tolerance > 0.0 && tolerance < 1.0,
+        "allowed 0 < tolerance < 1 (relative error of Δ_c)",
+    )?;
+    let max_shells = s.max_shells.unwrap_or(convergence::defaults::MAX_SHELLS);
+    if max_shells < 4 || max_shells > i32::MAX as u64 {
+        return Err(cx.invalid(
+            "shells.max_shells",
+            max_shells,
+            "allowed 4 ≤ max_shells ≤ 2147483647",
+        ));
+    }
+    let min_safety = s.min_safety.unwrap_or(convergence::defaults::MIN_SAFETY);
+    cx.check(
+        "shells.min_safety",
+        min_safety,
+        min_safety > 0.0,
+        "allowed min_safety > 0",
+    )?;
+    let count = config.count as u64;
+    if mode != ConvergenceMode::Off && count < 4 {
+        return Err(cx.invalid(
+            "shells.count",
+            count,
+            "a convergence estimate needs N_shells ≥ 4 (its companion has N/2); or set shells.convergence = \"off\"",
+        ));
+    }
+    if mode == ConvergenceMode::Refine {
+        if stage != Stage::Virial {
+            return Err(cx.invalid(
+                "shells.convergence",
+                "\"refine\"",
+                "needs collapse.stage = \"virial\" (the tolerance is on Δ_c)",
+            ));
+        }
+        if max_shells < count {
+            return Err(cx.invalid(
+                "shells.max_shells",
+                max_shells,
+                &format!("allowed max_shells ≥ shells.count = {count} (refine starts there)"),
+            ));
+        }
+        if min_safety > config.safety_dyn {
+            return Err(cx.invalid(
+                "shells.min_safety",
+                min_safety,
+                &format!(
+                    "allowed min_safety ≤ shells.safety_dyn = {} (refine starts there)",
+                    config.safety_dyn
+                ),
+            ));
+        }
+    }
+    let max_shells = ov.shells_count.map_or(max_shells, |cap| max_shells.min(cap));
+    let min_safety = ov.shells_safety.map_or(min_safety, |floor| min_safety.max(floor));
+    Ok(Convergence {
+        mode,
+        tolerance,
+        max_shells: usize::try_from(max_shells).unwrap_or(usize::MAX),
+        min_safety,
+    })
+}
+
 /// The run file with every default that does not depend on other keys filled in.
 pub fn with_defaults(loaded: &Loaded) -> RunFile {
     let mut run = loaded.run.clone();
@@ -664,6 +750,10 @@ pub fn with_defaults(loaded: &Loaded) -> RunFile {
     fill(&mut s.epsilon, d.epsilon);
     fill(&mut s.energy_tolerance, d.energy_tolerance);
     fill(&mut s.steps, d.steps);
+    s.convergence.get_or_insert(ConvergenceMode::default());
+    s.tolerance.get_or_insert(convergence::defaults::TOLERANCE);
+    s.max_shells.get_or_insert(convergence::defaults::MAX_SHELLS);
+    s.min_safety.get_or_insert(convergence::defaults::MIN_SAFETY);
     run.output.plots.get_or_insert(true);
     run.output.figure.get_or_insert(FigureKind::DeltaC);
     run

@@ -25,7 +25,7 @@ use crate::points::{self, Found, Shard, StoredPoint};
 use crate::resolve::{self, Loaded, Overrides, Point, Tables};
 use crate::schema::{FigureKind, Provenance, RunFile};
 use crate::sweep::{Sweep, SweepError};
-use crate::{figures, plot, progress, traces};
+use crate::{convergence, figures, plot, progress, schedule, traces};
 
 /// Options of `deltac run`.
 #[derive(Debug, Clone)]
@@ -42,6 +42,9 @@ pub struct RunOptions {
     pub no_plots: bool,
     /// `--quiet`: no progress bar.
     pub quiet: bool,
+    /// `--max-cost`: the most estimated CPU seconds of shell runs a run may start (default
+    /// [`schedule::DEFAULT_MAX_COST`]); bounds the run, changes no point.
+    pub max_cost: Option<f64>,
 }
 
 /// What a run did.
@@ -53,6 +56,8 @@ pub struct RunSummary {
     pub total: usize,
     /// Points evaluated now (the rest were found on disk or belong to other shards).
     pub evaluated: usize,
+    /// Companion points (convergence estimates) evaluated now.
+    pub companions: usize,
     /// Of those, points whose stored file failed validation (each named on stderr).
     pub recomputed: usize,
     /// Whether `results.*` were written (a whole run, not a shard).
@@ -447,49 +452,41 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
     let lock = if whole { Some(lock) } else { None };
     let figure = loaded.run.output.figure.unwrap_or(FigureKind::DeltaC);
     let with_traces = traces::needed(figure) && loaded.run.output.plots.unwrap_or(true);
-    let mut todo = Vec::new();
-    let mut recomputed = 0;
-    for j in (0..plan.len()).filter(|&j| opts.shard.owns(j)) {
-        let key = plan.key(j);
-        let p = plan.planned(j)?;
-        match points::read(&dir, &key, &p.inputs)? {
-            // a stored point is reused unless the figure needs curves it was stored without
-            Found::Valid(s) if !with_traces || !s.traces.is_empty() || p.point.final_.is_none() => {
-            }
-            Found::Valid(_) | Found::Absent => todo.push((j, p)),
-            Found::Invalid(why) => {
-                eprintln!(
-                    "deltac: warning: {}: {why}; recomputing it",
-                    points::point_path(&dir, &key)?.display()
-                );
-                recomputed += 1;
-                todo.push((j, p));
-            }
-        }
-    }
-    let record_shells = loaded.run.output.record_shells.clone();
     let eval = Evaluator::new();
-    let started = Instant::now();
     let ctx = Context {
         file: loaded.file.clone(),
     };
+    let (todo, recomputed) = jobs(&plan, &dir, opts.shard, with_traces, &eval)?;
+    let threads = opts
+        .threads
+        .unwrap_or_else(rayon::current_num_threads)
+        .max(1);
+    let shell_runs = todo.iter().filter(|j| j.cost > 0.0).count();
+    let total_cost: f64 = todo.iter().map(|j| j.cost).sum();
+    schedule::check_cost(
+        file,
+        shell_runs,
+        total_cost,
+        opts.max_cost,
+        threads,
+        opts.quiet,
+    )?;
+    let record_shells = loaded.run.output.record_shells.clone();
+    let started = Instant::now();
     let bar = progress::bar(todo.len(), &stem(file), opts.quiet);
     let work = || -> Vec<Result<(), CliError>> {
-        todo.par_iter()
-            .map(|(i, p)| {
-                let result = evaluate_point(
-                    &eval,
-                    &ctx,
-                    *i,
-                    p,
-                    with_traces.then_some(figure),
-                    record_shells.as_deref(),
-                )
-                .and_then(|stored| points::write(&dir, &stored));
+        schedule::costliest_first(
+            &todo,
+            |j| j.cost,
+            |j| {
+                let kind = (j.primary && with_traces).then_some(figure);
+                let result =
+                    evaluate_point(&eval, &ctx, j.index, &j.planned, kind, record_shells.as_deref())
+                        .and_then(|stored| points::write(&dir, &stored));
                 bar.inc(1);
                 result
-            })
-            .collect()
+            },
+        )
     };
     let results = match opts.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
@@ -505,6 +502,7 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
     };
     bar.finish_and_clear();
     let elapsed = started.elapsed();
+    // failures in plan order (the jobs' order), whatever order they ran in
     let failures: Vec<CliError> = results.into_iter().filter_map(Result::err).collect();
     let more = failures.len().saturating_sub(1);
     if let Some(first) = failures.into_iter().next() {
@@ -517,7 +515,8 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
             first
         });
     }
-    let evaluated = todo.len();
+    let evaluated = todo.iter().filter(|j| j.primary).count();
+    let companions = todo.len() - evaluated;
     let figures = if whole {
         assemble(&dir, &resolved, &plan, !opts.no_plots)?
     } else {
@@ -528,11 +527,156 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
         dir,
         total: plan.len(),
         evaluated,
+        companions,
         recomputed,
         complete: whole,
         elapsed,
         figures,
     })
+}
+
+/// A point to evaluate: a planned point of the run, or a companion of one.
+#[derive(Debug)]
+struct Job {
+    /// The plan position of the point (of the primary point, for a companion).
+    index: usize,
+    /// The point.
+    planned: Planned,
+    /// A point of the plan (not a companion): it gets the figure's curves.
+    primary: bool,
+    /// Expected CPU seconds of its shell runs (0 where none runs).
+    cost: f64,
+}
+
+impl Planned {
+    /// A point with its inputs record and key.
+    pub fn of(point: Point) -> Planned {
+        let inputs = output::inputs(&point);
+        let key = points::key(&inputs, &point.files.contents);
+        Planned { point, inputs, key }
+    }
+}
+
+/// Whether the shell code will run for `point`, at which central ratio, and whether shells
+/// cross before turn-around: from its stored record when there is one, else from the library
+/// at stage `profile` (remembered by `eval` for the evaluation). `None` for no shell run, or
+/// where the profile cannot be made (the evaluation then reports why).
+fn shell_run(eval: &Evaluator, point: &Point, stored: Option<&Record>) -> Option<(f64, bool)> {
+    point.shells.as_ref()?;
+    if let Some(rec) = stored {
+        if rec.get("method").csv() != "shells" {
+            return None;
+        }
+        let central = rec.num("central_ratio")?;
+        return Some((central, central > rec.num("central_ratio_max")?));
+    }
+    let cosmology = cosmo::Cosmology::new(point.cosmology).ok()?;
+    let context = eval.context(&cosmology, point.z_c, point.seed).ok()?;
+    let central = eval
+        .profile(&context, &point.initial)
+        .ok()?
+        .central_ratio();
+    let crosses = !context.no_crossing(central);
+    (crosses || point.method == deltac::Method::Shells).then_some((central, crosses))
+}
+
+/// What `shard` has to evaluate, with the number of stored points that failed validation:
+/// its points without a valid file (and those stored without the curves the figure needs),
+/// and the missing companions of its shell points (`convergence = "estimate"`), each with
+/// its expected cost; every key once.
+fn jobs(
+    plan: &Plan,
+    dir: &Path,
+    shard: Shard,
+    with_traces: bool,
+    eval: &Evaluator,
+) -> Result<(Vec<Job>, usize), CliError> {
+    let mut recomputed = 0;
+    let mut owned = Vec::new();
+    for j in (0..plan.len()).filter(|&j| shard.owns(j)) {
+        let p = plan.planned(j)?;
+        let stored = match points::read(dir, &p.key, &p.inputs)? {
+            // a stored point is reused unless the figure needs curves it was stored without
+            Found::Valid(s) if !with_traces || !s.traces.is_empty() || p.point.final_.is_none() => {
+                Some(s.record)
+            }
+            Found::Valid(_) | Found::Absent => None,
+            Found::Invalid(why) => {
+                eprintln!(
+                    "deltac: warning: {}: {why}; recomputing it",
+                    points::point_path(dir, &p.key)?.display()
+                );
+                recomputed += 1;
+                None
+            }
+        };
+        owned.push((j, p, stored));
+    }
+    // which points run the shell code (a ν solve for peaks: in parallel)
+    let runs: Vec<Option<(f64, bool)>> = owned
+        .par_iter()
+        .map(|(_, p, stored)| shell_run(eval, &p.point, stored.as_ref()))
+        .collect();
+    let mut seen = HashSet::new();
+    let mut jobs = Vec::new();
+    for ((j, p, stored), run) in owned.into_iter().zip(runs) {
+        seen.insert(p.key.clone());
+        let cost = |point: &Point| match (run, &point.shells) {
+            (Some((central, crosses)), Some(config)) => {
+                schedule::shell_cost(config, central, crosses).seconds
+            }
+            _ => 0.0,
+        };
+        let companions = match run {
+            Some(_) => convergence::companions(&p.point),
+            None => None,
+        };
+        if stored.is_none() {
+            let refine = p
+                .point
+                .convergence
+                .is_some_and(|c| c.mode == crate::schema::ConvergenceMode::Refine);
+            // a refined point runs its first companions itself (its refinements are unknown)
+            let factor = if refine { 2.0 } else { 1.0 };
+            jobs.push(Job {
+                index: j,
+                cost: factor * cost(&p.point),
+                planned: p,
+                primary: true,
+            });
+        }
+        for point in companions.into_iter().flatten() {
+            let c = Planned::of(point);
+            if !seen.insert(c.key.clone()) {
+                continue;
+            }
+            match points::read(dir, &c.key, &c.inputs)? {
+                Found::Valid(_) => continue,
+                Found::Absent => {}
+                Found::Invalid(why) => {
+                    eprintln!(
+                        "deltac: warning: {}: {why}; recomputing it",
+                        points::point_path(dir, &c.key)?.display()
+                    );
+                    recomputed += 1;
+                }
+            }
+            jobs.push(Job {
+                index: j,
+                cost: cost(&c.point),
+                planned: c,
+                primary: false,
+            });
+        }
+    }
+    // a companion may be a later point of the plan: evaluate it once, as that point
+    let primaries: HashSet<String> = jobs
+        .iter()
+        .filter(|j| j.primary)
+        .map(|j| j.planned.key.clone())
+        .collect();
+    jobs.retain(|j| j.primary || !primaries.contains(&j.planned.key));
+    Ok((jobs, recomputed))
 }
 
 /// Every planned point of a loaded run evaluated in memory with `eval`, in sweep order, each
@@ -557,11 +701,53 @@ pub fn records(
             if cancel.load(Ordering::Relaxed) {
                 return Ok(None);
             }
-            evaluate_point(eval, &ctx, i, p, None, None)
-                .map(|s| Some(output::full_record(&s.record)))
+            let mut rec = evaluate_point(eval, &ctx, i, p, None, None)?.record;
+            let companions = match rec.get("method").csv().as_str() {
+                "shells" => convergence::companions(&p.point),
+                _ => None,
+            };
+            let companions = companions
+                .map(|[a, b]| {
+                    let [a, b] = [a, b].map(Planned::of);
+                    let (a, b) = rayon::join(
+                        || evaluate_point(eval, &ctx, i, &a, None, None),
+                        || evaluate_point(eval, &ctx, i, &b, None, None),
+                    );
+                    Ok::<_, CliError>([a?.record, b?.record])
+                })
+                .transpose()?;
+            with_estimate(&ctx.file, i, &p.point, &mut rec, companions.as_ref())?;
+            Ok(Some(output::full_record(&rec)))
         })
         .collect::<Result<_, CliError>>()?;
     Ok(records.into_iter().collect())
+}
+
+/// The results record of `point` from its stored record `rec`: the convergence policy's
+/// input columns and, for a shell point with companions (their records `companions`), the
+/// estimate columns.
+///
+/// # Errors
+/// A companion that does not fit the point (see `convergence::add_estimate`), naming it.
+fn with_estimate(
+    file: &Path,
+    index: usize,
+    point: &Point,
+    rec: &mut Record,
+    companions: Option<&[Record; 2]>,
+) -> Result<(), CliError> {
+    convergence::add_policy(rec, point);
+    let (Some([fewer, larger]), Some(c)) = (companions, point.convergence) else {
+        return Ok(());
+    };
+    convergence::add_estimate(rec, fewer, larger, c.tolerance).map_err(|message| {
+        CliError::Physics {
+            file: file.to_path_buf(),
+            index,
+            what: "convergence estimate".to_string(),
+            message,
+        }
+    })
 }
 
 /// Evaluates one planned point, with the curves a figure of `kind` draws when given.
@@ -578,8 +764,7 @@ pub(crate) fn evaluate_point(
         s.record_shells = traces::recorded_shells(record_shells, s.count);
         s.energy_interval = traces::EXAMPLE_SAMPLE_INTERVAL;
     }
-    let out = evaluate::outcome(eval, ctx, index, &point)?;
-    let record = evaluate::record(ctx, index, &out, planned.inputs.clone())?;
+    let (out, record) = evaluate::evaluate(eval, ctx, index, &point, planned.inputs.clone())?;
     let traces = match kind {
         Some(kind) => traces::traces(eval, ctx, index, &point, &out, kind)?,
         None => traces::Traces::new(),
@@ -711,15 +896,39 @@ fn assemble(
     let (mut missing, mut invalid) = (Vec::new(), Vec::new());
     for j in 0..plan.len() {
         let p = plan.planned(j)?;
-        match points::read(dir, &p.key, &p.inputs)? {
-            Found::Valid(s) => {
-                records.push(s.record);
-                curves.push(s.traces);
+        let mut s = match points::read(dir, &p.key, &p.inputs)? {
+            Found::Valid(s) => s,
+            Found::Absent => {
+                missing.push(j);
+                continue;
             }
-            Found::Absent => missing.push(j),
-            Found::Invalid(why) => invalid.push((j, p.key, why)),
+            Found::Invalid(why) => {
+                invalid.push((j, p.key, why));
+                continue;
+            }
+        };
+        let companions = match s.record.get("method").csv().as_str() {
+            "shells" => convergence::companions(&p.point),
+            _ => None,
+        };
+        let needed = companions.is_some();
+        let mut found = Vec::new();
+        for c in companions.into_iter().flatten().map(Planned::of) {
+            match points::read(dir, &c.key, &c.inputs)? {
+                Found::Valid(c) => found.push(c.record),
+                Found::Absent => missing.push(j),
+                Found::Invalid(why) => invalid.push((j, c.key, format!("companion: {why}"))),
+            }
         }
+        let companions: Option<[Record; 2]> = found.try_into().ok();
+        if needed && companions.is_none() {
+            continue;
+        }
+        with_estimate(&loaded.file, j, &p.point, &mut s.record, companions.as_ref())?;
+        records.push(s.record);
+        curves.push(s.traces);
     }
+    missing.dedup();
     if !missing.is_empty() || !invalid.is_empty() {
         let mut msg = String::new();
         if !missing.is_empty() {

@@ -347,6 +347,33 @@ pub struct ShellsSection {
     /// `global` or `block`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub steps: Key<StepScheme>,
+    /// `estimate` (default), `refine` or `off`: the convergence estimate of shell points
+    /// (one policy per run: never swept).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub convergence: Option<ConvergenceMode>,
+    /// Relative error of Δ_c a shell point is held to (`converged`; `refine`'s goal).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tolerance: Option<f64>,
+    /// The most shells `refine` may use.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_shells: Option<u64>,
+    /// The smallest safety factor `refine` may use.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_safety: Option<f64>,
+}
+
+/// What a run does about the convergence of its shell points (`shells.convergence`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ConvergenceMode {
+    /// Companion runs at N/2 shells and at 2× the safety factors, and a Richardson estimate
+    /// of each shell point's error (the default).
+    #[default]
+    Estimate,
+    /// As `estimate`, doubling the dominant resolution until the tolerance or a cap.
+    Refine,
+    /// No companion runs, no estimate.
+    Off,
 }
 
 /// `[output]`: where results go and which figure a run draws (never swept).

@@ -135,6 +135,7 @@ fn run_dir(
         overrides: Overrides::default(),
         no_plots: false,
         quiet: true,
+        max_cost: None,
     };
     worker::run(py, msgs, move |_cancel| {
         run::run_loaded(&loaded, &opts)
