@@ -35,14 +35,14 @@ fn command(file: &Path, out: &Path) -> Command {
     c
 }
 
-/// The results set with the output directory's name taken out (results.json records it).
+/// The results set with the output directory's name taken out (results.json records it),
+/// without the wall-time column.
 fn results(out: &Path) -> Vec<Vec<u8>> {
     let dir = out.to_str().unwrap();
     ["results.csv", "results.json", "small.svg"]
         .iter()
         .map(|f| {
-            let text = std::fs::read_to_string(out.join(f))
-                .unwrap_or_else(|e| panic!("{}: {e}", out.join(f).display()));
+            let text = String::from_utf8(common::without_seconds(&out.join(f))).unwrap();
             text.replace(dir, "OUT").into_bytes()
         })
         .collect()

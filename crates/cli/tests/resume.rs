@@ -1,9 +1,11 @@
 //! Resuming and sharding: a killed run resumes to identical results; shards collected equal one
-//! whole run byte for byte; the thread count does not change a byte.
+//! whole run byte for byte; the thread count does not change a byte (the wall-time column
+//! `seconds` aside). The shell points carry convergence estimates (the default), so their
+//! companion points are resumed and sharded too.
 
 mod common;
 
-use common::{deltac, runs_dir, scratch};
+use common::{deltac, runs_dir, scratch, without_seconds};
 use std::path::Path;
 
 /// A small run with analytic and shell points (so both paths are resumed and sharded).
@@ -39,24 +41,29 @@ fn deleted_points_are_recomputed_to_identical_results() {
     let out = dir.join("out");
     let o = out.to_str().unwrap();
     ok(&["run", &file, "--out", o, "--quiet"]);
-    let csv = read(&out.join("results.csv"));
-    let json = read(&out.join("results.json"));
+    let csv = without_seconds(&out.join("results.csv"));
+    let json = without_seconds(&out.join("results.json"));
     let mut points: Vec<_> = std::fs::read_dir(out.join("points"))
         .unwrap()
         .map(|e| e.unwrap().path())
         .collect();
     points.sort();
-    assert_eq!(points.len(), 12, "3 z_c × 2 β × 2 central ratios");
+    assert_eq!(
+        points.len(),
+        12 + 2 * 6,
+        "3 z_c × 2 β × 2 central ratios, and two companions of each of the 6 shell points"
+    );
     for p in points.iter().step_by(3) {
         std::fs::remove_file(p).unwrap();
     }
     let msg = ok(&["run", &file, "--out", o, "--quiet"]);
-    assert!(
-        msg.contains("(4 evaluated"),
-        "only the 4 deleted points rerun: {msg}"
+    assert_eq!(
+        common::evaluated(&msg),
+        8,
+        "only the 8 deleted points (companions included) rerun: {msg}"
     );
-    assert_eq!(read(&out.join("results.csv")), csv);
-    assert_eq!(read(&out.join("results.json")), json);
+    assert_eq!(without_seconds(&out.join("results.csv")), csv);
+    assert_eq!(without_seconds(&out.join("results.json")), json);
 }
 
 #[test]
@@ -95,6 +102,11 @@ fn shards_collected_equal_the_whole_run() {
     }
     ok(&["collect", s]);
     assert_eq!(
+        without_seconds(&sharded.join("results.csv")),
+        without_seconds(&whole.join("results.csv"))
+    );
+    // the seconds are not all the same column of equal text: it is the only difference
+    assert_ne!(
         read(&sharded.join("results.csv")),
         read(&whole.join("results.csv"))
     );
