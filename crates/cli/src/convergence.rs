@@ -148,13 +148,8 @@ pub fn add_estimate(
     )
     .map_err(|e| e.to_string())?;
     let point = rec.clone();
-    let of = |c: &str| {
-        Some(estimate.estimate(
-            point.num(c)?,
-            fewer_shells.num(c)?,
-            larger_step.num(c)?,
-        ))
-    };
+    let of =
+        |c: &str| Some(estimate.estimate(point.num(c)?, fewer_shells.num(c)?, larger_step.num(c)?));
     if let Some(d) = of("delta_c") {
         rec.set("delta_c_error", Scalar::Num(d.error()));
         rec.set("delta_c_error_shells", Scalar::Num(d.shells_error));

@@ -184,14 +184,13 @@ fn refined(
             message: e.to_string(),
         },
     })?;
-    let [shells, step] = shellsim::companion_configs(&refinement.config).map_err(|e| {
-        CliError::Physics {
+    let [shells, step] =
+        shellsim::companion_configs(&refinement.config).map_err(|e| CliError::Physics {
             file: ctx.file.clone(),
             index,
             what: "shells.convergence = \"refine\"".to_string(),
             message: e.to_string(),
-        }
-    })?;
+        })?;
     let mut rec = shell_record(
         ctx,
         index,

@@ -19,8 +19,8 @@ use profiles::{TabulatedFinal, TabulatedInitial};
 use crate::convergence::{self, Convergence};
 use crate::error::CliError;
 use crate::schema::{
-    CentralRatio, ConvergenceMode, FigureKind, FinalKind, InitialKind, Key, Method, OneOrMany, Preset, RunFile,
-    SeedChoice, Stage,
+    CentralRatio, ConvergenceMode, FigureKind, FinalKind, InitialKind, Key, Method, OneOrMany,
+    Preset, RunFile, SeedChoice, Stage,
 };
 
 /// Defaults of the `[shells]` section: the paper's configuration (App. C).
@@ -705,8 +705,12 @@ fn resolve_convergence(
             ));
         }
     }
-    let max_shells = ov.shells_count.map_or(max_shells, |cap| max_shells.min(cap));
-    let min_safety = ov.shells_safety.map_or(min_safety, |floor| min_safety.max(floor));
+    let max_shells = ov
+        .shells_count
+        .map_or(max_shells, |cap| max_shells.min(cap));
+    let min_safety = ov
+        .shells_safety
+        .map_or(min_safety, |floor| min_safety.max(floor));
     Ok(Convergence {
         mode,
         tolerance,
@@ -752,8 +756,10 @@ pub fn with_defaults(loaded: &Loaded) -> RunFile {
     fill(&mut s.steps, d.steps);
     s.convergence.get_or_insert(ConvergenceMode::default());
     s.tolerance.get_or_insert(convergence::defaults::TOLERANCE);
-    s.max_shells.get_or_insert(convergence::defaults::MAX_SHELLS);
-    s.min_safety.get_or_insert(convergence::defaults::MIN_SAFETY);
+    s.max_shells
+        .get_or_insert(convergence::defaults::MAX_SHELLS);
+    s.min_safety
+        .get_or_insert(convergence::defaults::MIN_SAFETY);
     run.output.plots.get_or_insert(true);
     run.output.figure.get_or_insert(FigureKind::DeltaC);
     run

@@ -480,9 +480,15 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
             |j| j.cost,
             |j| {
                 let kind = (j.primary && with_traces).then_some(figure);
-                let result =
-                    evaluate_point(&eval, &ctx, j.index, &j.planned, kind, record_shells.as_deref())
-                        .and_then(|stored| points::write(&dir, &stored));
+                let result = evaluate_point(
+                    &eval,
+                    &ctx,
+                    j.index,
+                    &j.planned,
+                    kind,
+                    record_shells.as_deref(),
+                )
+                .and_then(|stored| points::write(&dir, &stored));
                 bar.inc(1);
                 result
             },
@@ -572,10 +578,7 @@ fn shell_run(eval: &Evaluator, point: &Point, stored: Option<&Record>) -> Option
     }
     let cosmology = cosmo::Cosmology::new(point.cosmology).ok()?;
     let context = eval.context(&cosmology, point.z_c, point.seed).ok()?;
-    let central = eval
-        .profile(&context, &point.initial)
-        .ok()?
-        .central_ratio();
+    let central = eval.profile(&context, &point.initial).ok()?.central_ratio();
     let crosses = !context.no_crossing(central);
     (crosses || point.method == deltac::Method::Shells).then_some((central, crosses))
 }
@@ -924,7 +927,13 @@ fn assemble(
         if needed && companions.is_none() {
             continue;
         }
-        with_estimate(&loaded.file, j, &p.point, &mut s.record, companions.as_ref())?;
+        with_estimate(
+            &loaded.file,
+            j,
+            &p.point,
+            &mut s.record,
+            companions.as_ref(),
+        )?;
         records.push(s.record);
         curves.push(s.traces);
     }

@@ -69,7 +69,7 @@ pub fn check_cost(
                 duration(total)
             ),
             allowed: format!(
-                "above the cap of {cap:.0} s; raise it with --max-cost {:.0} (CPU seconds), or lower shells.count / raise shells.safety",
+                "above the cap of {cap} s (--max-cost, default {DEFAULT_MAX_COST} s); raise it with --max-cost {:.0} (CPU seconds), or lower shells.count / raise shells.safety",
                 (total * 1.2).ceil()
             ),
         });
