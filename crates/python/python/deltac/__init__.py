@@ -442,7 +442,9 @@ class Collapse:
     ``delta_c_bryan_norman``, peak quantities ``nu``, ``theta``, ``sigma0``, ``gamma``,
     ``r_star``, ``smoothing_radius_mpc_h``, ``lagrangian_radius_mpc_h`` and the shell code's
     ``shells``, ``steps``, ``energy_error``, ``crossings``, ``reflections``, ``shell_start``,
-    ``energy_ok``; the inputs (``omega_m``, ``z_c``, ``beta``, …) too. ``as_dict()`` gives them
+    ``energy_ok``, with the convergence estimate of a shell point (``delta_c_error``,
+    ``delta_c_extrapolated``, ``converged``, …, see the README) and its wall time
+    ``seconds``; the inputs (``omega_m``, ``z_c``, ``beta``, …) too. ``as_dict()`` gives them
     all in results.json's order."""
 
     __slots__ = ("_record",)

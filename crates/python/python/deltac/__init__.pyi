@@ -115,12 +115,25 @@ class Collapse:
     delta_c_top_hat: Optional[float]
     delta_c_bryan_norman: Optional[float]
     shells: Optional[int]
+    shell_safety: Optional[float]
     steps: Optional[int]
     energy_error: Optional[float]
     crossings: Optional[int]
     reflections: Optional[int]
     shell_start: Optional[str]
     energy_ok: Optional[str]
+    delta_c_error: Optional[float]
+    delta_c_error_shells: Optional[float]
+    delta_c_error_safety: Optional[float]
+    delta_c_extrapolated: Optional[float]
+    delta_c_mean_error: Optional[float]
+    radius_ratio_error: Optional[float]
+    u_ta_error: Optional[float]
+    k_ta_error: Optional[float]
+    u_ta_lambda_error: Optional[float]
+    converged: Optional[str]
+    refine_stop: Optional[str]
+    seconds: Optional[float]
     # Inputs.
     preset: str
     omega_m: float
@@ -158,6 +171,10 @@ class Collapse:
     epsilon: Optional[float]
     energy_tolerance: Optional[float]
     step_scheme: Optional[str]
+    convergence: Optional[str]
+    tolerance: Optional[float]
+    max_shells: Optional[int]
+    min_safety: Optional[float]
     def __init__(self, record: Mapping[str, _Value]) -> None: ...
     def as_dict(self) -> Dict[str, _Value]: ...
 
