@@ -120,7 +120,7 @@ def test_the_paper_nu_table_is_bit_identical(repo, cli, tmp_path):
 
 def test_results_are_json_serialisable(mixed):
     _, points = mixed
-    assert json.loads(json.dumps(deltac.run(MIXED))) == points
+    assert_same_points(json.loads(json.dumps(deltac.run(MIXED))), points)
 
 
 def test_in_memory_tables_equal_the_cli_reading_csv_files(cli, tmp_path):
