@@ -82,7 +82,7 @@ pub fn outcome(
 /// Evaluates point `index` into its record (`inputs` and every output column, `seconds`
 /// the wall time it took): with `shells.convergence = "refine"` and the shell code, the
 /// refined run with its estimate and `refine_stop` ([`refined`]). Returns the outcome
-/// the record reports too.
+/// the record reports too. Prints no warning: [`warn_energy`] of the outcome does.
 ///
 /// # Errors
 /// As [`outcome`] and [`record`].
@@ -108,7 +108,8 @@ pub fn evaluate(
     Ok((out, rec))
 }
 
-/// [`record`], with `shell_safety` (the c_dyn of `config`) where the shell code ran.
+/// [`record`] without the warning, with `shell_safety` (the c_dyn of `config`) where the
+/// shell code ran.
 fn shell_record(
     ctx: &Context,
     index: usize,
@@ -119,7 +120,7 @@ fn shell_record(
     if let (Some(c), Some(_)) = (config, &out.shells) {
         rec.set("shell_safety", Scalar::Num(c.safety_dyn));
     }
-    record(ctx, index, out, rec)
+    checked(ctx, index, out, rec)
 }
 
 /// Why a refinement failed: the shell code's combination, or a point's evaluation.
@@ -228,7 +229,26 @@ fn refined(
 /// A quantity that is NaN or infinite is never written: it is an error naming the point and
 /// the column.
 pub fn record(ctx: &Context, index: usize, out: &Outcome, rec: Record) -> Result<Record, CliError> {
-    let rec = fill(ctx, index, out, rec);
+    let rec = checked(ctx, index, out, rec)?;
+    warn_energy(ctx, index, out);
+    Ok(rec)
+}
+
+/// The warning of a shell run whose energy drift exceeds its tolerance, on stderr.
+pub fn warn_energy(ctx: &Context, index: usize, out: &Outcome) {
+    if let Some(s) = out.shells.as_ref().filter(|s| !s.energy_ok()) {
+        eprintln!(
+            "deltac: warning: {}: point {index}: shell-code energy error {:e} exceeds the tolerance {:e}",
+            ctx.file.display(),
+            s.energy_error,
+            s.energy_tolerance
+        );
+    }
+}
+
+/// [`record`] without the warning.
+fn checked(ctx: &Context, index: usize, out: &Outcome, rec: Record) -> Result<Record, CliError> {
+    let rec = fill(out, rec);
     let bad = rec.iter().find_map(|(column, v)| match v {
         Scalar::Num(x) if !x.is_finite() => Some((column.to_string(), *x)),
         _ => None,
@@ -244,8 +264,8 @@ pub fn record(ctx: &Context, index: usize, out: &Outcome, rec: Record) -> Result
     }
 }
 
-/// [`record`] without the finiteness check.
-fn fill(ctx: &Context, index: usize, out: &Outcome, mut rec: Record) -> Record {
+/// [`record`] without the finiteness check and the warning.
+fn fill(out: &Outcome, mut rec: Record) -> Record {
     let num = Scalar::Num;
     if let Some(c) = &out.context {
         rec.set("seed", num(c.seed.value()));
@@ -290,14 +310,6 @@ fn fill(ctx: &Context, index: usize, out: &Outcome, mut rec: Record) -> Record {
         rec.set("crossings", Scalar::Int(s.crossings));
         rec.set("reflections", Scalar::Int(s.reflections));
         rec.set("shell_start", Scalar::text(s.start_name()));
-        if !s.energy_ok() {
-            eprintln!(
-                "deltac: warning: {}: point {index}: shell-code energy error {:e} exceeds the tolerance {:e}",
-                ctx.file.display(),
-                s.energy_error,
-                s.energy_tolerance
-            );
-        }
         rec.set(
             "energy_ok",
             Scalar::text(if s.energy_ok() { "yes" } else { "no" }),

@@ -456,7 +456,22 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
     let ctx = Context {
         file: loaded.file.clone(),
     };
-    let (todo, recomputed) = jobs(&plan, &dir, opts.shard, with_traces, &eval)?;
+    let pool = match opts.threads {
+        Some(n) => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| CliError::Argument {
+                    flag: "--threads",
+                    value: n.to_string(),
+                    allowed: e.to_string(),
+                })?,
+        ),
+        None => None,
+    };
+    let (todo, recomputed) = in_pool(pool.as_ref(), || {
+        jobs(&plan, &dir, opts.shard, with_traces, &eval)
+    })?;
     let threads = opts
         .threads
         .unwrap_or_else(rayon::current_num_threads)
@@ -479,33 +494,20 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
             &todo,
             |j| j.cost,
             |j| {
-                let kind = (j.primary && with_traces).then_some(figure);
-                let result = evaluate_point(
-                    &eval,
-                    &ctx,
-                    j.index,
-                    &j.planned,
-                    kind,
-                    record_shells.as_deref(),
-                )
-                .and_then(|stored| points::write(&dir, &stored));
+                let stored = if j.primary {
+                    let kind = with_traces.then_some(figure);
+                    let shells = record_shells.as_deref();
+                    evaluate_point(&eval, &ctx, j.index, &j.planned, kind, shells)
+                } else {
+                    evaluate_companion(&eval, &ctx, j.index, &j.planned)
+                };
+                let result = stored.and_then(|stored| points::write(&dir, &stored));
                 bar.inc(1);
                 result
             },
         )
     };
-    let results = match opts.threads {
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map_err(|e| CliError::Argument {
-                flag: "--threads",
-                value: n.to_string(),
-                allowed: e.to_string(),
-            })?
-            .install(work),
-        None => work(),
-    };
+    let results = in_pool(pool.as_ref(), work);
     bar.finish_and_clear();
     let elapsed = started.elapsed();
     // failures in plan order (the jobs' order), whatever order they ran in
@@ -539,6 +541,14 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
         elapsed,
         figures,
     })
+}
+
+/// `f` on `pool` (`--threads`), else on the global pool.
+fn in_pool<R: Send>(pool: Option<&rayon::ThreadPool>, f: impl FnOnce() -> R + Send) -> R {
+    match pool {
+        Some(p) => p.install(f),
+        None => f(),
+    }
 }
 
 /// A point to evaluate: a planned point of the run, or a companion of one.
@@ -713,8 +723,8 @@ pub fn records(
                 .map(|[a, b]| {
                     let [a, b] = [a, b].map(Planned::of);
                     let (a, b) = rayon::join(
-                        || evaluate_point(eval, &ctx, i, &a, None, None),
-                        || evaluate_point(eval, &ctx, i, &b, None, None),
+                        || evaluate_companion(eval, &ctx, i, &a),
+                        || evaluate_companion(eval, &ctx, i, &b),
                     );
                     Ok::<_, CliError>([a?.record, b?.record])
                 })
@@ -768,6 +778,7 @@ pub(crate) fn evaluate_point(
         s.energy_interval = traces::EXAMPLE_SAMPLE_INTERVAL;
     }
     let (out, record) = evaluate::evaluate(eval, ctx, index, &point, planned.inputs.clone())?;
+    evaluate::warn_energy(ctx, index, &out);
     let traces = match kind {
         Some(kind) => traces::traces(eval, ctx, index, &point, &out, kind)?,
         None => traces::Traces::new(),
@@ -776,6 +787,22 @@ pub(crate) fn evaluate_point(
         key: planned.key.clone(),
         record,
         traces,
+    })
+}
+
+/// Evaluates a companion point of point `index` (no curves, and no energy warning: its
+/// drift is part of what the estimate measures).
+fn evaluate_companion(
+    eval: &Evaluator,
+    ctx: &Context,
+    index: usize,
+    planned: &Planned,
+) -> Result<StoredPoint, CliError> {
+    let (_, record) = evaluate::evaluate(eval, ctx, index, &planned.point, planned.inputs.clone())?;
+    Ok(StoredPoint {
+        key: planned.key.clone(),
+        record,
+        traces: traces::Traces::new(),
     })
 }
 

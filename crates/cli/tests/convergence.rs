@@ -124,7 +124,10 @@ fn companions_are_shared_between_points_and_policies() {
     // `off` first: the two points only, no estimate
     let (rows, msg) = run(&dir, "share", &text("off"), &[]);
     assert_eq!(common::evaluated(&msg), 3, "{msg}"); // one analytic, two shell points
-    assert!(rows.iter().all(|r| r["delta_c_error"].is_empty()), "{rows:?}");
+    assert!(
+        rows.iter().all(|r| r["delta_c_error"].is_empty()),
+        "{rows:?}"
+    );
     assert!(
         rows.iter()
             .all(|r| r["method"] == "analytic" || r["convergence"] == "off")
