@@ -113,6 +113,39 @@ fn estimates_bracket_the_analytic_truth_without_crossings() {
 }
 
 #[test]
+fn estimates_predict_a_finer_run_after_crossings() {
+    // Central ratio 3 (the paper's crossing run, App. C): shells cross from the start, 𝒰_ta
+    // and 𝒦_ta scatter by percents, their difference (which fixes Δ_c) converges. The
+    // estimate of the run at (1600, 10⁻³) against the run at 4× both resolutions (6400,
+    // 2.5·10⁻⁴): measured 0.0697 against a change of 0.0635 (β = 1) and 0.1255 against 0.0835
+    // (β = 2), i.e. the estimate brackets the change and is within 2× of it.
+    let dir = scratch("conv-crossing");
+    let text = "[cosmology]\npreset = \"wmap7\"\n[collapse]\nmethod = \"shells\"\n\
+        [initial]\nprofile = \"power-law\"\nbeta = [1, 2]\ncentral_ratio = 3\n\
+        [final]\nprofile = \"nfw\"\nconcentration = 4\n[shells]\ncount = [1600, 6400]\n\
+        safety = [1e-3, 2.5e-4]\n[sweep]\nzip = [[\"shells.count\", \"shells.safety\"]]\n";
+    let (rows, _) = run(&dir, "crossing", text, &[]);
+    for beta in ["1.0", "2.0"] {
+        let at = |n: &str| {
+            rows.iter()
+                .find(|r| r["beta"] == beta && r["shell_count"] == n)
+                .expect("point")
+        };
+        let (coarse, fine) = (at("1600"), at("6400"));
+        assert_eq!(coarse["shell_start"], "bounce");
+        assert!(num(coarse, "crossings") > 1e5, "{coarse:?}");
+        let change = (num(coarse, "delta_c") - num(fine, "delta_c")).abs();
+        let err = num(coarse, "delta_c_error");
+        assert!(
+            change <= 1.25 * err && err <= 2.0 * change,
+            "β = {beta}: error estimate {err}, change to 4× the resolution {change}"
+        );
+        // the finer run's own estimate is smaller by about the resolution ratio
+        assert!(num(fine, "delta_c_error") < 0.5 * err, "β = {beta}");
+    }
+}
+
+#[test]
 fn companions_are_shared_between_points_and_policies() {
     let dir = scratch("conv-share");
     let text = |policy: &str| {
