@@ -18,42 +18,18 @@
 use shellsim::{ConvergenceEstimate, Orders, RefineOptions, RefineStop, Sample};
 
 use crate::output::{Record, Scalar};
-use crate::resolve::Point;
+use crate::resolve::{Convergence, Point};
 
+pub use crate::resolve::convergence_defaults as defaults;
 pub use crate::schema::ConvergenceMode;
 
-/// Defaults of the convergence keys.
-pub mod defaults {
-    /// `shells.tolerance`: 10⁻³ relative in Δ_c (issue 13).
-    pub const TOLERANCE: f64 = 1e-3;
-    /// `shells.max_shells`: 10⁵ shells.
-    pub const MAX_SHELLS: u64 = 100_000;
-    /// `shells.min_safety`: 10⁻⁵.
-    pub const MIN_SAFETY: f64 = 1e-5;
-}
-
-/// The convergence policy of a point's shell runs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Convergence {
-    /// `estimate`, `refine` or `off`.
-    pub mode: ConvergenceMode,
-    /// Relative error of Δ_c to reach.
-    pub tolerance: f64,
-    /// `refine`'s cap on N_shells (after `--shells-count`).
-    pub max_shells: usize,
-    /// `refine`'s floor on the safety factor (after `--shells-safety`).
-    pub min_safety: f64,
-}
-
-impl Convergence {
-    /// The settings of `shellsim::refine_with`.
-    pub fn refine_options(&self) -> RefineOptions {
-        RefineOptions {
-            tolerance: self.tolerance,
-            max_shells: self.max_shells,
-            min_safety: self.min_safety,
-            orders: Orders::default(),
-        }
+/// The settings of `shellsim::refine_with` for a point's policy.
+pub fn refine_options(c: &Convergence) -> RefineOptions {
+    RefineOptions {
+        tolerance: c.tolerance,
+        max_shells: c.max_shells,
+        min_safety: c.min_safety,
+        orders: Orders::default(),
     }
 }
 
@@ -180,19 +156,10 @@ pub fn add_policy(rec: &mut Record, point: &Point) {
     if c.mode == ConvergenceMode::Refine {
         return;
     }
-    rec.set("convergence", mode_name(c.mode));
+    rec.set("convergence", Scalar::text(c.mode.name()));
     if c.mode == ConvergenceMode::Estimate {
         rec.set("tolerance", Scalar::Num(c.tolerance));
     }
-}
-
-/// The name of a policy, as the run file spells it.
-pub fn mode_name(mode: ConvergenceMode) -> Scalar {
-    Scalar::text(match mode {
-        ConvergenceMode::Estimate => "estimate",
-        ConvergenceMode::Refine => "refine",
-        ConvergenceMode::Off => "off",
-    })
 }
 
 #[cfg(test)]

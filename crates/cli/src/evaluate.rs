@@ -8,10 +8,10 @@ use std::time::Instant;
 use deltac::{Error, Evaluator, Outcome, Request, ShellConfig};
 use rayon::prelude::*;
 
-use crate::convergence::{self, Convergence, ConvergenceMode};
+use crate::convergence::{self, ConvergenceMode};
 use crate::error::CliError;
 use crate::output::{Record, Scalar};
-use crate::resolve::Point;
+use crate::resolve::{Convergence, Point};
 
 /// The run a point belongs to, for messages.
 #[derive(Debug, Clone)]
@@ -165,7 +165,7 @@ fn refined(
     };
     let refinement = shellsim::refine_with(
         config,
-        &c.refine_options(),
+        &convergence::refine_options(&c),
         |configs| configs.par_iter().map(|c| at(c)).collect(),
         |o: &Outcome| {
             o.turnaround.unwrap_or(shellsim::TurnaroundEnergies {

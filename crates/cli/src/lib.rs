@@ -1,9 +1,10 @@
 //! The `deltac` command as a library: run files, sweeps, the point store, results and
 //! figures over the `deltac` library crate. The modules form one way: `schema` (the run
 //! file as written) → `sweep` (its points) → `resolve` (validated library inputs) →
-//! `evaluate` (the library call) → `points`/`output` (the store and the results files) →
-//! `legend` (labels and line styles) → `figures`/`curves` (panels from stored results) → `plot` (PNG and SVG). `run` and
-//! `reproduce` drive them; the `deltac` binary and the Python package call `run`.
+//! `evaluate` (the library call; `convergence`: companion points and error columns) →
+//! `points`/`output` (the store and the results files) →
+//! `legend` (labels and line styles) → `figures`/`curves` (panels from stored results) → `plot` (PNG and SVG). `run` (ordered by `schedule`:
+//! cost estimates, the cap, costliest first) and `reproduce` drive them; the `deltac` binary and the Python package call `run`.
 
 pub mod atomic;
 pub mod convergence;

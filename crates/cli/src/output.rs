@@ -386,7 +386,7 @@ pub fn inputs(p: &Point) -> Record {
     );
     // Only `refine`'s points depend on the policy (see `convergence::add_policy`).
     if let Some(c) = p.convergence.filter(|c| c.mode == ConvergenceMode::Refine) {
-        r.set("convergence", crate::convergence::mode_name(c.mode));
+        r.set("convergence", Scalar::text(c.mode.name()));
         r.set("tolerance", Scalar::Num(c.tolerance));
         r.set("max_shells", Scalar::Int(c.max_shells as u64));
         r.set("min_safety", Scalar::Num(c.min_safety));

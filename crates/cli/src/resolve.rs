@@ -16,7 +16,6 @@ use deltac::{
 use peaks::TabulatedSpectrum;
 use profiles::{TabulatedFinal, TabulatedInitial};
 
-use crate::convergence::{self, Convergence};
 use crate::error::CliError;
 use crate::schema::{
     CentralRatio, ConvergenceMode, FigureKind, FinalKind, InitialKind, Key, Method, OneOrMany,
@@ -29,6 +28,29 @@ pub mod defaults {
     pub const POWER_SPECTRUM: &str = "eisenstein-hu";
     /// The growth-factor choice of the ν solve (the paper's Carroll–Press–Turner fit, App. B).
     pub const GROWTH: &str = "carroll-press-turner";
+}
+
+/// Defaults of the `[shells]` convergence keys.
+pub mod convergence_defaults {
+    /// `shells.tolerance`: 10⁻³ relative in Δ_c (issue 13).
+    pub const TOLERANCE: f64 = 1e-3;
+    /// `shells.max_shells`: 10⁵ shells.
+    pub const MAX_SHELLS: u64 = 100_000;
+    /// `shells.min_safety`: 10⁻⁵.
+    pub const MIN_SAFETY: f64 = 1e-5;
+}
+
+/// The convergence policy of a point's shell runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Convergence {
+    /// `estimate`, `refine` or `off`.
+    pub mode: ConvergenceMode,
+    /// Relative error of Δ_c to reach.
+    pub tolerance: f64,
+    /// `refine`'s cap on N_shells (after `--shells-count`).
+    pub max_shells: usize,
+    /// `refine`'s floor on the safety factor (after `--shells-safety`).
+    pub min_safety: f64,
 }
 
 /// A parsed run file and where it came from.
@@ -649,14 +671,14 @@ fn resolve_convergence(
 ) -> Result<Convergence, CliError> {
     let s = &run.shells;
     let mode = s.convergence.unwrap_or_default();
-    let tolerance = s.tolerance.unwrap_or(convergence::defaults::TOLERANCE);
+    let tolerance = s.tolerance.unwrap_or(convergence_defaults::TOLERANCE);
     cx.check(
         "shells.tolerance",
         tolerance,
         tolerance > 0.0 && tolerance < 1.0,
         "allowed 0 < tolerance < 1 (relative error of Δ_c)",
     )?;
-    let max_shells = s.max_shells.unwrap_or(convergence::defaults::MAX_SHELLS);
+    let max_shells = s.max_shells.unwrap_or(convergence_defaults::MAX_SHELLS);
     if max_shells < 4 || max_shells > i32::MAX as u64 {
         return Err(cx.invalid(
             "shells.max_shells",
@@ -664,7 +686,7 @@ fn resolve_convergence(
             "allowed 4 ≤ max_shells ≤ 2147483647",
         ));
     }
-    let min_safety = s.min_safety.unwrap_or(convergence::defaults::MIN_SAFETY);
+    let min_safety = s.min_safety.unwrap_or(convergence_defaults::MIN_SAFETY);
     cx.check(
         "shells.min_safety",
         min_safety,
@@ -755,11 +777,9 @@ pub fn with_defaults(loaded: &Loaded) -> RunFile {
     fill(&mut s.energy_tolerance, d.energy_tolerance);
     fill(&mut s.steps, d.steps);
     s.convergence.get_or_insert(ConvergenceMode::default());
-    s.tolerance.get_or_insert(convergence::defaults::TOLERANCE);
-    s.max_shells
-        .get_or_insert(convergence::defaults::MAX_SHELLS);
-    s.min_safety
-        .get_or_insert(convergence::defaults::MIN_SAFETY);
+    s.tolerance.get_or_insert(convergence_defaults::TOLERANCE);
+    s.max_shells.get_or_insert(convergence_defaults::MAX_SHELLS);
+    s.min_safety.get_or_insert(convergence_defaults::MIN_SAFETY);
     run.output.plots.get_or_insert(true);
     run.output.figure.get_or_insert(FigureKind::DeltaC);
     run

@@ -376,6 +376,17 @@ pub enum ConvergenceMode {
     Off,
 }
 
+impl ConvergenceMode {
+    /// The name as a run file spells it.
+    pub fn name(self) -> &'static str {
+        match self {
+            ConvergenceMode::Estimate => "estimate",
+            ConvergenceMode::Refine => "refine",
+            ConvergenceMode::Off => "off",
+        }
+    }
+}
+
 /// `[output]`: where results go and which figure a run draws (never swept).
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
