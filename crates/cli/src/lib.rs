@@ -1,11 +1,14 @@
 //! The `deltac` command as a library: run files, sweeps, the point store, results and
 //! figures over the `deltac` library crate. The modules form one way: `schema` (the run
 //! file as written) → `sweep` (its points) → `resolve` (validated library inputs) →
-//! `evaluate` (the library call) → `points`/`output` (the store and the results files) →
-//! `legend` (labels and line styles) → `figures`/`curves` (panels from stored results) → `plot` (PNG and SVG, labels set by `markup`). `run` and
+//! `evaluate` (the library call; `convergence`: companion points and error columns) →
+//! `points`/`output` (the store and the results files) → `legend` (labels and line styles) →
+//! `figures`/`curves` (panels from stored results) → `plot` (PNG and SVG, labels set by
+//! `markup`). `run` (ordered by `schedule`: cost estimates, the cap, costliest first) and
 //! `reproduce` drive them; the `deltac` binary and the Python package call `run`.
 
 pub mod atomic;
+pub mod convergence;
 pub mod curves;
 pub mod error;
 pub mod evaluate;
@@ -22,6 +25,7 @@ pub mod progress;
 pub mod reproduce;
 pub mod resolve;
 pub mod run;
+pub mod schedule;
 pub mod schema;
 pub mod sweep;
 pub mod traces;

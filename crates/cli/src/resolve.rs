@@ -18,8 +18,8 @@ use profiles::{InitialProfile, TabulatedFinal, TabulatedInitial};
 
 use crate::error::CliError;
 use crate::schema::{
-    CentralRatio, FigureKind, FinalKind, InitialKind, Key, Method, OneOrMany, Preset, RunFile,
-    SeedChoice, Stage,
+    CentralRatio, ConvergenceMode, FigureKind, FinalKind, InitialKind, Key, Method, OneOrMany,
+    Preset, RunFile, SeedChoice, Stage,
 };
 
 /// Defaults of the `[shells]` section: the paper's configuration (App. C).
@@ -28,6 +28,29 @@ pub mod defaults {
     pub const POWER_SPECTRUM: &str = "eisenstein-hu";
     /// The growth-factor choice of the ν solve (the paper's Carroll–Press–Turner fit, App. B).
     pub const GROWTH: &str = "carroll-press-turner";
+}
+
+/// Defaults of the `[shells]` convergence keys.
+pub mod convergence_defaults {
+    /// `shells.tolerance`: 10⁻³ relative in Δ_c (issue 13).
+    pub const TOLERANCE: f64 = 1e-3;
+    /// `shells.max_shells`: 10⁵ shells.
+    pub const MAX_SHELLS: u64 = 100_000;
+    /// `shells.min_safety`: 10⁻⁵.
+    pub const MIN_SAFETY: f64 = 1e-5;
+}
+
+/// The convergence policy of a point's shell runs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Convergence {
+    /// `estimate`, `refine` or `off`.
+    pub mode: ConvergenceMode,
+    /// Relative error of Δ_c to reach.
+    pub tolerance: f64,
+    /// `refine`'s cap on N_shells (after `--shells-count`).
+    pub max_shells: usize,
+    /// `refine`'s floor on the safety factor (after `--shells-safety`).
+    pub min_safety: f64,
 }
 
 /// A parsed run file and where it came from.
@@ -169,6 +192,8 @@ pub struct Point {
     pub final_: Option<FinalSpec>,
     /// Shell settings (only where the shell code may run).
     pub shells: Option<ShellConfig>,
+    /// The convergence policy of its shell runs (with `shells` only).
+    pub convergence: Option<Convergence>,
     /// The files read.
     pub files: Files,
 }
@@ -411,6 +436,10 @@ pub fn resolve(
     } else {
         None
     };
+    let convergence = match &shells {
+        Some(config) => Some(resolve_convergence(&cx, run, ov, config, stage)?),
+        None => None,
+    };
     Ok(Point {
         preset,
         cosmology,
@@ -421,6 +450,7 @@ pub fn resolve(
         initial,
         final_,
         shells,
+        convergence,
         files,
     })
 }
@@ -625,6 +655,88 @@ fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellConfig,
     }
 }
 
+/// The `[shells]` convergence keys of a point whose shell settings are `config`; the
+/// command-line caps apply to `refine`'s caps too (`--shells-count` bounds `max_shells`,
+/// `--shells-safety` raises `min_safety`).
+fn resolve_convergence(
+    cx: &Ctx,
+    run: &RunFile,
+    ov: Overrides,
+    config: &ShellConfig,
+    stage: Stage,
+) -> Result<Convergence, CliError> {
+    let s = &run.shells;
+    let mode = s.convergence.unwrap_or_default();
+    let tolerance = s.tolerance.unwrap_or(convergence_defaults::TOLERANCE);
+    cx.check(
+        "shells.tolerance",
+        tolerance,
+        tolerance > 0.0 && tolerance < 1.0,
+        "allowed 0 < tolerance < 1 (relative error of Δ_c)",
+    )?;
+    let max_shells = s.max_shells.unwrap_or(convergence_defaults::MAX_SHELLS);
+    if max_shells < 4 || max_shells > i32::MAX as u64 {
+        return Err(cx.invalid(
+            "shells.max_shells",
+            max_shells,
+            "allowed 4 ≤ max_shells ≤ 2147483647",
+        ));
+    }
+    let min_safety = s.min_safety.unwrap_or(convergence_defaults::MIN_SAFETY);
+    cx.check(
+        "shells.min_safety",
+        min_safety,
+        min_safety > 0.0,
+        "allowed min_safety > 0",
+    )?;
+    let count = config.count as u64;
+    if mode != ConvergenceMode::Off && count < 4 {
+        return Err(cx.invalid(
+            "shells.count",
+            count,
+            "a convergence estimate needs N_shells ≥ 4 (its companion has N/2); or set shells.convergence = \"off\"",
+        ));
+    }
+    if mode == ConvergenceMode::Refine {
+        if stage != Stage::Virial {
+            return Err(cx.invalid(
+                "shells.convergence",
+                "\"refine\"",
+                "needs collapse.stage = \"virial\" (the tolerance is on Δ_c)",
+            ));
+        }
+        if max_shells < count {
+            return Err(cx.invalid(
+                "shells.max_shells",
+                max_shells,
+                &format!("allowed max_shells ≥ shells.count = {count} (refine starts there)"),
+            ));
+        }
+        if min_safety > config.safety_dyn {
+            return Err(cx.invalid(
+                "shells.min_safety",
+                min_safety,
+                &format!(
+                    "allowed min_safety ≤ shells.safety_dyn = {} (refine starts there)",
+                    config.safety_dyn
+                ),
+            ));
+        }
+    }
+    let max_shells = ov
+        .shells_count
+        .map_or(max_shells, |cap| max_shells.min(cap));
+    let min_safety = ov
+        .shells_safety
+        .map_or(min_safety, |floor| min_safety.max(floor));
+    Ok(Convergence {
+        mode,
+        tolerance,
+        max_shells: usize::try_from(max_shells).unwrap_or(usize::MAX),
+        min_safety,
+    })
+}
+
 /// The run file with every default that does not depend on other keys filled in.
 pub fn with_defaults(loaded: &Loaded) -> RunFile {
     let mut run = loaded.run.clone();
@@ -660,6 +772,10 @@ pub fn with_defaults(loaded: &Loaded) -> RunFile {
     fill(&mut s.epsilon, d.epsilon);
     fill(&mut s.energy_tolerance, d.energy_tolerance);
     fill(&mut s.steps, d.steps);
+    s.convergence.get_or_insert(ConvergenceMode::default());
+    s.tolerance.get_or_insert(convergence_defaults::TOLERANCE);
+    s.max_shells.get_or_insert(convergence_defaults::MAX_SHELLS);
+    s.min_safety.get_or_insert(convergence_defaults::MIN_SAFETY);
     run.output.plots.get_or_insert(true);
     run.output.figure.get_or_insert(FigureKind::DeltaC);
     run
