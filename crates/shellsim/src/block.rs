@@ -31,7 +31,7 @@
 //! [`BlockRun`] takes the fused global step there and switches to block steps only where
 //! Σ τ_min/τ_i / N < [`TO_BLOCK`].
 
-use crate::integrator::{Dynamics, EventCounts, StepRule};
+use crate::integrator::{Dynamics, EventCounts, StepRule, from_key, magnitude_key, max_abs};
 use crate::order::{self, Descents, Payload};
 use crate::run::{Outcome, View};
 use crate::system::{ShellSystem, code_energies};
@@ -75,6 +75,8 @@ pub(crate) struct BlockSystem {
     id: Vec<u32>,
     /// Level of the shell at each rank.
     level: Vec<u8>,
+    /// Number of shells on each level.
+    census: [u32; LEVELS],
     /// Scratch: own steps of all shells at a base-step start.
     own: Vec<f64>,
     /// Step of each level in the current base step, Δ·2^{−k} (exact).
@@ -102,7 +104,7 @@ pub(crate) struct BlockSystem {
 /// What one kick pass found.
 #[derive(Debug, Clone, Copy)]
 struct KickPass {
-    /// The finest level over the ranks passed.
+    /// The finest occupied level after the pass (over all ranks).
     finest: u8,
     /// The highest rank passed whose level is finer than the lazily drifted ones (0: none;
     /// only looked for when asked).
@@ -120,6 +122,7 @@ impl BlockSystem {
             velocity: s.arrays.velocity,
             id: s.arrays.id,
             level: vec![0; n],
+            census: [0; LEVELS],
             own: vec![0.0; n],
             step: [0.0; LEVELS],
             descents: Descents::default(),
@@ -235,11 +238,15 @@ impl BlockSystem {
         let tick = base / (1u64 << TICK_BITS) as f64;
         let full: u64 = 1 << TICK_BITS;
         let n = self.radius.len();
-        let mut finest = self.level.iter().copied().max().unwrap_or(0);
+        self.census = [0; LEVELS];
+        for &l in &self.level {
+            self.census[l as usize] += 1;
+        }
+        let mut finest = self.census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
         // Shells of level ≤ coarse are drifted lazily: only at events where one of them is
         // due, or when the inner ones might reach them.
         let (coarse, mut split) = self.choose_split(finest);
-        let (mut outer_speed, mut outer_level) = self.outer_stats(split);
+        let mut outer_speed = self.outer_speed(split);
         let mut outer_tick: u64 = 0;
         let mut now: u64 = 0;
         while now < full {
@@ -268,12 +275,10 @@ impl BlockSystem {
             let below = if outer_moved { n } else { split };
             let pass = self.kick_pass(below, due, coarse, now == full, outer_moved);
             self.kicks += pass.kicked;
+            finest = pass.finest;
             if outer_moved {
-                finest = pass.finest;
                 split = split.max(pass.top_fine + 1).min(n);
-                (outer_speed, outer_level) = self.outer_stats(split);
-            } else {
-                finest = pass.finest.max(outer_level);
+                outer_speed = self.outer_speed(split);
             }
         }
         self.time = if last {
@@ -315,14 +320,10 @@ impl BlockSystem {
             .map_or((0, split_for(0)), |(_, coarse, split)| (coarse, split))
     }
 
-    /// max |u| and the finest level over the ranks at and above `split` (the lazy shells).
+    /// max |u| over the ranks at and above `split` (the lazy shells).
     #[inline(always)]
-    fn outer_stats(&self, split: usize) -> (f64, u8) {
-        let speed = self.velocity[split..]
-            .iter()
-            .fold(0u64, |m, v| m.max(v.abs().to_bits()));
-        let level = self.level[split..].iter().copied().max().unwrap_or(0);
-        (f64::from_bits(speed), level)
+    fn outer_speed(&self, split: usize) -> f64 {
+        max_abs(self.velocity[split..].iter().copied())
     }
 
     /// Drift of the shells of rank lo..hi by `delta`, with the inner sphere
@@ -373,9 +374,11 @@ impl BlockSystem {
     /// step τ: refine by the m ≥ 0 levels with q ≤ 4^m (read off the exponent of q), or
     /// coarsen by one where q ≤ 1/4 and the coarser step starts at this event.
     ///
-    /// Where at least 3/4 of the ranks are due, one branch-free pass over them all kicks the
-    /// due ones by masks; elsewhere the due shells are found by a scan of the levels that
-    /// skips chunks without one, and kicked one by one with the same arithmetic.
+    /// The census gives the number of due shells, so the scan of the levels stops at the
+    /// last one. The levels are scanned [`LEVEL_CHUNK`] at a time for a mask of the due ones
+    /// ([`due_mask`]); a chunk with at least [`DENSE_CHUNK`] due shells is kicked by one
+    /// branch-free pass over it, one with fewer shell by shell along its mask, with the same
+    /// arithmetic. The census follows the levels that changed.
     #[inline(always)]
     fn kick_pass(
         &mut self,
@@ -386,37 +389,51 @@ impl BlockSystem {
         find_top: bool,
     ) -> KickPass {
         let kick = Kick::new(&self.dynamics, &self.rule, self.step[0], due, closing);
+        let count: u32 = self.census[due as usize..].iter().sum();
+        let census = &mut self.census;
         let levels = &mut self.level[..below];
-        let count = levels.iter().fold(0u32, |c, &l| c + u32::from(l >= due));
         let (radius, velocity) = (&self.radius[..below], &mut self.velocity[..below]);
-        if 4 * count as usize > 3 * below {
-            for (k, ((&r, v), lv)) in radius
-                .iter()
-                .zip(velocity)
-                .zip(levels.iter_mut())
-                .enumerate()
-            {
-                let (v_new, new) = kick.shell(k, r, *v, *lv);
-                let is_due = *lv >= due;
-                *v = if is_due { v_new } else { *v };
-                *lv = if is_due { new } else { *lv };
+        let mut left = count;
+        for (c, chunk) in levels.chunks_mut(LEVEL_CHUNK).enumerate() {
+            if left == 0 {
+                break;
             }
-        } else {
-            // Chunks without a due shell are skipped by a vectorised test.
-            for (c, chunk) in levels.chunks_mut(LEVEL_CHUNK).enumerate() {
-                if !chunk.iter().fold(false, |any, &l| any | (l >= due)) {
-                    continue;
+            let mut mask = due_mask(chunk, due);
+            if mask == 0 {
+                continue;
+            }
+            let lo = c * LEVEL_CHUNK;
+            let hi = lo + chunk.len();
+            let (r, v) = (&radius[lo..hi], &mut velocity[lo..hi]);
+            left -= mask.count_ones();
+            if closing || mask.count_ones() >= DENSE_CHUNK {
+                let mut old = [0u8; LEVEL_CHUNK];
+                old[..chunk.len()].copy_from_slice(chunk);
+                for (i, ((&r, v), lv)) in r.iter().zip(v.iter_mut()).zip(chunk.iter_mut()).enumerate() {
+                    let (v_new, new) = kick.shell(lo + i, r, *v, *lv);
+                    let is_due = *lv >= due;
+                    *v = if is_due { v_new } else { *v };
+                    *lv = if is_due { new } else { *lv };
                 }
-                let lo = c * LEVEL_CHUNK;
-                for (i, lv) in chunk.iter_mut().enumerate() {
-                    if *lv >= due {
-                        let k = lo + i;
-                        (velocity[k], *lv) = kick.shell(k, radius[k], velocity[k], *lv);
+                // Closing kicks leave the levels alone.
+                if !closing && chunk[..] != old[..chunk.len()] {
+                    for (&a, &b) in old.iter().zip(chunk.iter()) {
+                        census[a as usize] -= 1;
+                        census[b as usize] += 1;
                     }
+                }
+            } else {
+                while mask != 0 {
+                    let i = mask.trailing_zeros() as usize;
+                    mask &= mask - 1;
+                    let old = chunk[i];
+                    (v[i], chunk[i]) = kick.shell(lo + i, r[i], v[i], old);
+                    census[old as usize] -= 1;
+                    census[chunk[i] as usize] += 1;
                 }
             }
         }
-        let finest = levels.iter().copied().max().unwrap_or(0);
+        let finest = census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
         let top_fine = if find_top {
             last_above(levels, coarse)
         } else {
@@ -603,8 +620,42 @@ impl BlockRun {
     }
 }
 
-/// Levels per chunk of the vectorised scans of the level array.
+/// Levels per chunk of the scans of the level array.
 const LEVEL_CHUNK: usize = 32;
+/// Due shells from which a chunk is kicked by one branch-free pass over all its shells
+/// rather than shell by shell.
+const DENSE_CHUNK: u32 = 8;
+
+/// Bit i set where `levels[i] ≥ due` (at most 32 levels, all ≤ [`TICK_BITS`]): eight levels
+/// per word, each byte compared without a borrow into the next one (l + 128 − due ≥ 128
+/// exactly when l ≥ due, as levels are below 128), the eight flags gathered by a multiply.
+#[inline(always)]
+fn due_mask(levels: &[u8], due: u8) -> u32 {
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    // Bit 8i times 2^{7(k+1)} lands on bit 56 + i exactly for k = 7 − i; no two products
+    // share a bit, so nothing carries.
+    const GATHER: u64 = 0x0102_0408_1020_4080;
+    let mut mask = 0u32;
+    for (w, word) in levels.chunks(8).enumerate() {
+        let mut bytes = [0u8; 8];
+        bytes[..word.len()].copy_from_slice(word);
+        let x = u64::from_le_bytes(bytes);
+        let flags = ((x | HIGH) - u64::from(due) * ONES) & HIGH & low_bytes(word.len());
+        mask |= (((flags >> 7).wrapping_mul(GATHER) >> 56) as u32) << (8 * w);
+    }
+    mask
+}
+
+/// The mask of the lowest `len` (≤ 8) bytes of a word.
+#[inline(always)]
+fn low_bytes(len: usize) -> u64 {
+    if len >= 8 {
+        u64::MAX
+    } else {
+        (1u64 << (8 * len)) - 1
+    }
+}
 
 /// The highest rank whose level is above `threshold` (0 if none), scanning whole chunks from
 /// the top with a vectorised test first.
@@ -671,13 +722,12 @@ impl Kick {
         let tau = 2.0 * h;
         let t2 = tau * tau;
         let sv = tau * (v_sync.abs() + self.epsilon) * self.inv_v;
-        // The largest of three non-negative ratios, as the largest bit pattern (as in the
+        // The largest of three non-negative ratios, as the largest magnitude key (as in the
         // fused global pass; a NaN ends on the finest level).
-        let bits = (t2 * gg * inv * self.inv_dyn)
-            .to_bits()
-            .max((t2 * (g.abs() + self.epsilon) * self.inv_a).to_bits())
-            .max((sv * sv).to_bits());
-        let q = f64::from_bits(bits);
+        let key = magnitude_key(t2 * gg * inv * self.inv_dyn)
+            .max(magnitude_key(t2 * (g.abs() + self.epsilon) * self.inv_a))
+            .max(magnitude_key(sv * sv));
+        let (q, bits) = (from_key(key), key as u64);
         let ceil_log2 = (bits >> 52) as i64 - 1023 + i64::from(bits & ((1 << 52) - 1) != 0);
         let m = if q <= 1.0 { 0 } else { (ceil_log2 + 1) / 2 };
         let refined = (i64::from(l) + m).min(i64::from(TICK_BITS)) as u8;

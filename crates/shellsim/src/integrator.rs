@@ -337,8 +337,8 @@ impl ShellArrays {
         let mut payload = (&mut velocity[..], &mut accel[..], &mut id[..]);
         let crossings = order::restore(&mut radius[..hi], lo, descents, &mut payload, moved);
         events.crossings += crossings;
-        // Maxima as integer maxima of the bit patterns, as in the fused pass.
-        let (mut density, mut speed, mut acc) = (0u64, 0u64, 0u64);
+        // Maxima as integer maxima of magnitude keys, as in the fused pass.
+        let (mut density, mut speed, mut acc) = (0i64, 0i64, 0i64);
         for &(lo, hi) in moved.iter() {
             let shells = radius[lo..=hi]
                 .iter()
@@ -349,15 +349,15 @@ impl ShellArrays {
                 let g_new = dynamics.lambda * r - gg;
                 *v += (g_new - *g) * half;
                 *g = g_new;
-                density = density.max((gg * inv).to_bits());
-                speed = speed.max(v.abs().to_bits());
-                acc = acc.max(g_new.abs().to_bits());
+                density = density.max(magnitude_key(gg * inv));
+                speed = speed.max(magnitude_key(*v));
+                acc = acc.max(magnitude_key(g_new));
             }
         }
         StepMaxima {
-            density: f64::from_bits(density),
-            speed: f64::from_bits(speed),
-            accel: f64::from_bits(acc),
+            density: from_key(density),
+            speed: from_key(speed),
+            accel: from_key(acc),
             approach: 0.0,
         }
     }
@@ -366,7 +366,7 @@ impl ShellArrays {
 /// The fused KDK pass over one block of at most [`BLOCK`] ranks starting at `rank0`.
 ///
 /// One element-wise loop the compiler vectorises: its loop-carried values are the reflection
-/// count and the maxima of the step criteria, all integer reductions. The caller then scans
+/// count and the maxima of the step criteria, all integer reductions ([`magnitude_key`]). The caller then scans
 /// the block, still in L1, for descents of the radius order.
 #[inline(always)]
 fn kdk_block(
@@ -379,9 +379,8 @@ fn kdk_block(
     d: &Dynamics,
 ) -> PassStats {
     let lam = d.lambda;
-    // Maxima of non-negative floats as the maxima of their bit patterns, as in `max_abs`
-    // (a NaN would win and propagate).
-    let (mut density, mut speed, mut acc) = (0u64, 0u64, 0u64);
+    // Maxima as integer maxima of magnitude keys (a NaN would win and propagate).
+    let (mut density, mut speed, mut acc) = (0i64, 0i64, 0i64);
     let mut reflections = 0u64;
     // Ranks as i32 (N < 2³¹ is checked at construction): i32 → f64 converts in vector lanes.
     let first = rank0 as i32 + 1;
@@ -400,24 +399,39 @@ fn kdk_block(
         *v = vn;
         *g = gn;
         *r = x;
-        density = density.max((gg * inv).to_bits());
-        speed = speed.max(vn.abs().to_bits());
-        acc = acc.max(gn.abs().to_bits());
+        density = density.max(magnitude_key(gg * inv));
+        speed = speed.max(magnitude_key(vn));
+        acc = acc.max(magnitude_key(gn));
     }
     PassStats {
         maxima: StepMaxima {
-            density: f64::from_bits(density),
-            speed: f64::from_bits(speed),
-            accel: f64::from_bits(acc),
+            density: from_key(density),
+            speed: from_key(speed),
+            accel: from_key(acc),
             approach: 0.0,
         },
         reflections,
     }
 }
 
-/// max |x| over `values` (0 when empty), as the maximum of the bit patterns of |x|, which
-/// order like the values: an integer reduction the compiler vectorises.
+/// max |x| over `values` (0 when empty), as the maximum of their [`magnitude_key`]s.
 #[inline(always)]
-fn max_abs(values: impl Iterator<Item = f64>) -> f64 {
-    f64::from_bits(values.fold(0u64, |m, x| m.max(x.abs().to_bits())))
+pub(crate) fn max_abs(values: impl Iterator<Item = f64>) -> f64 {
+    from_key(values.fold(0, |m, x| m.max(magnitude_key(x))))
+}
+
+/// The bit pattern of |x| as a signed integer: keys of non-negative floats order like the
+/// values (a NaN above +∞), so a maximum of keys is the maximum of the magnitudes, with a
+/// NaN winning, as an integer reduction the compiler vectorises. Signed because the sign
+/// bit is clear: AVX2 compares signed 64-bit lanes in one instruction but needs four for
+/// unsigned ones (AVX-512 has both), which made the AVX2 copy of the passes 1.5–2× slower.
+#[inline(always)]
+pub(crate) fn magnitude_key(x: f64) -> i64 {
+    x.abs().to_bits() as i64
+}
+
+/// The magnitude whose [`magnitude_key`] is `key` (≥ 0).
+#[inline(always)]
+pub(crate) fn from_key(key: i64) -> f64 {
+    f64::from_bits(key as u64)
 }
