@@ -388,48 +388,60 @@ impl BlockSystem {
         closing: bool,
         find_top: bool,
     ) -> KickPass {
-        let kick = Kick::new(&self.dynamics, &self.rule, self.step[0], due, closing);
+        let kick = Kick::new(&self.dynamics, &self.rule, self.step[0], due);
         let count: u32 = self.census[due as usize..].iter().sum();
         let census = &mut self.census;
         let levels = &mut self.level[..below];
         let (radius, velocity) = (&self.radius[..below], &mut self.velocity[..below]);
-        let mut left = count;
-        for (c, chunk) in levels.chunks_mut(LEVEL_CHUNK).enumerate() {
-            if left == 0 {
-                break;
+        if closing {
+            // Every shell is due (due = 0) and keeps its level.
+            for (((&r, v), &l), count) in radius.iter().zip(velocity).zip(levels.iter()).zip(1..) {
+                *v = kick.close(count, r, *v, l);
             }
-            let mut mask = due_mask(chunk, due);
-            if mask == 0 {
-                continue;
-            }
-            let lo = c * LEVEL_CHUNK;
-            let hi = lo + chunk.len();
-            let (r, v) = (&radius[lo..hi], &mut velocity[lo..hi]);
-            left -= mask.count_ones();
-            if closing || mask.count_ones() >= DENSE_CHUNK {
-                let mut old = [0u8; LEVEL_CHUNK];
-                old[..chunk.len()].copy_from_slice(chunk);
-                for (i, ((&r, v), lv)) in r.iter().zip(v.iter_mut()).zip(chunk.iter_mut()).enumerate() {
-                    let (v_new, new) = kick.shell(lo + i, r, *v, *lv);
-                    let is_due = *lv >= due;
-                    *v = if is_due { v_new } else { *v };
-                    *lv = if is_due { new } else { *lv };
+        } else {
+            let mut left = count;
+            for (c, chunk) in levels.chunks_mut(LEVEL_CHUNK).enumerate() {
+                if left == 0 {
+                    break;
                 }
-                // Closing kicks leave the levels alone.
-                if !closing && chunk[..] != old[..chunk.len()] {
-                    for (&a, &b) in old.iter().zip(chunk.iter()) {
-                        census[a as usize] -= 1;
-                        census[b as usize] += 1;
+                let mut mask = due_mask(chunk, due);
+                if mask == 0 {
+                    continue;
+                }
+                let lo = c * LEVEL_CHUNK;
+                let hi = lo + chunk.len();
+                let (r, v) = (&radius[lo..hi], &mut velocity[lo..hi]);
+                let first = lo as i32 + 1;
+                left -= mask.count_ones();
+                if mask.count_ones() >= DENSE_CHUNK {
+                    let mut old = [0u8; LEVEL_CHUNK];
+                    old[..chunk.len()].copy_from_slice(chunk);
+                    // Selected into a scratch copy and copied back: a select stored to where
+                    // it was loaded from becomes a masked store, slow on some CPUs.
+                    let mut kicked = [0.0f64; LEVEL_CHUNK];
+                    let shells = r.iter().zip(v.iter()).zip(chunk.iter_mut());
+                    for ((((&r, &v), lv), out), count) in shells.zip(&mut kicked).zip(first..) {
+                        let (v_new, new) = kick.shell(count, r, v, *lv);
+                        let is_due = *lv >= due;
+                        *out = if is_due { v_new } else { v };
+                        *lv = if is_due { new } else { *lv };
                     }
-                }
-            } else {
-                while mask != 0 {
-                    let i = mask.trailing_zeros() as usize;
-                    mask &= mask - 1;
-                    let old = chunk[i];
-                    (v[i], chunk[i]) = kick.shell(lo + i, r[i], v[i], old);
-                    census[old as usize] -= 1;
-                    census[chunk[i] as usize] += 1;
+                    v.copy_from_slice(&kicked[..v.len()]);
+                    if chunk[..] != old[..chunk.len()] {
+                        for (&a, &b) in old.iter().zip(chunk.iter()) {
+                            census[a as usize] -= 1;
+                            census[b as usize] += 1;
+                        }
+                    }
+                } else {
+                    while mask != 0 {
+                        let i = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        let old = chunk[i];
+                        (v[i], chunk[i]) = kick.shell(first + i as i32, r[i], v[i], old);
+                        census[old as usize] -= 1;
+                        census[chunk[i] as usize] += 1;
+                    }
                 }
             }
         }
@@ -683,13 +695,15 @@ struct Kick {
     epsilon: f64,
     /// Bits of half the base step: half the step of level l is 2^{−l} times it, exactly.
     half_base: u64,
-    due: u8,
-    closing: bool,
+    due: i64,
 }
+
+/// The mantissa bits of an f64.
+const MANTISSA: u64 = (1 << 52) - 1;
 
 impl Kick {
     #[inline(always)]
-    fn new(d: &Dynamics, rule: &StepRule, base: f64, due: u8, closing: bool) -> Kick {
+    fn new(d: &Dynamics, rule: &StepRule, base: f64, due: u8) -> Kick {
         Kick {
             dynamics: *d,
             inv_dyn: 1.0 / (rule.dyn_factor * rule.dyn_factor),
@@ -697,28 +711,39 @@ impl Kick {
             inv_v: 1.0 / rule.safety_v,
             epsilon: rule.epsilon,
             half_base: (0.5 * base).to_bits(),
-            due,
-            closing,
+            due: i64::from(due),
         }
     }
 
     /// Half the step of level `l`.
     #[inline(always)]
-    fn half(&self, l: u8) -> f64 {
-        f64::from_bits(self.half_base - (u64::from(l) << 52))
+    fn half(&self, l: i64) -> f64 {
+        f64::from_bits(self.half_base - ((l as u64) << 52))
     }
 
-    /// The new velocity and level of the shell of rank `k` at `r` with velocity `v` on level
-    /// `l` (meaningful when l ≥ due).
+    /// The acceleration du/dt̃ and the inward gravity K m̃/r̃² and 1/r̃ of the shell with
+    /// `count` = rank + 1 at `r`.
     #[inline(always)]
-    fn shell(&self, k: usize, r: f64, v: f64, l: u8) -> (f64, u8) {
-        let (gg, inv) = self.dynamics.gravity(k as f64 + 1.0, r);
-        let g = self.dynamics.lambda * r - gg;
+    fn forces(&self, count: i32, r: f64) -> (f64, f64, f64) {
+        let (gg, inv) = self.dynamics.gravity(f64::from(count), r);
+        (self.dynamics.lambda * r - gg, gg, inv)
+    }
+
+    /// The closing half kick of a shell on level `l` (the end of a base step).
+    #[inline(always)]
+    fn close(&self, count: i32, r: f64, v: f64, l: u8) -> f64 {
+        v + self.forces(count, r).0 * self.half(i64::from(l))
+    }
+
+    /// The new velocity and level of the shell with `count` = rank + 1 at `r` with velocity
+    /// `v` on level `l` (meaningful when l ≥ due). Integer work in 64-bit lanes, beside the
+    /// floats, so that a vectorised pass needs no conversions between lane widths.
+    #[inline(always)]
+    fn shell(&self, count: i32, r: f64, v: f64, l: u8) -> (f64, u8) {
+        let (g, gg, inv) = self.forces(count, r);
+        let l = i64::from(l);
         let h = self.half(l);
         let v_sync = v + g * h;
-        if self.closing {
-            return (v_sync, l);
-        }
         let tau = 2.0 * h;
         let t2 = tau * tau;
         let sv = tau * (v_sync.abs() + self.epsilon) * self.inv_v;
@@ -727,16 +752,18 @@ impl Kick {
         let key = magnitude_key(t2 * gg * inv * self.inv_dyn)
             .max(magnitude_key(t2 * (g.abs() + self.epsilon) * self.inv_a))
             .max(magnitude_key(sv * sv));
-        let (q, bits) = (from_key(key), key as u64);
-        let ceil_log2 = (bits >> 52) as i64 - 1023 + i64::from(bits & ((1 << 52) - 1) != 0);
-        let m = if q <= 1.0 { 0 } else { (ceil_log2 + 1) / 2 };
-        let refined = (i64::from(l) + m).min(i64::from(TICK_BITS)) as u8;
-        let new = if m == 0 && l > self.due && 4.0 * q <= 1.0 {
+        let q = from_key(key);
+        // ⌈log₂ q⌉: the exponent once a non-zero mantissa has carried into it.
+        let ceil_log2 = (((key as u64) + MANTISSA) >> 52) as i64 - 1023;
+        // m = ⌈½ log₂ q⌉ levels finer where q > 1 (⌈log₂ q⌉ ≥ 1), none where q ≤ 1.
+        let m = ((ceil_log2.max(0) + 1) as u64 >> 1) as i64;
+        let refined = (l + m).min(i64::from(TICK_BITS));
+        let new = if m == 0 && l > self.due && q <= 0.25 {
             l - 1
         } else {
             refined
         };
-        (v_sync + g * self.half(new), new)
+        (v_sync + g * self.half(new), new as u8)
     }
 }
 
