@@ -55,8 +55,8 @@ pub(crate) fn global_step_work(s: &ShellSystem) -> f64 {
     let a = &s.arrays;
     let mut smallest = f64::INFINITY;
     let mut rate = 0.0f64;
-    for (k, ((&r, &v), &g)) in a.radius.iter().zip(&a.velocity).zip(&a.accel).enumerate() {
-        let own = BlockSystem::own_step(d, rule, k, r, v, g);
+    for (((&r, &v), &g), count) in a.radius.iter().zip(&a.velocity).zip(&a.accel).zip(1..) {
+        let own = BlockSystem::own_step(d, rule, count, r, v, g);
         smallest = smallest.min(own);
         rate += 1.0 / own;
     }
@@ -79,6 +79,8 @@ pub(crate) struct BlockSystem {
     census: [u32; LEVELS],
     /// Scratch: own steps of all shells at a base-step start.
     own: Vec<f64>,
+    /// Scratch: their accelerations then.
+    accel: Vec<f64>,
     /// Step of each level in the current base step, Δ·2^{−k} (exact).
     step: [f64; LEVELS],
     /// Scratch: where the last drift broke the radius order (scanned per [`SORT_BLOCK`] ranks).
@@ -124,6 +126,7 @@ impl BlockSystem {
             level: vec![0; n],
             census: [0; LEVELS],
             own: vec![0.0; n],
+            accel: vec![0.0; n],
             step: [0.0; LEVELS],
             descents: Descents::default(),
             reranked: Vec::new(),
@@ -164,24 +167,26 @@ impl BlockSystem {
         (system, self.outcome())
     }
 
-    /// The step the shell of rank `rank` may take by its own criteria (App. C's three).
-    #[inline]
-    fn own_step(d: &Dynamics, rule: &StepRule, rank: usize, r: f64, v: f64, g: f64) -> f64 {
-        let density = d.grav * (rank as f64 + 1.0) / (r * r * r);
+    /// The step the shell with `count` = rank + 1 may take by its own criteria (App. C's
+    /// three).
+    #[inline(always)]
+    fn own_step(d: &Dynamics, rule: &StepRule, count: i32, r: f64, v: f64, g: f64) -> f64 {
+        let density = d.grav * f64::from(count) / (r * r * r);
         let dyn_step = rule.dyn_factor / density.sqrt();
         let v_step = rule.safety_v / (v.abs() + rule.epsilon);
         let a_step = rule.safety_a / (g.abs() + rule.epsilon).sqrt();
         dyn_step.min(v_step).min(a_step)
     }
 
-    /// The smallest level k whose step Δ·2^{−k} is ≤ `want`.
-    #[inline]
-    fn level_for(step: &[f64; LEVELS], want: f64) -> u8 {
-        let mut k = 0;
-        while k < TICK_BITS as usize && step[k] > want {
-            k += 1;
-        }
-        k as u8
+    /// The smallest level k ≤ [`TICK_BITS`] whose step `base`·2^{−k} is ≤ `want` (> 0), read
+    /// off the bits: with base = (1 + f_b)·2^{e_b} and want = (1 + f_w)·2^{e_w}, that is
+    /// k = e_b − e_w, plus one where f_b > f_w. Branch-free, so that the pass vectorises.
+    #[inline(always)]
+    fn level_for(base: f64, want: f64) -> i64 {
+        let (b, w) = (base.to_bits() as i64, want.to_bits() as i64);
+        let mantissa = MANTISSA as i64;
+        let k = (b >> 52) - (w >> 52) + i64::from((b & mantissa) > (w & mantissa));
+        k.clamp(0, i64::from(TICK_BITS))
     }
 
     /// One base step: from a synchronised state to the next synchronised state.
@@ -192,20 +197,25 @@ impl BlockSystem {
         let rule = self.rule;
         let mut smallest = f64::INFINITY;
         let mut largest = 0.0f64;
-        let mut rate = 0.0f64;
-        for (k, ((&r, &v), own)) in self
-            .radius
-            .iter()
-            .zip(&self.velocity)
-            .zip(self.own.iter_mut())
-            .enumerate()
-        {
-            let g = d.acceleration(k, r);
-            *own = Self::own_step(&d, &rule, k, r, v, g);
+        let shells = self.radius.iter().zip(&self.velocity);
+        let scratch = self.own.iter_mut().zip(self.accel.iter_mut());
+        for (((&r, &v), (own, accel)), count) in shells.zip(scratch).zip(1..) {
+            let (gg, _) = d.gravity(f64::from(count), r);
+            let g = d.lambda * r - gg;
+            *accel = g;
+            *own = Self::own_step(&d, &rule, count, r, v, g);
             smallest = smallest.min(*own);
             largest = largest.max(*own);
-            rate += 1.0 / *own;
         }
+        // Σ 1/τ_i in four partial sums (a vectorised pass; only the scheme choice reads it).
+        let (chunks, tail) = self.own.as_chunks::<4>();
+        let mut rates = [0.0f64; 4];
+        for chunk in chunks {
+            for (rate, &own) in rates.iter_mut().zip(chunk) {
+                *rate += 1.0 / own;
+            }
+        }
+        let rate = tail.iter().fold((rates[0] + rates[1]) + (rates[2] + rates[3]), |s, &o| s + 1.0 / o);
         self.work_fraction = rate * smallest / self.radius.len() as f64;
         // The finest level steps exactly by the global step; the base spans the largest own
         // step, at least 2^MIN_DEPTH and at most 2^40 finest steps, and never passes the end.
@@ -225,27 +235,28 @@ impl BlockSystem {
             *step = s;
             s *= 0.5;
         }
-        for (k, ((v, lv), &own)) in self
-            .velocity
-            .iter_mut()
-            .zip(self.level.iter_mut())
-            .zip(&self.own)
-            .enumerate()
-        {
-            *lv = Self::level_for(&self.step, own);
-            *v += d.acceleration(k, self.radius[k]) * 0.5 * self.step[*lv as usize];
+        // The opening half kicks, g·Δ·2^{−k}/2 with the bits of Δ/2 as in [`Kick::half`].
+        let half_base = (0.5 * base).to_bits();
+        let shells = self.velocity.iter_mut().zip(self.level.iter_mut());
+        for ((v, lv), (&own, &g)) in shells.zip(self.own.iter().zip(&self.accel)) {
+            let k = Self::level_for(base, own);
+            *lv = k as u8;
+            *v += g * f64::from_bits(half_base - ((k as u64) << 52));
         }
         let tick = base / (1u64 << TICK_BITS) as f64;
         let full: u64 = 1 << TICK_BITS;
         let n = self.radius.len();
+        // The census, and one past the highest rank on each level.
         self.census = [0; LEVELS];
-        for &l in &self.level {
+        let mut top_of = [0usize; LEVELS];
+        for (&l, top) in self.level.iter().zip(1..) {
             self.census[l as usize] += 1;
+            top_of[l as usize] = top;
         }
         let mut finest = self.census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
         // Shells of level ≤ coarse are drifted lazily: only at events where one of them is
         // due, or when the inner ones might reach them.
-        let (coarse, mut split) = self.choose_split(finest);
+        let (coarse, mut split) = self.choose_split(finest, &top_of);
         let mut outer_speed = self.outer_speed(split);
         let mut outer_tick: u64 = 0;
         let mut now: u64 = 0;
@@ -295,13 +306,8 @@ impl BlockSystem {
     /// a lazy one is due, at least every 2^{finest − coarse} events; the level is chosen to
     /// minimise split + N/2^{finest − coarse}, the shells drifted per event.
     #[inline(always)]
-    fn choose_split(&self, finest: u8) -> (u8, usize) {
+    fn choose_split(&self, finest: u8, top_of: &[usize; LEVELS]) -> (u8, usize) {
         let n = self.radius.len();
-        // One past the highest rank on each level.
-        let mut top_of = [0usize; LEVELS];
-        for (k, &l) in self.level.iter().enumerate() {
-            top_of[l as usize] = k + 1;
-        }
         let split_for = |coarse: u8| {
             let top = top_of[coarse as usize + 1..=finest as usize].iter().max();
             top.copied().unwrap_or(0).clamp(1, n)
