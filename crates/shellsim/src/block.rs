@@ -83,7 +83,8 @@ pub(crate) struct BlockSystem {
     accel: Vec<f64>,
     /// Step of each level in the current base step, Δ·2^{−k} (exact).
     step: [f64; LEVELS],
-    /// Scratch: where the last drift broke the radius order (scanned per [`SORT_BLOCK`] ranks).
+    /// Scratch: where the drifts since the last re-sort broke the radius order (scanned per
+    /// [`SORT_BLOCK`] ranks).
     descents: Descents,
     /// Scratch: the rank ranges the last re-sort changed (not needed here: every kick takes
     /// the rank of its shell at that event).
@@ -195,8 +196,9 @@ impl BlockSystem {
         let remaining = self.end_time - self.time;
         let d = self.dynamics;
         let rule = self.rule;
-        let mut smallest = f64::INFINITY;
-        let mut largest = 0.0f64;
+        // Extremes of the (positive) own steps as magnitude keys: float minima and maxima
+        // would keep the pass from vectorising.
+        let (mut smallest, mut largest) = (i64::MAX, 0i64);
         let shells = self.radius.iter().zip(&self.velocity);
         let scratch = self.own.iter_mut().zip(self.accel.iter_mut());
         for (((&r, &v), (own, accel)), count) in shells.zip(scratch).zip(1..) {
@@ -204,9 +206,10 @@ impl BlockSystem {
             let g = d.lambda * r - gg;
             *accel = g;
             *own = Self::own_step(&d, &rule, count, r, v, g);
-            smallest = smallest.min(*own);
-            largest = largest.max(*own);
+            smallest = smallest.min(magnitude_key(*own));
+            largest = largest.max(magnitude_key(*own));
         }
+        let (smallest, largest) = (from_key(smallest), from_key(largest));
         // Σ 1/τ_i in four partial sums (a vectorised pass; only the scheme choice reads it).
         let (chunks, tail) = self.own.as_chunks::<4>();
         let mut rates = [0.0f64; 4];
@@ -266,10 +269,14 @@ impl BlockSystem {
             let stride = 1u64 << (TICK_BITS - u32::from(finest));
             let next = (now / stride + 1) * stride;
             let due = (TICK_BITS - next.trailing_zeros().min(TICK_BITS)) as u8;
+            self.descents.clear();
             self.drift(0, split, (next - now) as f64 * tick);
             let mut outer_moved = due <= coarse;
+            // The ranks below `sorted` are in radius order.
+            let mut sorted = 0;
             if !outer_moved {
-                self.restore_order(split);
+                self.restore_order(0, split);
+                sorted = split;
                 // The outer shells moved at most outer_speed × elapsed since they were drifted.
                 let reach = outer_speed * (next - outer_tick) as f64 * tick;
                 outer_moved = split < n && self.radius[split - 1] >= self.radius[split] - reach;
@@ -279,7 +286,7 @@ impl BlockSystem {
                 outer_tick = next;
             }
             if outer_moved {
-                self.restore_order(n);
+                self.restore_order(sorted, n);
             }
             now = next;
             self.events += 1;
@@ -333,26 +340,41 @@ impl BlockSystem {
     }
 
     /// Drift of the shells of rank lo..hi by `delta`, with the inner sphere
-    /// ([`Dynamics::reflect`]): one branch-free, vectorised loop.
+    /// ([`Dynamics::reflect`]), [`SORT_BLOCK`] ranks at a time: one branch-free, vectorised
+    /// loop, then the scan of those ranks for descents of the radius order (appended to
+    /// `descents`) while they are still in L1.
     #[inline(always)]
     fn drift(&mut self, lo: usize, hi: usize, delta: f64) {
         let d = self.dynamics;
         let mut hits = 0u64;
-        let (radius, velocity) = (&mut self.radius[lo..hi], &mut self.velocity[lo..hi]);
-        for (r, v) in radius.iter_mut().zip(velocity.iter_mut()) {
-            let (x, u, hit) = d.reflect(*r, *r + *v * delta, *v);
-            *r = x;
-            *v = u;
-            hits += u64::from(hit);
+        let mut prev = if lo > 0 {
+            self.radius[lo - 1]
+        } else {
+            f64::NEG_INFINITY
+        };
+        for start in (lo..hi).step_by(SORT_BLOCK) {
+            let end = (start + SORT_BLOCK).min(hi);
+            let (radius, velocity) = (
+                &mut self.radius[start..end],
+                &mut self.velocity[start..end],
+            );
+            for (r, v) in radius.iter_mut().zip(velocity.iter_mut()) {
+                let (x, u, hit) = d.reflect(*r, *r + *v * delta, *v);
+                *r = x;
+                *v = u;
+                hits += u64::from(hit);
+            }
+            self.descents.scan(radius, start, prev);
+            prev = radius[radius.len() - 1];
         }
         self.counts.reflections += hits;
     }
 
-    /// Restores the radius order of the ranks below `hi`; each adjacent exchange is a
-    /// crossing.
+    /// Restores the radius order of the ranks below `hi` from the descents recorded since
+    /// the last restore, the ranks below `start` being in order already; each adjacent
+    /// exchange is a crossing.
     #[inline(always)]
-    fn restore_order(&mut self, hi: usize) {
-        self.descents.scan_all(&self.radius[..hi], SORT_BLOCK);
+    fn restore_order(&mut self, start: usize, hi: usize) {
         if self.descents.is_empty() {
             return;
         }
@@ -364,11 +386,12 @@ impl BlockSystem {
         self.reranked.clear();
         self.counts.crossings += order::restore(
             &mut self.radius[..hi],
-            0,
+            start,
             &self.descents,
             &mut payload,
             &mut self.reranked,
         );
+        self.descents.clear();
     }
 
     /// The closing half kick and, unless `closing`, the new level and opening half kick of
