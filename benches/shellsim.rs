@@ -1,6 +1,9 @@
-//! Criterion benchmarks of the shell integrator (issue 5): ns per shell-step at N = 10³ … 10⁶
-//! on a no-crossing state and on a state after many crossings, single-threaded. Criterion's
-//! throughput is one element per shell, so "time per element" is the cost of one shell-step.
+//! Criterion benchmarks of the shell integrator (issues 5 and 13): ns per shell-step of the
+//! global step at N = 10³ … 10⁶ on a no-crossing state and on a state after many crossings,
+//! single-threaded (criterion's throughput is one element per shell, so "time per element" is
+//! the cost of one shell-step); and whole runs with global and with block steps, whose ratio
+//! is the speed-up of block steps: the paper's run (central ratio 3 from t₀) and the early
+//! start (the same profile from a = 10⁻³, to H₀t = 0.25, when the core has collapsed).
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
@@ -8,7 +11,7 @@ use std::time::{Duration, Instant};
 use cosmo::Cosmology;
 use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use profiles::PowerLaw;
-use shellsim::{ShellConfig, ShellIntegrator, StartRule, StartState};
+use shellsim::{ShellConfig, ShellIntegrator, StartRule, StartState, StepScheme, simulate};
 
 const SIZES: [usize; 4] = [1_000, 10_000, 100_000, 1_000_000];
 
@@ -113,5 +116,40 @@ fn shell_steps(c: &mut Criterion) {
     bench_state(c, "shellsim_step_crossed", crossed_state);
 }
 
-criterion_group!(benches, shell_steps);
+/// Whole runs of the central-ratio-3 power law with each step scheme: the paper's run at
+/// N = 10⁴, c = 10⁻³ (a tenth of the paper's steps) and the early start at N = 10³,
+/// c = 10⁻³ to H₀t = 0.25 (issue 5's table: 5.2× at N = 10⁴, c = 10⁻⁴). The ratio of the
+/// global to the block time of a case is the speed-up of block steps there.
+fn schemes(c: &mut Criterion) {
+    let (cosmo, seed) = lcdm();
+    let profile = PowerLaw::new(1.0, 3.0).expect("profile");
+    let paper = ShellConfig {
+        start: StartRule::Paper,
+        ..ShellConfig::with_resolution(10_000, 1e-3)
+    };
+    let early = ShellConfig {
+        start: StartRule::ScaleFactor(1e-3),
+        stop_time: Some(0.25),
+        ..ShellConfig::with_resolution(1_000, 1e-3)
+    };
+    let mut group = c.benchmark_group("shellsim_run");
+    group
+        .sample_size(10)
+        .warm_up_time(Duration::from_millis(500))
+        .measurement_time(Duration::from_secs(5));
+    for (case, config) in [("paper", paper), ("early", early)] {
+        for (name, steps) in [("global", StepScheme::Global), ("block", StepScheme::Block)] {
+            let config = ShellConfig {
+                steps,
+                ..config.clone()
+            };
+            group.bench_function(BenchmarkId::new(case, name), |b| {
+                b.iter(|| simulate(&cosmo, &profile, seed, black_box(&config)).expect("run"));
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, shell_steps, schemes);
 criterion_main!(benches);

@@ -218,7 +218,11 @@ impl BlockSystem {
                 *rate += 1.0 / own;
             }
         }
-        let rate = tail.iter().fold((rates[0] + rates[1]) + (rates[2] + rates[3]), |s, &o| s + 1.0 / o);
+        let rate = tail
+            .iter()
+            .fold((rates[0] + rates[1]) + (rates[2] + rates[3]), |s, &o| {
+                s + 1.0 / o
+            });
         self.work_fraction = rate * smallest / self.radius.len() as f64;
         // The finest level steps exactly by the global step; the base spans the largest own
         // step, at least 2^MIN_DEPTH and at most 2^40 finest steps, and never passes the end.
@@ -354,10 +358,7 @@ impl BlockSystem {
         };
         for start in (lo..hi).step_by(SORT_BLOCK) {
             let end = (start + SORT_BLOCK).min(hi);
-            let (radius, velocity) = (
-                &mut self.radius[start..end],
-                &mut self.velocity[start..end],
-            );
+            let (radius, velocity) = (&mut self.radius[start..end], &mut self.velocity[start..end]);
             for (r, v) in radius.iter_mut().zip(velocity.iter_mut()) {
                 let (x, u, hit) = d.reflect(*r, *r + *v * delta, *v);
                 *r = x;
@@ -782,10 +783,7 @@ impl Kick {
             .max(magnitude_key(t2 * (g.abs() + self.epsilon) * self.inv_a))
             .max(magnitude_key(sv * sv));
         let q = from_key(key);
-        // ⌈log₂ q⌉: the exponent once a non-zero mantissa has carried into it.
-        let ceil_log2 = (((key as u64) + MANTISSA) >> 52) as i64 - 1023;
-        // m = ⌈½ log₂ q⌉ levels finer where q > 1 (⌈log₂ q⌉ ≥ 1), none where q ≤ 1.
-        let m = ((ceil_log2.max(0) + 1) as u64 >> 1) as i64;
+        let m = levels_finer(key);
         let refined = (l + m).min(i64::from(TICK_BITS));
         let new = if m == 0 && l > self.due && q <= 0.25 {
             l - 1
@@ -794,6 +792,15 @@ impl Kick {
         };
         (v_sync + g * self.half(new), new as u8)
     }
+}
+
+/// The least m ≥ 0 with q ≤ 4^m, for the ratio q ≥ 0 whose [`magnitude_key`] is `key`:
+/// m = ⌈½ ⌈log₂ q⌉⌉ where q > 1, with ⌈log₂ q⌉ the exponent of q once a non-zero mantissa
+/// has carried into it (a NaN or +∞ gives m > [`TICK_BITS`]).
+#[inline(always)]
+fn levels_finer(key: i64) -> i64 {
+    let ceil_log2 = (((key as u64) + MANTISSA) >> 52) as i64 - 1023;
+    ((ceil_log2.max(0) + 1) as u64 >> 1) as i64
 }
 
 /// The arrays that follow the radii in the block scheme.
@@ -844,6 +851,55 @@ mod tests {
             system.block_step();
         }
         (system.view().energies.total() - start).abs() / start.abs()
+    }
+
+    proptest::proptest! {
+        /// The due mask against the comparison it packs.
+        #[test]
+        fn due_mask_flags_the_due_levels(
+            levels in proptest::collection::vec(0u8..=TICK_BITS as u8, 1..=LEVEL_CHUNK),
+            due in 0u8..=TICK_BITS as u8,
+        ) {
+            let mask = due_mask(&levels, due);
+            for (i, &l) in levels.iter().enumerate() {
+                proptest::prop_assert_eq!(mask >> i & 1 == 1, l >= due, "rank {}", i);
+            }
+            proptest::prop_assert_eq!(u64::from(mask) >> levels.len(), 0);
+        }
+
+        /// The level read off the exponents against the definition: the first k of the
+        /// halving steps Δ, Δ/2, … that is ≤ the own step (at most [`TICK_BITS`]).
+        #[test]
+        fn level_from_the_bits_is_the_first_short_enough_step(
+            base_exp in -30.0f64..5.0,
+            ratio_exp in -3.0f64..45.0,
+        ) {
+            let base = 10f64.powf(base_exp);
+            let want = base / 2f64.powf(ratio_exp);
+            let mut step = base;
+            let mut k = 0;
+            while k < TICK_BITS && step > want {
+                step *= 0.5;
+                k += 1;
+            }
+            proptest::prop_assert_eq!(BlockSystem::level_for(base, want), i64::from(k));
+            // Exactly on a power of two the step itself is allowed.
+            let exact = base / 2f64.powi(k as i32);
+            proptest::prop_assert_eq!(BlockSystem::level_for(base, exact), i64::from(k));
+        }
+
+        /// The refinement against the definition: the least m ≥ 0 with q ≤ 4^m.
+        #[test]
+        fn refinement_is_the_least_power_of_four_above_the_ratio(q_exp in -20.0f64..80.0) {
+            let q = 2f64.powf(q_exp);
+            let least = (0..).find(|&m| q <= 4f64.powi(m)).expect("a power of four");
+            proptest::prop_assert_eq!(levels_finer(magnitude_key(q)), i64::from(least));
+            // On a power of four itself, and just above it.
+            let p = 4f64.powi(least);
+            proptest::prop_assert_eq!(levels_finer(magnitude_key(p)), i64::from(least));
+            let above = f64::from_bits(p.to_bits() + 1);
+            proptest::prop_assert_eq!(levels_finer(magnitude_key(above)), i64::from(least + 1));
+        }
     }
 
     #[test]
