@@ -4,12 +4,19 @@
 //! the cost of one shell-step); and whole runs with global and with block steps, whose ratio
 //! is the speed-up of block steps: the paper's run (central ratio 3 from t₀) and the early
 //! start (the same profile from a = 10⁻³, to H₀t = 0.25, when the core has collapsed).
+//!
+//! Times are the benchmark thread's CPU time where Linux reports it (`/proc/thread-self/
+//! schedstat`, in ns), else the wall time: the development machine is shared by several
+//! jobs, and the wall time of a single-threaded loop there counts the time the scheduler gave
+//! to the others (2× swings between runs), while on an idle machine the two agree.
 
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
 use cosmo::Cosmology;
-use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{
+    BenchmarkId, Criterion, SamplingMode, Throughput, criterion_group, criterion_main,
+};
 use profiles::PowerLaw;
 use shellsim::{ShellConfig, ShellIntegrator, StartRule, StartState, StepScheme, simulate};
 
@@ -86,6 +93,35 @@ fn crossed_state(n: usize) -> ShellIntegrator {
     unbounded(&cosmo, &s, &config)
 }
 
+/// The CPU time the calling thread has run so far, if the system reports it.
+fn thread_cpu_time() -> Option<Duration> {
+    let stat = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns = stat.split_whitespace().next()?.parse().ok()?;
+    Some(Duration::from_nanos(ns))
+}
+
+/// A stopwatch on the thread's CPU time, or on the wall clock where that is not reported.
+struct Stopwatch {
+    wall: Instant,
+    cpu: Option<Duration>,
+}
+
+impl Stopwatch {
+    fn start() -> Stopwatch {
+        Stopwatch {
+            wall: Instant::now(),
+            cpu: thread_cpu_time(),
+        }
+    }
+
+    fn elapsed(&self) -> Duration {
+        match (self.cpu, thread_cpu_time()) {
+            (Some(start), Some(now)) => now - start,
+            _ => self.wall.elapsed(),
+        }
+    }
+}
+
 fn bench_state(c: &mut Criterion, name: &str, make: fn(usize) -> ShellIntegrator) {
     let mut group = c.benchmark_group(name);
     group
@@ -98,7 +134,7 @@ fn bench_state(c: &mut Criterion, name: &str, make: fn(usize) -> ShellIntegrator
         group.bench_with_input(BenchmarkId::from_parameter(n), &state, |b, state| {
             b.iter_custom(|iters| {
                 let mut s = state.clone();
-                let t = Instant::now();
+                let t = Stopwatch::start();
                 for _ in 0..iters {
                     s.step();
                 }
@@ -133,7 +169,9 @@ fn schemes(c: &mut Criterion) {
         ..ShellConfig::with_resolution(1_000, 1e-3)
     };
     let mut group = c.benchmark_group("shellsim_run");
+    // Runs of 0.1–3 s: ten samples of one run each.
     group
+        .sampling_mode(SamplingMode::Flat)
         .sample_size(10)
         .warm_up_time(Duration::from_millis(500))
         .measurement_time(Duration::from_secs(5));
@@ -144,7 +182,15 @@ fn schemes(c: &mut Criterion) {
                 ..config.clone()
             };
             group.bench_function(BenchmarkId::new(case, name), |b| {
-                b.iter(|| simulate(&cosmo, &profile, seed, black_box(&config)).expect("run"));
+                b.iter_custom(|iters| {
+                    let t = Stopwatch::start();
+                    for _ in 0..iters {
+                        black_box(
+                            simulate(&cosmo, &profile, seed, black_box(&config)).expect("run"),
+                        );
+                    }
+                    t.elapsed()
+                });
             });
         }
     }
