@@ -104,39 +104,14 @@ pub(crate) struct BlockSystem {
     work_fraction: f64,
 }
 
-/// Lazily drifted tiers below the eager ranks (see [`BlockSystem::choose_tiers`]).
-const TIERS: usize = 2;
-
-/// A range of ranks drifted lazily.
-#[derive(Debug, Clone, Copy)]
-struct Tier {
-    /// Its lowest rank (it ends where the next tier starts).
-    start: usize,
-    /// Every shell in it is on this level or coarser.
-    coarse: u8,
-    /// The tick its shells were last drifted to.
-    tick: u64,
-    /// max |u| over its shells.
-    speed: f64,
-}
-
-/// The start of tier `j` (N past the last).
-#[inline(always)]
-fn tier_start(tiers: &[Tier; TIERS], j: usize, n: usize) -> usize {
-    tiers.get(j).map_or(n, |t| t.start)
-}
-
-/// One past the last rank of tier `j`.
-#[inline(always)]
-fn tier_end(tiers: &[Tier; TIERS], j: usize, n: usize) -> usize {
-    tier_start(tiers, j + 1, n)
-}
-
 /// What one kick pass found.
 #[derive(Debug, Clone, Copy)]
 struct KickPass {
     /// The finest occupied level after the pass (over all ranks).
     finest: u8,
+    /// The highest rank passed whose level is finer than the lazily drifted ones (0: none;
+    /// only looked for when asked).
+    top_fine: usize,
     /// Shells kicked.
     kicked: u64,
 }
@@ -286,12 +261,11 @@ impl BlockSystem {
             top_of[l as usize] = top;
         }
         let mut finest = self.census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
-        // The shells of a lazy tier are drifted only at events where one of them is due, or
-        // when the shells below might reach them.
-        let mut tiers = self.choose_tiers(finest, &top_of);
-        for j in 0..TIERS {
-            tiers[j].speed = self.tier_speed(&tiers, j);
-        }
+        // Shells of level ≤ coarse are drifted lazily: only at events where one of them is
+        // due, or when the inner ones might reach them.
+        let (coarse, mut split) = self.choose_split(finest, &top_of);
+        let mut outer_speed = self.outer_speed(split);
+        let mut outer_tick: u64 = 0;
         let mut now: u64 = 0;
         while now < full {
             // The next end of a finest step (a level that just emptied may leave `now` off
@@ -300,50 +274,33 @@ impl BlockSystem {
             let next = (now / stride + 1) * stride;
             let due = (TICK_BITS - next.trailing_zeros().min(TICK_BITS)) as u8;
             self.descents.clear();
-            self.drift(0, tiers[0].start, (next - now) as f64 * tick);
-            // The tiers with a due shell (coarse levels descend, so they are the lowest ones),
-            // then those the shells below might have reached; `drifted` of them are current
-            // and the ranks below `sorted` in radius order.
-            let mut moved = tiers.iter().take_while(|t| due <= t.coarse).count();
-            let (mut drifted, mut sorted) = (0, 0);
-            loop {
-                for j in drifted..moved {
-                    let (lo, hi) = (tiers[j].start, tier_end(&tiers, j, n));
-                    self.drift(lo, hi, (next - tiers[j].tick) as f64 * tick);
-                    tiers[j].tick = next;
-                }
-                drifted = moved;
-                let top = tier_start(&tiers, moved, n);
-                self.restore_order(sorted, top);
-                sorted = top;
-                // A lazy shell moved at most its tier's speed × the time since its drift.
-                let reached = (moved..TIERS).rev().find(|&j| {
-                    let t = &tiers[j];
-                    let reach = t.speed * (next - t.tick) as f64 * tick;
-                    t.start < tier_end(&tiers, j, n)
-                        && self.radius[top - 1] >= self.radius[t.start] - reach
-                });
-                match reached {
-                    Some(j) => moved = j + 1,
-                    None => break,
-                }
+            self.drift(0, split, (next - now) as f64 * tick);
+            let mut outer_moved = due <= coarse;
+            // The ranks below `sorted` are in radius order.
+            let mut sorted = 0;
+            if !outer_moved {
+                self.restore_order(0, split);
+                sorted = split;
+                // The outer shells moved at most outer_speed × elapsed since they were drifted.
+                let reach = outer_speed * (next - outer_tick) as f64 * tick;
+                outer_moved = split < n && self.radius[split - 1] >= self.radius[split] - reach;
+            }
+            if outer_moved && split < n {
+                self.drift(split, n, (next - outer_tick) as f64 * tick);
+                outer_tick = next;
+            }
+            if outer_moved {
+                self.restore_order(sorted, n);
             }
             now = next;
             self.events += 1;
-            let below = tier_start(&tiers, moved, n);
-            let pass = self.kick_pass(below, due, now == full);
+            let below = if outer_moved { n } else { split };
+            let pass = self.kick_pass(below, due, coarse, now == full, outer_moved);
             self.kicks += pass.kicked;
             finest = pass.finest;
-            if moved > 0 {
-                // Kicked shells that refined past their tier's coarse level join a lower one.
-                for j in 0..moved {
-                    let top_fine = last_above(&self.level[..below], tiers[j].coarse);
-                    let floor = if j > 0 { tiers[j - 1].start } else { 1 };
-                    tiers[j].start = tiers[j].start.max(top_fine + 1).max(floor).min(below);
-                }
-                for j in 0..moved {
-                    tiers[j].speed = self.tier_speed(&tiers, j);
-                }
+            if outer_moved {
+                split = split.max(pass.top_fine + 1).min(n);
+                outer_speed = self.outer_speed(split);
             }
         }
         self.time = if last {
@@ -353,65 +310,37 @@ impl BlockSystem {
         };
     }
 
-    /// The lazy tiers: coarse levels c_1 > c_2 and start ranks s_1 ≤ s_2 such that every
-    /// shell at or above s_j is on level c_j or coarser.
+    /// The coarsest eagerly drifted level and the split rank: every shell at or above the
+    /// split is on that level or coarser.
     ///
-    /// The shells below s_1 are drifted at every event, those of tier j at the events where
-    /// one of them is due, at least every 2^{finest − c_j} events (and when the shells below
-    /// might reach them); the levels are chosen to minimise the shells drifted per event,
-    /// s_1 + (s_2 − s_1)/2^{finest − c_1} + (N − s_2)/2^{finest − c_2}.
+    /// The shells below the split are drifted at every event, all shells at the events where
+    /// a lazy one is due, at least every 2^{finest − coarse} events; the level is chosen to
+    /// minimise split + N/2^{finest − coarse}, the shells drifted per event.
     #[inline(always)]
-    fn choose_tiers(&self, finest: u8, top_of: &[usize; LEVELS]) -> [Tier; TIERS] {
+    fn choose_split(&self, finest: u8, top_of: &[usize; LEVELS]) -> (u8, usize) {
         let n = self.radius.len();
-        let start_for = |coarse: u8| {
+        let split_for = |coarse: u8| {
             let top = top_of[coarse as usize + 1..=finest as usize].iter().max();
             top.copied().unwrap_or(0).clamp(1, n)
         };
-        let tier = |coarse: u8, start: usize| Tier {
-            start,
-            coarse,
-            tick: 0,
-            speed: 0.0,
-        };
-        // One tier (the second empty) at a fixed gap, or the cheapest pair of gaps.
-        let best = match self.split_gap {
-            Some(gap) => {
-                let coarse = finest.saturating_sub(gap);
-                (coarse, start_for(coarse), 0, n)
-            }
-            None => {
-                let mut best = (usize::MAX, 0, start_for(0), 0, n);
-                for g1 in 1..=finest {
-                    let c1 = finest - g1;
-                    let s1 = start_for(c1);
-                    for g2 in 0..=c1 {
-                        // g2 = 0: no second tier.
-                        let (c2, s2) = if g2 == 0 {
-                            (0, n)
-                        } else {
-                            (c1 - g2, start_for(c1 - g2).max(s1))
-                        };
-                        let cost = s1 + ((s2 - s1) >> g1) + ((n - s2) >> (g1 + g2));
-                        if cost < best.0 {
-                            best = (cost, c1, s1, c2, s2);
-                        }
-                    }
-                }
-                (best.1, best.2, best.3, best.4)
-            }
-        };
-        [tier(best.0, best.1), tier(best.2, best.3)]
+        if let Some(gap) = self.split_gap {
+            let coarse = finest.saturating_sub(gap);
+            return (coarse, split_for(coarse));
+        }
+        (1..=finest)
+            .map(|gap| {
+                let coarse = finest - gap;
+                let split = split_for(coarse);
+                (split + (n >> gap), coarse, split)
+            })
+            .min()
+            .map_or((0, split_for(0)), |(_, coarse, split)| (coarse, split))
     }
 
-    /// max |u| over the ranks of tier `j`.
+    /// max |u| over the ranks at and above `split` (the lazy shells).
     #[inline(always)]
-    fn tier_speed(&self, tiers: &[Tier; TIERS], j: usize) -> f64 {
-        let n = self.radius.len();
-        max_abs(
-            self.velocity[tiers[j].start..tier_end(tiers, j, n)]
-                .iter()
-                .copied(),
-        )
+    fn outer_speed(&self, split: usize) -> f64 {
+        max_abs(self.velocity[split..].iter().copied())
     }
 
     /// Drift of the shells of rank lo..hi by `delta`, with the inner sphere
@@ -481,7 +410,14 @@ impl BlockSystem {
     /// branch-free pass over it, one with fewer shell by shell along its mask, with the same
     /// arithmetic. The census follows the levels that changed.
     #[inline(always)]
-    fn kick_pass(&mut self, below: usize, due: u8, closing: bool) -> KickPass {
+    fn kick_pass(
+        &mut self,
+        below: usize,
+        due: u8,
+        coarse: u8,
+        closing: bool,
+        find_top: bool,
+    ) -> KickPass {
         let kick = Kick::new(&self.dynamics, &self.rule, self.step[0], due);
         let count: u32 = self.census[due as usize..].iter().sum();
         let census = &mut self.census;
@@ -540,8 +476,14 @@ impl BlockSystem {
             }
         }
         let finest = census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
+        let top_fine = if find_top {
+            last_above(levels, coarse)
+        } else {
+            0
+        };
         KickPass {
             finest,
+            top_fine,
             kicked: u64::from(count),
         }
     }
