@@ -13,19 +13,25 @@
 //! level, or coarsen by one level when the coarser step is aligned with T. At the end of a
 //! base step all shells are synchronised: energies are sampled and levels reassigned there.
 //!
-//! Cost per event: the shells below a split rank are drifted and re-sorted at every event;
-//! the shells above it (all on levels ≤ a coarse level) only at events where one of them is
-//! due, or when the inner ones could reach them (checked every event against their largest
-//! speed, so the ranks stay exact). The coarse level is chosen at each base step to minimise
-//! the shells drifted per event (see [`BlockSystem::choose_split`]). The levels are kept by
-//! rank and moved by the insertion sort with the radii and velocities, so the due shells are
-//! found by a vectorised scan of the levels: one branch-free pass kicks them by masks where
-//! many are due, single kicks where few are.
+//! Cost per event: the shells below a split rank are drifted at every event, scanned for
+//! descents of the radius order while still in L1 and re-sorted; the shells above it (all on
+//! levels ≤ a coarse level) only at events where one of them is due, or when the inner ones
+//! could reach them (checked every event against their largest speed, so the ranks stay
+//! exact). The coarse level is chosen at each base step to minimise the shells drifted per
+//! event (see [`BlockSystem::choose_split`]). The levels are kept by rank and moved by the
+//! insertion sort with the radii and velocities; a census of the levels gives the number of
+//! due shells and the finest level without a pass, and the due shells are found 32 ranks at a
+//! time by a mask, the scan stopping at the last one: a chunk with many due shells is kicked
+//! by one branch-free pass, one with few shell by shell along its mask.
 //!
-//! Measured (issue 5, N = 10⁴, c = 10⁻⁴): on the central-ratio-3 run from t₀ about a third
-//! of the time is the insertion sort (the ~2.3·10⁷ crossings, the same work as with the
-//! global step) and the block run is no faster than the global one; from an early start,
-//! once the core has collapsed, it is ~9× faster. Where nearly all shells need about the same
+//! Measured (issue 13, N = 10⁴, c = 10⁻⁴, CPU seconds on a 2-core AVX2 EPYC): the 10¹⁵ M_⊙/h
+//! peak takes 16.7 s (1.9·10⁹ kicks in 6.8·10⁶ events, 3.1·10⁷ crossings), the central-ratio-3
+//! run from t₀ 4.2 s against 6.8 s with the global step. The kicks take about half of the
+//! time (~25 instructions per kick in the vectorised chunk pass), the drift and descent scan
+//! a third (the events where the lazy shells are due, one in 2^{finest − coarse}, drift and
+//! scan all N shells), the sort 2–5 %. From an early start, once the core has collapsed,
+//! block steps are ~9× faster than global ones (issue 5). Where nearly all shells need about
+//! the same
 //! step (the expanding phase of an early start) the skipped kicks cannot pay for the
 //! per-event passes and the power-of-two rounding (1.5× more events than global steps), so
 //! [`BlockRun`] takes the fused global step there and switches to block steps only where
