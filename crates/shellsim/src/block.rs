@@ -31,10 +31,9 @@
 //! a third (the events where the lazy shells are due, one in 2^{finest − coarse}, drift and
 //! scan all N shells), the sort 2–5 %. From an early start, once the core has collapsed,
 //! block steps are ~9× faster than global ones (issue 5). Where nearly all shells need about
-//! the same
-//! step (the expanding phase of an early start) the skipped kicks cannot pay for the
-//! per-event passes and the power-of-two rounding (1.5× more events than global steps), so
-//! [`BlockRun`] takes the fused global step there and switches to block steps only where
+//! the same step (the expanding phase of an early start) the skipped kicks cannot pay for
+//! the per-event passes and the power-of-two rounding (1.5× more events than global steps),
+//! so [`BlockRun`] takes the fused global step there and switches to block steps only where
 //! Σ τ_min/τ_i / N < [`TO_BLOCK`].
 
 use crate::integrator::{Dynamics, EventCounts, StepRule, from_key, magnitude_key, max_abs};
