@@ -13,25 +13,30 @@
 //! level, or coarsen by one level when the coarser step is aligned with T. At the end of a
 //! base step all shells are synchronised: energies are sampled and levels reassigned there.
 //!
-//! Cost per event: the shells below a split rank are drifted and re-sorted at every event;
-//! the shells above it (all on levels ≤ a coarse level) only at events where one of them is
-//! due, or when the inner ones could reach them (checked every event against their largest
-//! speed, so the ranks stay exact). The coarse level is chosen at each base step to minimise
-//! the shells drifted per event (see [`BlockSystem::choose_split`]). The levels are kept by
-//! rank and moved by the insertion sort with the radii and velocities, so the due shells are
-//! found by a vectorised scan of the levels: one branch-free pass kicks them by masks where
-//! many are due, single kicks where few are.
+//! Cost per event: the shells below a split rank are drifted at every event, scanned for
+//! descents of the radius order while still in L1 and re-sorted; the shells above it (all on
+//! levels ≤ a coarse level) only at events where one of them is due, or when the inner ones
+//! could reach them (checked every event against their largest speed, so the ranks stay
+//! exact). The coarse level is chosen at each base step to minimise the shells drifted per
+//! event (see [`BlockSystem::choose_split`]). The levels are kept by rank and moved by the
+//! insertion sort with the radii and velocities; a census of the levels gives the number of
+//! due shells and the finest level without a pass, and the due shells are found 32 ranks at a
+//! time by a mask, the scan stopping at the last one: a chunk with many due shells is kicked
+//! by one branch-free pass, one with few shell by shell along its mask.
 //!
-//! Measured (issue 5, N = 10⁴, c = 10⁻⁴): on the central-ratio-3 run from t₀ about a third
-//! of the time is the insertion sort (the ~2.3·10⁷ crossings, the same work as with the
-//! global step) and the block run is no faster than the global one; from an early start,
-//! once the core has collapsed, it is ~9× faster. Where nearly all shells need about the same
-//! step (the expanding phase of an early start) the skipped kicks cannot pay for the
-//! per-event passes and the power-of-two rounding (1.5× more events than global steps), so
-//! [`BlockRun`] takes the fused global step there and switches to block steps only where
+//! Measured (issue 13, N = 10⁴, c = 10⁻⁴, CPU seconds on a 2-core AVX2 EPYC): the 10¹⁵ M_⊙/h
+//! peak takes 16.7 s (1.9·10⁹ kicks in 6.8·10⁶ events, 3.1·10⁷ crossings), the central-ratio-3
+//! run from t₀ 4.2 s against 6.8 s with the global step. The kicks take about half of the
+//! time (~25 instructions per kick in the vectorised chunk pass), the drift and descent scan
+//! a third (the events where the lazy shells are due, one in 2^{finest − coarse}, drift and
+//! scan all N shells), the sort 2–5 %. From an early start, once the core has collapsed,
+//! block steps are ~9× faster than global ones (issue 5). Where nearly all shells need about
+//! the same step (the expanding phase of an early start) the skipped kicks cannot pay for
+//! the per-event passes and the power-of-two rounding (1.5× more events than global steps),
+//! so [`BlockRun`] takes the fused global step there and switches to block steps only where
 //! Σ τ_min/τ_i / N < [`TO_BLOCK`].
 
-use crate::integrator::{Dynamics, EventCounts, StepRule};
+use crate::integrator::{Dynamics, EventCounts, StepRule, from_key, magnitude_key, max_abs};
 use crate::order::{self, Descents, Payload};
 use crate::run::{Outcome, View};
 use crate::system::{ShellSystem, code_energies};
@@ -55,8 +60,8 @@ pub(crate) fn global_step_work(s: &ShellSystem) -> f64 {
     let a = &s.arrays;
     let mut smallest = f64::INFINITY;
     let mut rate = 0.0f64;
-    for (k, ((&r, &v), &g)) in a.radius.iter().zip(&a.velocity).zip(&a.accel).enumerate() {
-        let own = BlockSystem::own_step(d, rule, k, r, v, g);
+    for (((&r, &v), &g), count) in a.radius.iter().zip(&a.velocity).zip(&a.accel).zip(1..) {
+        let own = BlockSystem::own_step(d, rule, count, r, v, g);
         smallest = smallest.min(own);
         rate += 1.0 / own;
     }
@@ -75,11 +80,16 @@ pub(crate) struct BlockSystem {
     id: Vec<u32>,
     /// Level of the shell at each rank.
     level: Vec<u8>,
+    /// Number of shells on each level.
+    census: [u32; LEVELS],
     /// Scratch: own steps of all shells at a base-step start.
     own: Vec<f64>,
+    /// Scratch: their accelerations then.
+    accel: Vec<f64>,
     /// Step of each level in the current base step, Δ·2^{−k} (exact).
     step: [f64; LEVELS],
-    /// Scratch: where the last drift broke the radius order (scanned per [`SORT_BLOCK`] ranks).
+    /// Scratch: where the drifts since the last re-sort broke the radius order (scanned per
+    /// [`SORT_BLOCK`] ranks).
     descents: Descents,
     /// Scratch: the rank ranges the last re-sort changed (not needed here: every kick takes
     /// the rank of its shell at that event).
@@ -102,7 +112,7 @@ pub(crate) struct BlockSystem {
 /// What one kick pass found.
 #[derive(Debug, Clone, Copy)]
 struct KickPass {
-    /// The finest level over the ranks passed.
+    /// The finest occupied level after the pass (over all ranks).
     finest: u8,
     /// The highest rank passed whose level is finer than the lazily drifted ones (0: none;
     /// only looked for when asked).
@@ -120,7 +130,9 @@ impl BlockSystem {
             velocity: s.arrays.velocity,
             id: s.arrays.id,
             level: vec![0; n],
+            census: [0; LEVELS],
             own: vec![0.0; n],
+            accel: vec![0.0; n],
             step: [0.0; LEVELS],
             descents: Descents::default(),
             reranked: Vec::new(),
@@ -161,24 +173,26 @@ impl BlockSystem {
         (system, self.outcome())
     }
 
-    /// The step the shell of rank `rank` may take by its own criteria (App. C's three).
-    #[inline]
-    fn own_step(d: &Dynamics, rule: &StepRule, rank: usize, r: f64, v: f64, g: f64) -> f64 {
-        let density = d.grav * (rank as f64 + 1.0) / (r * r * r);
+    /// The step the shell with `count` = rank + 1 may take by its own criteria (App. C's
+    /// three).
+    #[inline(always)]
+    fn own_step(d: &Dynamics, rule: &StepRule, count: i32, r: f64, v: f64, g: f64) -> f64 {
+        let density = d.grav * f64::from(count) / (r * r * r);
         let dyn_step = rule.dyn_factor / density.sqrt();
         let v_step = rule.safety_v / (v.abs() + rule.epsilon);
         let a_step = rule.safety_a / (g.abs() + rule.epsilon).sqrt();
         dyn_step.min(v_step).min(a_step)
     }
 
-    /// The smallest level k whose step Δ·2^{−k} is ≤ `want`.
-    #[inline]
-    fn level_for(step: &[f64; LEVELS], want: f64) -> u8 {
-        let mut k = 0;
-        while k < TICK_BITS as usize && step[k] > want {
-            k += 1;
-        }
-        k as u8
+    /// The smallest level k ≤ [`TICK_BITS`] whose step `base`·2^{−k} is ≤ `want` (> 0), read
+    /// off the bits: with base = (1 + f_b)·2^{e_b} and want = (1 + f_w)·2^{e_w}, that is
+    /// k = e_b − e_w, plus one where f_b > f_w. Branch-free, so that the pass vectorises.
+    #[inline(always)]
+    fn level_for(base: f64, want: f64) -> i64 {
+        let (b, w) = (base.to_bits() as i64, want.to_bits() as i64);
+        let mantissa = MANTISSA as i64;
+        let k = (b >> 52) - (w >> 52) + i64::from((b & mantissa) > (w & mantissa));
+        k.clamp(0, i64::from(TICK_BITS))
     }
 
     /// One base step: from a synchronised state to the next synchronised state.
@@ -187,22 +201,33 @@ impl BlockSystem {
         let remaining = self.end_time - self.time;
         let d = self.dynamics;
         let rule = self.rule;
-        let mut smallest = f64::INFINITY;
-        let mut largest = 0.0f64;
-        let mut rate = 0.0f64;
-        for (k, ((&r, &v), own)) in self
-            .radius
-            .iter()
-            .zip(&self.velocity)
-            .zip(self.own.iter_mut())
-            .enumerate()
-        {
-            let g = d.acceleration(k, r);
-            *own = Self::own_step(&d, &rule, k, r, v, g);
-            smallest = smallest.min(*own);
-            largest = largest.max(*own);
-            rate += 1.0 / *own;
+        // Extremes of the (positive) own steps as magnitude keys: float minima and maxima
+        // would keep the pass from vectorising.
+        let (mut smallest, mut largest) = (i64::MAX, 0i64);
+        let shells = self.radius.iter().zip(&self.velocity);
+        let scratch = self.own.iter_mut().zip(self.accel.iter_mut());
+        for (((&r, &v), (own, accel)), count) in shells.zip(scratch).zip(1..) {
+            let (gg, _) = d.gravity(f64::from(count), r);
+            let g = d.lambda * r - gg;
+            *accel = g;
+            *own = Self::own_step(&d, &rule, count, r, v, g);
+            smallest = smallest.min(magnitude_key(*own));
+            largest = largest.max(magnitude_key(*own));
         }
+        let (smallest, largest) = (from_key(smallest), from_key(largest));
+        // Σ 1/τ_i in four partial sums (a vectorised pass; only the scheme choice reads it).
+        let (chunks, tail) = self.own.as_chunks::<4>();
+        let mut rates = [0.0f64; 4];
+        for chunk in chunks {
+            for (rate, &own) in rates.iter_mut().zip(chunk) {
+                *rate += 1.0 / own;
+            }
+        }
+        let rate = tail
+            .iter()
+            .fold((rates[0] + rates[1]) + (rates[2] + rates[3]), |s, &o| {
+                s + 1.0 / o
+            });
         self.work_fraction = rate * smallest / self.radius.len() as f64;
         // The finest level steps exactly by the global step; the base spans the largest own
         // step, at least 2^MIN_DEPTH and at most 2^40 finest steps, and never passes the end.
@@ -222,24 +247,29 @@ impl BlockSystem {
             *step = s;
             s *= 0.5;
         }
-        for (k, ((v, lv), &own)) in self
-            .velocity
-            .iter_mut()
-            .zip(self.level.iter_mut())
-            .zip(&self.own)
-            .enumerate()
-        {
-            *lv = Self::level_for(&self.step, own);
-            *v += d.acceleration(k, self.radius[k]) * 0.5 * self.step[*lv as usize];
+        // The opening half kicks, g·Δ·2^{−k}/2 with the bits of Δ/2 as in [`Kick::half`].
+        let half_base = (0.5 * base).to_bits();
+        let shells = self.velocity.iter_mut().zip(self.level.iter_mut());
+        for ((v, lv), (&own, &g)) in shells.zip(self.own.iter().zip(&self.accel)) {
+            let k = Self::level_for(base, own);
+            *lv = k as u8;
+            *v += g * f64::from_bits(half_base - ((k as u64) << 52));
         }
         let tick = base / (1u64 << TICK_BITS) as f64;
         let full: u64 = 1 << TICK_BITS;
         let n = self.radius.len();
-        let mut finest = self.level.iter().copied().max().unwrap_or(0);
+        // The census, and one past the highest rank on each level.
+        self.census = [0; LEVELS];
+        let mut top_of = [0usize; LEVELS];
+        for (&l, top) in self.level.iter().zip(1..) {
+            self.census[l as usize] += 1;
+            top_of[l as usize] = top;
+        }
+        let mut finest = self.census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
         // Shells of level ≤ coarse are drifted lazily: only at events where one of them is
         // due, or when the inner ones might reach them.
-        let (coarse, mut split) = self.choose_split(finest);
-        let (mut outer_speed, mut outer_level) = self.outer_stats(split);
+        let (coarse, mut split) = self.choose_split(finest, &top_of);
+        let mut outer_speed = self.outer_speed(split);
         let mut outer_tick: u64 = 0;
         let mut now: u64 = 0;
         while now < full {
@@ -248,10 +278,14 @@ impl BlockSystem {
             let stride = 1u64 << (TICK_BITS - u32::from(finest));
             let next = (now / stride + 1) * stride;
             let due = (TICK_BITS - next.trailing_zeros().min(TICK_BITS)) as u8;
+            self.descents.clear();
             self.drift(0, split, (next - now) as f64 * tick);
             let mut outer_moved = due <= coarse;
+            // The ranks below `sorted` are in radius order.
+            let mut sorted = 0;
             if !outer_moved {
-                self.restore_order(split);
+                self.restore_order(0, split);
+                sorted = split;
                 // The outer shells moved at most outer_speed × elapsed since they were drifted.
                 let reach = outer_speed * (next - outer_tick) as f64 * tick;
                 outer_moved = split < n && self.radius[split - 1] >= self.radius[split] - reach;
@@ -261,19 +295,17 @@ impl BlockSystem {
                 outer_tick = next;
             }
             if outer_moved {
-                self.restore_order(n);
+                self.restore_order(sorted, n);
             }
             now = next;
             self.events += 1;
             let below = if outer_moved { n } else { split };
             let pass = self.kick_pass(below, due, coarse, now == full, outer_moved);
             self.kicks += pass.kicked;
+            finest = pass.finest;
             if outer_moved {
-                finest = pass.finest;
                 split = split.max(pass.top_fine + 1).min(n);
-                (outer_speed, outer_level) = self.outer_stats(split);
-            } else {
-                finest = pass.finest.max(outer_level);
+                outer_speed = self.outer_speed(split);
             }
         }
         self.time = if last {
@@ -290,13 +322,8 @@ impl BlockSystem {
     /// a lazy one is due, at least every 2^{finest − coarse} events; the level is chosen to
     /// minimise split + N/2^{finest − coarse}, the shells drifted per event.
     #[inline(always)]
-    fn choose_split(&self, finest: u8) -> (u8, usize) {
+    fn choose_split(&self, finest: u8, top_of: &[usize; LEVELS]) -> (u8, usize) {
         let n = self.radius.len();
-        // One past the highest rank on each level.
-        let mut top_of = [0usize; LEVELS];
-        for (k, &l) in self.level.iter().enumerate() {
-            top_of[l as usize] = k + 1;
-        }
         let split_for = |coarse: u8| {
             let top = top_of[coarse as usize + 1..=finest as usize].iter().max();
             top.copied().unwrap_or(0).clamp(1, n)
@@ -315,37 +342,45 @@ impl BlockSystem {
             .map_or((0, split_for(0)), |(_, coarse, split)| (coarse, split))
     }
 
-    /// max |u| and the finest level over the ranks at and above `split` (the lazy shells).
+    /// max |u| over the ranks at and above `split` (the lazy shells).
     #[inline(always)]
-    fn outer_stats(&self, split: usize) -> (f64, u8) {
-        let speed = self.velocity[split..]
-            .iter()
-            .fold(0u64, |m, v| m.max(v.abs().to_bits()));
-        let level = self.level[split..].iter().copied().max().unwrap_or(0);
-        (f64::from_bits(speed), level)
+    fn outer_speed(&self, split: usize) -> f64 {
+        max_abs(self.velocity[split..].iter().copied())
     }
 
     /// Drift of the shells of rank lo..hi by `delta`, with the inner sphere
-    /// ([`Dynamics::reflect`]): one branch-free, vectorised loop.
+    /// ([`Dynamics::reflect`]), [`SORT_BLOCK`] ranks at a time: one branch-free, vectorised
+    /// loop, then the scan of those ranks for descents of the radius order (appended to
+    /// `descents`) while they are still in L1.
     #[inline(always)]
     fn drift(&mut self, lo: usize, hi: usize, delta: f64) {
         let d = self.dynamics;
         let mut hits = 0u64;
-        let (radius, velocity) = (&mut self.radius[lo..hi], &mut self.velocity[lo..hi]);
-        for (r, v) in radius.iter_mut().zip(velocity.iter_mut()) {
-            let (x, u, hit) = d.reflect(*r, *r + *v * delta, *v);
-            *r = x;
-            *v = u;
-            hits += u64::from(hit);
+        let mut prev = if lo > 0 {
+            self.radius[lo - 1]
+        } else {
+            f64::NEG_INFINITY
+        };
+        for start in (lo..hi).step_by(SORT_BLOCK) {
+            let end = (start + SORT_BLOCK).min(hi);
+            let (radius, velocity) = (&mut self.radius[start..end], &mut self.velocity[start..end]);
+            for (r, v) in radius.iter_mut().zip(velocity.iter_mut()) {
+                let (x, u, hit) = d.reflect(*r, *r + *v * delta, *v);
+                *r = x;
+                *v = u;
+                hits += u64::from(hit);
+            }
+            self.descents.scan(radius, start, prev);
+            prev = radius[radius.len() - 1];
         }
         self.counts.reflections += hits;
     }
 
-    /// Restores the radius order of the ranks below `hi`; each adjacent exchange is a
-    /// crossing.
+    /// Restores the radius order of the ranks below `hi` from the descents recorded since
+    /// the last restore, the ranks below `start` being in order already; each adjacent
+    /// exchange is a crossing.
     #[inline(always)]
-    fn restore_order(&mut self, hi: usize) {
-        self.descents.scan_all(&self.radius[..hi], SORT_BLOCK);
+    fn restore_order(&mut self, start: usize, hi: usize) {
         if self.descents.is_empty() {
             return;
         }
@@ -357,11 +392,12 @@ impl BlockSystem {
         self.reranked.clear();
         self.counts.crossings += order::restore(
             &mut self.radius[..hi],
-            0,
+            start,
             &self.descents,
             &mut payload,
             &mut self.reranked,
         );
+        self.descents.clear();
     }
 
     /// The closing half kick and, unless `closing`, the new level and opening half kick of
@@ -373,9 +409,11 @@ impl BlockSystem {
     /// step τ: refine by the m ≥ 0 levels with q ≤ 4^m (read off the exponent of q), or
     /// coarsen by one where q ≤ 1/4 and the coarser step starts at this event.
     ///
-    /// Where at least 3/4 of the ranks are due, one branch-free pass over them all kicks the
-    /// due ones by masks; elsewhere the due shells are found by a scan of the levels that
-    /// skips chunks without one, and kicked one by one with the same arithmetic.
+    /// The census gives the number of due shells, so the scan of the levels stops at the
+    /// last one. The levels are scanned [`LEVEL_CHUNK`] at a time for a mask of the due ones
+    /// ([`due_mask`]); a chunk with at least [`DENSE_CHUNK`] due shells is kicked by one
+    /// branch-free pass over it, one with fewer shell by shell along its mask, with the same
+    /// arithmetic. The census follows the levels that changed.
     #[inline(always)]
     fn kick_pass(
         &mut self,
@@ -385,38 +423,64 @@ impl BlockSystem {
         closing: bool,
         find_top: bool,
     ) -> KickPass {
-        let kick = Kick::new(&self.dynamics, &self.rule, self.step[0], due, closing);
+        let kick = Kick::new(&self.dynamics, &self.rule, self.step[0], due);
+        let count: u32 = self.census[due as usize..].iter().sum();
+        let census = &mut self.census;
         let levels = &mut self.level[..below];
-        let count = levels.iter().fold(0u32, |c, &l| c + u32::from(l >= due));
         let (radius, velocity) = (&self.radius[..below], &mut self.velocity[..below]);
-        if 4 * count as usize > 3 * below {
-            for (k, ((&r, v), lv)) in radius
-                .iter()
-                .zip(velocity)
-                .zip(levels.iter_mut())
-                .enumerate()
-            {
-                let (v_new, new) = kick.shell(k, r, *v, *lv);
-                let is_due = *lv >= due;
-                *v = if is_due { v_new } else { *v };
-                *lv = if is_due { new } else { *lv };
+        if closing {
+            // Every shell is due (due = 0) and keeps its level.
+            for (((&r, v), &l), count) in radius.iter().zip(velocity).zip(levels.iter()).zip(1..) {
+                *v = kick.close(count, r, *v, l);
             }
         } else {
-            // Chunks without a due shell are skipped by a vectorised test.
+            let mut left = count;
             for (c, chunk) in levels.chunks_mut(LEVEL_CHUNK).enumerate() {
-                if !chunk.iter().fold(false, |any, &l| any | (l >= due)) {
+                if left == 0 {
+                    break;
+                }
+                let mut mask = due_mask(chunk, due);
+                if mask == 0 {
                     continue;
                 }
                 let lo = c * LEVEL_CHUNK;
-                for (i, lv) in chunk.iter_mut().enumerate() {
-                    if *lv >= due {
-                        let k = lo + i;
-                        (velocity[k], *lv) = kick.shell(k, radius[k], velocity[k], *lv);
+                let hi = lo + chunk.len();
+                let (r, v) = (&radius[lo..hi], &mut velocity[lo..hi]);
+                let first = lo as i32 + 1;
+                left -= mask.count_ones();
+                if mask.count_ones() >= DENSE_CHUNK {
+                    let mut old = [0u8; LEVEL_CHUNK];
+                    old[..chunk.len()].copy_from_slice(chunk);
+                    // Selected into a scratch copy and copied back: a select stored to where
+                    // it was loaded from becomes a masked store, slow on some CPUs.
+                    let mut kicked = [0.0f64; LEVEL_CHUNK];
+                    let shells = r.iter().zip(v.iter()).zip(chunk.iter_mut());
+                    for ((((&r, &v), lv), out), count) in shells.zip(&mut kicked).zip(first..) {
+                        let (v_new, new) = kick.shell(count, r, v, *lv);
+                        let is_due = *lv >= due;
+                        *out = if is_due { v_new } else { v };
+                        *lv = if is_due { new } else { *lv };
+                    }
+                    v.copy_from_slice(&kicked[..v.len()]);
+                    if chunk[..] != old[..chunk.len()] {
+                        for (&a, &b) in old.iter().zip(chunk.iter()) {
+                            census[a as usize] -= 1;
+                            census[b as usize] += 1;
+                        }
+                    }
+                } else {
+                    while mask != 0 {
+                        let i = mask.trailing_zeros() as usize;
+                        mask &= mask - 1;
+                        let old = chunk[i];
+                        (v[i], chunk[i]) = kick.shell(first + i as i32, r[i], v[i], old);
+                        census[old as usize] -= 1;
+                        census[chunk[i] as usize] += 1;
                     }
                 }
             }
         }
-        let finest = levels.iter().copied().max().unwrap_or(0);
+        let finest = census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
         let top_fine = if find_top {
             last_above(levels, coarse)
         } else {
@@ -603,8 +667,42 @@ impl BlockRun {
     }
 }
 
-/// Levels per chunk of the vectorised scans of the level array.
+/// Levels per chunk of the scans of the level array.
 const LEVEL_CHUNK: usize = 32;
+/// Due shells from which a chunk is kicked by one branch-free pass over all its shells
+/// rather than shell by shell.
+const DENSE_CHUNK: u32 = 8;
+
+/// Bit i set where `levels[i] ≥ due` (at most 32 levels, all ≤ [`TICK_BITS`]): eight levels
+/// per word, each byte compared without a borrow into the next one (l + 128 − due ≥ 128
+/// exactly when l ≥ due, as levels are below 128), the eight flags gathered by a multiply.
+#[inline(always)]
+fn due_mask(levels: &[u8], due: u8) -> u32 {
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    const ONES: u64 = 0x0101_0101_0101_0101;
+    // Bit 8i times 2^{7(k+1)} lands on bit 56 + i exactly for k = 7 − i; no two products
+    // share a bit, so nothing carries.
+    const GATHER: u64 = 0x0102_0408_1020_4080;
+    let mut mask = 0u32;
+    for (w, word) in levels.chunks(8).enumerate() {
+        let mut bytes = [0u8; 8];
+        bytes[..word.len()].copy_from_slice(word);
+        let x = u64::from_le_bytes(bytes);
+        let flags = ((x | HIGH) - u64::from(due) * ONES) & HIGH & low_bytes(word.len());
+        mask |= (((flags >> 7).wrapping_mul(GATHER) >> 56) as u32) << (8 * w);
+    }
+    mask
+}
+
+/// The mask of the lowest `len` (≤ 8) bytes of a word.
+#[inline(always)]
+fn low_bytes(len: usize) -> u64 {
+    if len >= 8 {
+        u64::MAX
+    } else {
+        (1u64 << (8 * len)) - 1
+    }
+}
 
 /// The highest rank whose level is above `threshold` (0 if none), scanning whole chunks from
 /// the top with a vectorised test first.
@@ -632,13 +730,15 @@ struct Kick {
     epsilon: f64,
     /// Bits of half the base step: half the step of level l is 2^{−l} times it, exactly.
     half_base: u64,
-    due: u8,
-    closing: bool,
+    due: i64,
 }
+
+/// The mantissa bits of an f64.
+const MANTISSA: u64 = (1 << 52) - 1;
 
 impl Kick {
     #[inline(always)]
-    fn new(d: &Dynamics, rule: &StepRule, base: f64, due: u8, closing: bool) -> Kick {
+    fn new(d: &Dynamics, rule: &StepRule, base: f64, due: u8) -> Kick {
         Kick {
             dynamics: *d,
             inv_dyn: 1.0 / (rule.dyn_factor * rule.dyn_factor),
@@ -646,48 +746,66 @@ impl Kick {
             inv_v: 1.0 / rule.safety_v,
             epsilon: rule.epsilon,
             half_base: (0.5 * base).to_bits(),
-            due,
-            closing,
+            due: i64::from(due),
         }
     }
 
     /// Half the step of level `l`.
     #[inline(always)]
-    fn half(&self, l: u8) -> f64 {
-        f64::from_bits(self.half_base - (u64::from(l) << 52))
+    fn half(&self, l: i64) -> f64 {
+        f64::from_bits(self.half_base - ((l as u64) << 52))
     }
 
-    /// The new velocity and level of the shell of rank `k` at `r` with velocity `v` on level
-    /// `l` (meaningful when l ≥ due).
+    /// The acceleration du/dt̃ and the inward gravity K m̃/r̃² and 1/r̃ of the shell with
+    /// `count` = rank + 1 at `r`.
     #[inline(always)]
-    fn shell(&self, k: usize, r: f64, v: f64, l: u8) -> (f64, u8) {
-        let (gg, inv) = self.dynamics.gravity(k as f64 + 1.0, r);
-        let g = self.dynamics.lambda * r - gg;
+    fn forces(&self, count: i32, r: f64) -> (f64, f64, f64) {
+        let (gg, inv) = self.dynamics.gravity(f64::from(count), r);
+        (self.dynamics.lambda * r - gg, gg, inv)
+    }
+
+    /// The closing half kick of a shell on level `l` (the end of a base step).
+    #[inline(always)]
+    fn close(&self, count: i32, r: f64, v: f64, l: u8) -> f64 {
+        v + self.forces(count, r).0 * self.half(i64::from(l))
+    }
+
+    /// The new velocity and level of the shell with `count` = rank + 1 at `r` with velocity
+    /// `v` on level `l` (meaningful when l ≥ due). Integer work in 64-bit lanes, beside the
+    /// floats, so that a vectorised pass needs no conversions between lane widths.
+    #[inline(always)]
+    fn shell(&self, count: i32, r: f64, v: f64, l: u8) -> (f64, u8) {
+        let (g, gg, inv) = self.forces(count, r);
+        let l = i64::from(l);
         let h = self.half(l);
         let v_sync = v + g * h;
-        if self.closing {
-            return (v_sync, l);
-        }
         let tau = 2.0 * h;
         let t2 = tau * tau;
         let sv = tau * (v_sync.abs() + self.epsilon) * self.inv_v;
-        // The largest of three non-negative ratios, as the largest bit pattern (as in the
+        // The largest of three non-negative ratios, as the largest magnitude key (as in the
         // fused global pass; a NaN ends on the finest level).
-        let bits = (t2 * gg * inv * self.inv_dyn)
-            .to_bits()
-            .max((t2 * (g.abs() + self.epsilon) * self.inv_a).to_bits())
-            .max((sv * sv).to_bits());
-        let q = f64::from_bits(bits);
-        let ceil_log2 = (bits >> 52) as i64 - 1023 + i64::from(bits & ((1 << 52) - 1) != 0);
-        let m = if q <= 1.0 { 0 } else { (ceil_log2 + 1) / 2 };
-        let refined = (i64::from(l) + m).min(i64::from(TICK_BITS)) as u8;
-        let new = if m == 0 && l > self.due && 4.0 * q <= 1.0 {
+        let key = magnitude_key(t2 * gg * inv * self.inv_dyn)
+            .max(magnitude_key(t2 * (g.abs() + self.epsilon) * self.inv_a))
+            .max(magnitude_key(sv * sv));
+        let q = from_key(key);
+        let m = levels_finer(key);
+        let refined = (l + m).min(i64::from(TICK_BITS));
+        let new = if m == 0 && l > self.due && q <= 0.25 {
             l - 1
         } else {
             refined
         };
-        (v_sync + g * self.half(new), new)
+        (v_sync + g * self.half(new), new as u8)
     }
+}
+
+/// The least m ≥ 0 with q ≤ 4^m, for the ratio q ≥ 0 whose [`magnitude_key`] is `key`:
+/// m = ⌈½ ⌈log₂ q⌉⌉ where q > 1, with ⌈log₂ q⌉ the exponent of q once a non-zero mantissa
+/// has carried into it (a NaN or +∞ gives m > [`TICK_BITS`]).
+#[inline(always)]
+fn levels_finer(key: i64) -> i64 {
+    let ceil_log2 = (((key as u64) + MANTISSA) >> 52) as i64 - 1023;
+    ((ceil_log2.max(0) + 1) as u64 >> 1) as i64
 }
 
 /// The arrays that follow the radii in the block scheme.
@@ -738,6 +856,55 @@ mod tests {
             system.block_step();
         }
         (system.view().energies.total() - start).abs() / start.abs()
+    }
+
+    proptest::proptest! {
+        /// The due mask against the comparison it packs.
+        #[test]
+        fn due_mask_flags_the_due_levels(
+            levels in proptest::collection::vec(0u8..=TICK_BITS as u8, 1..=LEVEL_CHUNK),
+            due in 0u8..=TICK_BITS as u8,
+        ) {
+            let mask = due_mask(&levels, due);
+            for (i, &l) in levels.iter().enumerate() {
+                proptest::prop_assert_eq!(mask >> i & 1 == 1, l >= due, "rank {}", i);
+            }
+            proptest::prop_assert_eq!(u64::from(mask) >> levels.len(), 0);
+        }
+
+        /// The level read off the exponents against the definition: the first k of the
+        /// halving steps Δ, Δ/2, … that is ≤ the own step (at most [`TICK_BITS`]).
+        #[test]
+        fn level_from_the_bits_is_the_first_short_enough_step(
+            base_exp in -30.0f64..5.0,
+            ratio_exp in -3.0f64..45.0,
+        ) {
+            let base = 10f64.powf(base_exp);
+            let want = base / 2f64.powf(ratio_exp);
+            let mut step = base;
+            let mut k = 0;
+            while k < TICK_BITS && step > want {
+                step *= 0.5;
+                k += 1;
+            }
+            proptest::prop_assert_eq!(BlockSystem::level_for(base, want), i64::from(k));
+            // Exactly on a power of two the step itself is allowed.
+            let exact = base / 2f64.powi(k as i32);
+            proptest::prop_assert_eq!(BlockSystem::level_for(base, exact), i64::from(k));
+        }
+
+        /// The refinement against the definition: the least m ≥ 0 with q ≤ 4^m.
+        #[test]
+        fn refinement_is_the_least_power_of_four_above_the_ratio(q_exp in -20.0f64..80.0) {
+            let q = 2f64.powf(q_exp);
+            let least = (0..).find(|&m| q <= 4f64.powi(m)).expect("a power of four");
+            proptest::prop_assert_eq!(levels_finer(magnitude_key(q)), i64::from(least));
+            // On a power of four itself, and just above it.
+            let p = 4f64.powi(least);
+            proptest::prop_assert_eq!(levels_finer(magnitude_key(p)), i64::from(least));
+            let above = f64::from_bits(p.to_bits() + 1);
+            proptest::prop_assert_eq!(levels_finer(magnitude_key(above)), i64::from(least + 1));
+        }
     }
 
     #[test]
