@@ -9,17 +9,13 @@ use crate::error::CliError;
 use crate::points::Shard;
 use crate::resolve::{self, Loaded};
 use crate::run::{self, RunOptions};
+use crate::schedule;
 use crate::schema::OneOrMany;
 
 /// The paper's shell-code resolution (App. C): N_shells = 10⁴ …
 pub const PAPER_SHELLS: u64 = 10_000;
 /// … and safety factors 10⁻⁴.
 pub const PAPER_SAFETY: f64 = 1e-4;
-/// Core-seconds of one shell-code point at the paper's resolution, measured on the shared
-/// 2-core development machine: fig_results_realistic's five peaks at z_c = 3 took 728 s on
-/// two cores (~290 core-s each), fig_example's point 32 s. Only for the estimate printed
-/// before a `--paper-resolution` run.
-const PAPER_SECONDS_PER_POINT: f64 = 250.0;
 
 /// The repository's runs/ (next to this crate), else ./runs.
 pub fn default_runs_dir() -> PathBuf {
@@ -179,27 +175,34 @@ pub fn reproduce(
         all.push(loaded);
     }
     if paper && shells != ShellRuns::Collect {
-        let mut points = 0;
-        for l in all.iter().filter(|l| uses_shells(l)) {
-            let n = run::plan(l, opts.overrides)?.len();
-            points += (0..n).filter(|&j| opts.shard.owns(j)).count();
+        // one estimate and one cap check for every shell-code run file, before any runs
+        let (mut runs_to_do, mut cost) = (0, 0.0);
+        for (file, l) in files.iter().zip(&all).filter(|(_, l)| uses_shells(l)) {
+            let mut o = opts.clone();
+            o.out = Some(out.join(run::stem(file)));
+            let (n, seconds) = run::estimate(l, &o, resume || shells == ShellRuns::Shard)?;
+            runs_to_do += n;
+            cost += seconds;
         }
-        let cores = opts
+        let threads = opts
             .threads
             .unwrap_or_else(rayon::current_num_threads)
             .max(1);
-        let minutes = points as f64 * PAPER_SECONDS_PER_POINT / cores as f64 / 60.0;
         let shard = if opts.shard == Shard::WHOLE {
             String::new()
         } else {
             format!(" in shard {}/{}", opts.shard.index, opts.shard.count)
         };
         eprintln!(
-            "deltac: paper resolution ({PAPER_SHELLS} shells, safety {PAPER_SAFETY:e}): \
-             {points} shell-code point(s){shard} on {cores} thread(s), about {minutes:.0} min \
-             (--only to choose run files; --resume continues an interrupted run; \
-             --shard K/N, then --collect, spreads it over machines)"
+            "deltac: paper resolution ({PAPER_SHELLS} shells, safety {PAPER_SAFETY:e}){shard}: \
+             {runs_to_do} shell run(s) (points and their convergence companions), estimated \
+             {} of CPU time, about {} on {threads} thread(s) (--only to choose run files; \
+             --resume continues an interrupted run; --shard K/N, then --collect, spreads it \
+             over machines)",
+            schedule::duration(cost),
+            schedule::duration(cost / threads as f64)
         );
+        schedule::check_cost(runs, runs_to_do, cost, opts.max_cost, threads, true)?;
     }
     let started = Instant::now();
     let mut entries = Vec::new();

@@ -470,7 +470,7 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
         None => None,
     };
     let (todo, recomputed) = in_pool(pool.as_ref(), || {
-        jobs(&plan, &dir, opts.shard, with_traces, &eval)
+        jobs(&plan, Some(&dir), opts.shard, with_traces, &eval)
     })?;
     let threads = opts
         .threads
@@ -543,6 +543,24 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
     })
 }
 
+/// What a run of `loaded` with `opts` would cost before it starts: the number of shell runs
+/// to do (points and companions, of `opts.shard`; with `reuse`, skipping the valid points
+/// stored in its output directory) and their expected CPU seconds ([`schedule::shell_cost`]).
+/// `deltac reproduce` sums it over its run files to check the cap once, before any runs.
+///
+/// # Errors
+/// The run file's points cannot be planned, or a stored point cannot be read.
+pub fn estimate(loaded: &Loaded, opts: &RunOptions, reuse: bool) -> Result<(usize, f64), CliError> {
+    let plan = Plan::new(loaded, opts.overrides)?;
+    let figure = loaded.run.output.figure.unwrap_or(FigureKind::DeltaC);
+    let with_traces = traces::needed(figure) && loaded.run.output.plots.unwrap_or(true);
+    let dir = out_dir(loaded, &opts.out);
+    let stored = reuse.then_some(dir.as_path());
+    let (todo, _) = jobs(&plan, stored, opts.shard, with_traces, &Evaluator::new())?;
+    let runs = todo.iter().filter(|j| j.cost > 0.0).count();
+    Ok((runs, todo.iter().map(|j| j.cost).sum()))
+}
+
 /// `f` on `pool` (`--threads`), else on the global pool.
 fn in_pool<R: Send>(pool: Option<&rayon::ThreadPool>, f: impl FnOnce() -> R + Send) -> R {
     match pool {
@@ -599,7 +617,7 @@ fn shell_run(eval: &Evaluator, point: &Point, stored: Option<&Record>) -> Option
 /// its expected cost; every key once.
 fn jobs(
     plan: &Plan,
-    dir: &Path,
+    dir: Option<&Path>,
     shard: Shard,
     with_traces: bool,
     eval: &Evaluator,
@@ -608,20 +626,12 @@ fn jobs(
     let mut owned = Vec::new();
     for j in (0..plan.len()).filter(|&j| shard.owns(j)) {
         let p = plan.planned(j)?;
-        let stored = match points::read(dir, &p.key, &p.inputs)? {
+        let stored = match stored_point(dir, &p, &mut recomputed)? {
             // a stored point is reused unless the figure needs curves it was stored without
-            Found::Valid(s) if !with_traces || !s.traces.is_empty() || p.point.final_.is_none() => {
+            Some(s) if !with_traces || !s.traces.is_empty() || p.point.final_.is_none() => {
                 Some(s.record)
             }
-            Found::Valid(_) | Found::Absent => None,
-            Found::Invalid(why) => {
-                eprintln!(
-                    "deltac: warning: {}: {why}; recomputing it",
-                    points::point_path(dir, &p.key)?.display()
-                );
-                recomputed += 1;
-                None
-            }
+            _ => None,
         };
         owned.push((j, p, stored));
     }
@@ -663,16 +673,8 @@ fn jobs(
             if !seen.insert(c.key.clone()) {
                 continue;
             }
-            match points::read(dir, &c.key, &c.inputs)? {
-                Found::Valid(_) => continue,
-                Found::Absent => {}
-                Found::Invalid(why) => {
-                    eprintln!(
-                        "deltac: warning: {}: {why}; recomputing it",
-                        points::point_path(dir, &c.key)?.display()
-                    );
-                    recomputed += 1;
-                }
+            if stored_point(dir, &c, &mut recomputed)?.is_some() {
+                continue;
             }
             jobs.push(Job {
                 index: j,
@@ -690,6 +692,28 @@ fn jobs(
         .collect();
     jobs.retain(|j| j.primary || !primaries.contains(&j.planned.key));
     Ok((jobs, recomputed))
+}
+
+/// The valid point file of `p` in `dir` (none without a directory); a file that fails
+/// validation is reported, counted in `recomputed` and treated as absent.
+fn stored_point(
+    dir: Option<&Path>,
+    p: &Planned,
+    recomputed: &mut usize,
+) -> Result<Option<StoredPoint>, CliError> {
+    let Some(dir) = dir else { return Ok(None) };
+    Ok(match points::read(dir, &p.key, &p.inputs)? {
+        Found::Valid(s) => Some(s),
+        Found::Absent => None,
+        Found::Invalid(why) => {
+            eprintln!(
+                "deltac: warning: {}: {why}; recomputing it",
+                points::point_path(dir, &p.key)?.display()
+            );
+            *recomputed += 1;
+            None
+        }
+    })
 }
 
 /// Every planned point of a loaded run evaluated in memory with `eval`, in sweep order, each

@@ -1,10 +1,12 @@
 //! `deltac reproduce --paper-resolution` sharded like any sweep: `--shard K/N` runs the
 //! shell-code run files' points, `--collect` merges them and draws everything, with the same
-//! bytes as one whole run.
+//! bytes as one whole run (the wall-time column `seconds` aside).
 
 mod common;
 
-use common::{deltac, scratch};
+use std::path::Path;
+
+use common::{deltac, scratch, without_seconds};
 
 /// Two shell-code run files and a cheap analytic one, at a resolution cheap enough for a test
 /// (the cap and floor apply on top of the paper's 10⁴ shells and 10⁻⁴).
@@ -40,12 +42,9 @@ fn sharded_paper_resolution_collects_to_the_whole_runs_bytes() {
     let (whole, sharded) = (whole.to_str().unwrap(), sharded.to_str().unwrap());
     ok(&args(whole, &[]));
     let first = ok(&args(sharded, &["--shard", "0/2"]));
-    // the estimate comes first and counts this shard's points only: 30 of fig_results_realistic's
-    // 60 and fig_example's one
-    assert!(
-        first.contains("31 shell-code point(s) in shard 0/2"),
-        "{first}"
-    );
+    // the estimate comes first and counts this shard's shell runs only: 30 of
+    // fig_results_realistic's 60 points and fig_example's one, each with its two companions
+    assert!(first.contains("in shard 0/2: 93 shell run(s)"), "{first}");
     // a shard draws nothing and runs no analytic run file
     assert!(!dir.join("sharded/index.html").exists());
     assert!(!dir.join("sharded/fig_y_v_z").exists());
@@ -56,7 +55,8 @@ fn sharded_paper_resolution_collects_to_the_whole_runs_bytes() {
     ok(&args(sharded, &["--shard", "1/2"]));
     ok(&args(sharded, &["--collect"]));
     for name in ["fig_example", "fig_results_realistic", "fig_y_v_z"] {
-        let read = |root: &str| std::fs::read(format!("{root}/{name}/results.csv")).unwrap();
+        // the same bytes but the wall times
+        let read = |root: &str| without_seconds(Path::new(&format!("{root}/{name}/results.csv")));
         assert_eq!(read(whole), read(sharded), "{name}: sharded ≠ whole");
         assert!(dir.join(format!("sharded/{name}.png")).is_file());
     }
@@ -71,4 +71,22 @@ fn sharded_paper_resolution_collects_to_the_whole_runs_bytes() {
     let both = deltac(&args(sharded, &["--shard", "0/2", "--collect"]));
     assert_eq!(both.status.code(), Some(2), "clap refuses the pair");
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn paper_resolution_above_the_cap_is_refused_before_anything_runs() {
+    let dir = scratch("reproduce-cap");
+    let out = dir.join("out");
+    let o = deltac(&args(out.to_str().unwrap(), &["--max-cost", "1e-6"]));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{err}");
+    // one refusal for all run files together, naming the cap and how to raise it
+    assert!(
+        err.contains("estimated cost")
+            && err.contains("183 shell run(s)")
+            && err.contains("--max-cost"),
+        "{err}"
+    );
+    // nothing ran: not even the run files that come before the shell-code ones
+    assert!(!out.join("fig_example").exists() && !out.join("fig_y_v_z").exists());
 }
