@@ -135,7 +135,8 @@ pub struct Reproduce<'a> {
 /// write `out/index.html`. Failing runs are listed in the index; the command then fails.
 /// Without `resume`, each run's earlier point files are removed first (never by a shard,
 /// whose directory other shards share). With `paper`, the shell-code run files run at the
-/// paper's resolution (an estimate of the time is printed first); every shell-code figure's
+/// paper's resolution (an estimate of the time is printed first; the cost cap applies only
+/// where `opts.max_cost` is set); every shell-code figure's
 /// title says at which resolution it was made. `shells` says whether the shell-code run files
 /// run whole, as one shard, or are collected from their shards.
 pub fn reproduce(
@@ -159,6 +160,18 @@ pub fn reproduce(
                 .to_string(),
         });
     }
+    // the paper's resolution is asked for by name: its estimate is printed, and the cost cap
+    // applies only where --max-cost is given
+    let uncapped;
+    let opts = if paper && opts.max_cost.is_none() {
+        uncapped = RunOptions {
+            max_cost: Some(f64::INFINITY),
+            ..opts.clone()
+        };
+        &uncapped
+    } else {
+        opts
+    };
     let files = run_files(runs, only)?;
     if files.is_empty() {
         return Err(CliError::output(
