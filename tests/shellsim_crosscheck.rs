@@ -108,20 +108,26 @@ fn paper_resolution_matches_the_analytic_mapping() {
     );
 }
 
-#[test]
-#[ignore = "issue 5 crossing case: 3.4·10⁵ steps of 10⁴ shells, global and block steps"]
-fn crossing_case_block_steps_agree_with_global_steps() {
+/// The issue-5 crossing case (β = 1, central ratio 3, ΛCDM, z_c = 0, from the paper's t₀) at
+/// 10⁴ shells and safety `safety`, with global and with block steps.
+fn crossing_case_both_schemes(safety: f64) -> (ShellRun, ShellRun) {
     let (cosmo, seed) = lcdm();
     let profile = PowerLaw::new(1.0, 3.0).expect("profile");
     let run = |steps| {
         let config = ShellConfig {
             start: StartRule::Paper,
             steps,
-            ..ShellConfig::with_resolution(10_000, 1e-4)
+            ..ShellConfig::with_resolution(10_000, safety)
         };
         simulate(&cosmo, &profile, seed, &config).expect("crossing run")
     };
-    let (g, b) = (run(StepScheme::Global), run(StepScheme::Block));
+    (run(StepScheme::Global), run(StepScheme::Block))
+}
+
+#[test]
+#[ignore = "issue 5 crossing case: 3.4·10⁵ steps of 10⁴ shells, global and block steps"]
+fn crossing_case_block_steps_agree_with_global_steps() {
+    let (g, b) = crossing_case_both_schemes(1e-4);
     assert!(g.energy_within_tolerance() && b.energy_within_tolerance());
     let d = differences(b.energies, g.energies);
     // The run's energy tolerance (10⁻³) bounds how well either run knows its energies.
@@ -185,17 +191,7 @@ fn reduced_resolution_block_steps_agree_with_global_steps() {
     // The CI version of `crossing_case_block_steps_agree_with_global_steps` at c = 10⁻³
     // (3.3·10⁴ global, 5.2·10⁴ block steps measured). The block run must not be the global
     // run under another name, or the comparison could not fail: its step count differs.
-    let (cosmo, seed) = lcdm();
-    let profile = PowerLaw::new(1.0, 3.0).expect("profile");
-    let run = |steps| {
-        let config = ShellConfig {
-            start: StartRule::Paper,
-            steps,
-            ..ShellConfig::with_resolution(10_000, 1e-3)
-        };
-        simulate(&cosmo, &profile, seed, &config).expect("crossing run")
-    };
-    let (g, b) = (run(StepScheme::Global), run(StepScheme::Block));
+    let (g, b) = crossing_case_both_schemes(1e-3);
     assert!(g.energy_within_tolerance() && b.energy_within_tolerance());
     assert!(
         g.crossings > 0 && b.steps != g.steps,

@@ -68,20 +68,6 @@ pub fn stop_name(stop: RefineStop) -> &'static str {
     }
 }
 
-/// The output columns an estimate fills, in order.
-pub const ESTIMATE_COLUMNS: &[&str] = &[
-    "delta_c_error",
-    "delta_c_error_shells",
-    "delta_c_error_safety",
-    "delta_c_extrapolated",
-    "delta_c_mean_error",
-    "radius_ratio_error",
-    "u_ta_error",
-    "k_ta_error",
-    "u_ta_lambda_error",
-    "converged",
-];
-
 /// A shell record's sample for the estimate: its energies and resolution (`shells`,
 /// `shell_safety`: the run's own, after any refinement).
 fn sample(rec: &Record, which: &str) -> Result<Sample, String> {
