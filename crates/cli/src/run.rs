@@ -237,6 +237,15 @@ fn identity(file: &Path) -> String {
 }
 
 /// `resolved.toml`: the run with its defaults, provenance and every point's key and inputs.
+/// The comment that opens `resolved.toml`: what it is, and the units a reader cannot guess.
+const RESOLVED_HEADER: &str = "\
+# Written by deltac: the run file with every default made explicit, and its points.
+# Units: masses in M_sun/h, lengths in Mpc/h, k in h/Mpc. shells.inner_radius is the
+# reflecting sphere r_in as a fraction of X_c, the outer shell's radius when the centre
+# collapses (App. C; the README's [shells] table); the safety factors are dimensionless.
+
+";
+
 fn resolved_text(
     loaded: &Loaded,
     dir: &Path,
@@ -257,7 +266,8 @@ fn resolved_text(
         file: Some(file),
     });
     run.points = None;
-    let mut text = toml::to_string(&run).map_err(|e| CliError::output(&path, e))?;
+    let mut text = String::from(RESOLVED_HEADER);
+    text += &toml::to_string(&run).map_err(|e| CliError::output(&path, e))?;
     // the points, one table each, written as they are resolved (never all held at once)
     for j in 0..plan.len() {
         let p = plan.planned(j)?;

@@ -149,8 +149,10 @@ impl BlockSystem {
     }
 
     /// True once the clock sits exactly on the end time.
+    /// A NaN clock (a step maximum that became NaN) also ends the run, which `simulate` then
+    /// reports as [`crate::ShellError::NonFinite`], rather than a loop that never ends.
     pub(crate) fn finished(&self) -> bool {
-        self.time >= self.end_time
+        self.time >= self.end_time || self.time.is_nan()
     }
 
     /// Σ_i τ_min/τ_i / N of the last base step (see [`global_step_work`]).
@@ -856,6 +858,26 @@ mod tests {
             system.block_step();
         }
         (system.view().energies.total() - start).abs() / start.abs()
+    }
+
+    /// A clock that became NaN ends both schemes' loops (`time >= end_time` alone never
+    /// would); `simulate` then reports the non-finite energies.
+    #[test]
+    fn a_nan_clock_ends_the_run() {
+        let cosmo = Cosmology::with_densities(0.27, 0.73).expect("ΛCDM");
+        let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
+        let profile = PowerLaw::new(1.0, 3.0).expect("profile");
+        let config = ShellConfig {
+            start: StartRule::Paper,
+            ..ShellConfig::with_resolution(100, 1e-2)
+        };
+        let mut global = ShellIntegrator::new(&cosmo, &profile, seed, &config)
+            .expect("start")
+            .into_system();
+        assert!(!global.finished());
+        global.time = f64::NAN;
+        assert!(global.finished());
+        assert!(BlockSystem::from_system(global).finished());
     }
 
     proptest::proptest! {

@@ -88,6 +88,20 @@ pub enum ShellError {
         /// The profile's value there.
         shape: f64,
     },
+    /// The integration produced non-finite turn-around energies (a step criterion that
+    /// became NaN, say, which also ends the run rather than a loop that never reaches the
+    /// end time): reported instead of returned.
+    #[error(
+        "the shell integration became non-finite after {steps} steps (U_ta = {potential}, K_ta = {kinetic})"
+    )]
+    NonFinite {
+        /// Steps taken.
+        steps: u64,
+        /// 𝒰_ta computed from the final state.
+        potential: f64,
+        /// 𝒦_ta computed from the final state.
+        kinetic: f64,
+    },
     /// An error of the cosmology crate (a shell that never turns around, a failed root).
     #[error(transparent)]
     Cosmo(#[from] cosmo::CosmoError),

@@ -159,8 +159,21 @@ pub fn simulate(
         recorder: &mut recorder,
     });
     let sums = softened_sums(&outcome.radius, &outcome.velocity, config.softening);
+    let energies = turnaround_energies(sums, n, om, &start);
+    let finite = [
+        energies.potential,
+        energies.kinetic,
+        energies.lambda_potential,
+    ];
+    if !finite.iter().all(|e| e.is_finite()) {
+        return Err(ShellError::NonFinite {
+            steps: outcome.steps,
+            potential: energies.potential,
+            kinetic: energies.kinetic,
+        });
+    }
     Ok(ShellRun {
-        energies: turnaround_energies(sums, n, om, &start),
+        energies,
         start,
         steps: outcome.steps,
         shell_steps: outcome.shell_steps,

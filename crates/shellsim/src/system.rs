@@ -68,8 +68,10 @@ impl ShellSystem {
     }
 
     /// True once the clock sits exactly on the end time.
+    /// A NaN clock (a step maximum that became NaN) also ends the run, which `simulate` then
+    /// reports as [`crate::ShellError::NonFinite`], rather than a loop that never ends.
     pub(crate) fn finished(&self) -> bool {
-        self.time >= self.end_time
+        self.time >= self.end_time || self.time.is_nan()
     }
 
     /// Advances one global step; the last one lands exactly on the end time.
