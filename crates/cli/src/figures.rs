@@ -424,14 +424,18 @@ mod tests {
             ),
             rec(2.0, &[("delta_c", Some(110.0)), ("delta_c_error", None)]),
         ];
-        let with_ratio: Vec<Record> = records
-            .iter()
-            .map(|r| {
-                let mut r = r.clone();
-                r.set("radius_ratio", Scalar::num(0.5));
-                r
-            })
-            .collect();
+        // the same records with one more column
+        let with = |column: &str, value: f64| -> Vec<Record> {
+            records
+                .iter()
+                .map(|r| {
+                    let mut r = r.clone();
+                    r.set(column, Scalar::num(value));
+                    r
+                })
+                .collect()
+        };
+        let with_ratio = with("radius_ratio", 0.5);
         let want = Some(vec![Some(2.0), None, Some(3.0)]);
         // figure = "delta-c": the Δ_c panel has bars, the radius panel (no error column) none
         let figs = panels(&beta_run("top_hat = false"), &with_ratio, &[])
@@ -445,14 +449,7 @@ mod tests {
         let figs = panels(&loaded, &records, &[]).unwrap().unwrap();
         assert_eq!(figs[0].series[0].errors, want);
         // figure = "bands": the mean's errors
-        let bands: Vec<Record> = records
-            .iter()
-            .map(|r| {
-                let mut r = r.clone();
-                r.set("delta_c_sigma", Scalar::num(1.0));
-                r
-            })
-            .collect();
+        let bands = with("delta_c_sigma", 1.0);
         let loaded =
             beta_run("figure = \"bands\"\npanels = [[\"beta\", \"delta_c\", \"delta_c_sigma\"]]");
         let p = bands_panel(

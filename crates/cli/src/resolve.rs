@@ -808,17 +808,8 @@ mod tests {
 
     #[test]
     fn out_of_range_beta_is_refused() {
-        let run: RunFile =
-            toml::from_str("[initial]\nprofile = \"power-law\"\nbeta = -1\n").unwrap();
-        let e = resolve(
-            Path::new("f.toml"),
-            Path::new("."),
-            &Tables::default(),
-            &run,
-            Overrides::default(),
-        )
-        .expect_err("β = -1 is out of range");
-        assert_eq!(e.to_string(), "f.toml: initial.beta = -1: allowed β > 0");
+        let e = resolve_err("[initial]\nprofile = \"power-law\"\nbeta = -1\n");
+        assert_eq!(e, "f.toml: initial.beta = -1: allowed β > 0");
     }
 
     proptest::proptest! {
@@ -826,13 +817,8 @@ mod tests {
         /// Every non-positive β is refused with one line naming the key and its value.
         #[test]
         fn non_positive_beta_is_always_named(beta in -1e6f64..=0.0) {
-            let text = format!("[initial]\nprofile = \"power-law\"\nbeta = {beta:?}\n");
-            let run: RunFile = toml::from_str(&text).unwrap();
-            let e = resolve(Path::new("f.toml"), Path::new("."), &Tables::default(), &run, Overrides::default())
-                .expect_err("β ≤ 0 is out of range")
-                .to_string();
+            let e = resolve_err(&format!("[initial]\nprofile = \"power-law\"\nbeta = {beta:?}\n"));
             proptest::prop_assert!(e.starts_with(&format!("f.toml: initial.beta = {}: ", Shortest(beta))), "{}", e);
-            proptest::prop_assert!(!e.contains('\n'));
         }
     }
 

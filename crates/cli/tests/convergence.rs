@@ -8,11 +8,13 @@ mod common;
 
 use common::{deltac, num, read_csv, scratch};
 use std::collections::HashMap;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 type Row = HashMap<String, String>;
 
-fn run(dir: &Path, name: &str, text: &str, flags: &[&str]) -> (Vec<Row>, String) {
+/// Writes `text` as run file `name` in `dir` and runs it quietly into `dir/name` with
+/// `flags`: its output and its output directory.
+fn launch(dir: &Path, name: &str, text: &str, flags: &[&str]) -> (std::process::Output, PathBuf) {
     let file = dir.join(format!("{name}.toml"));
     std::fs::write(&file, text).unwrap();
     let out = dir.join(name);
@@ -22,28 +24,21 @@ fn run(dir: &Path, name: &str, text: &str, flags: &[&str]) -> (Vec<Row>, String)
         "--out",
         out.to_str().unwrap(),
         "--quiet",
-        "--no-plots",
     ];
     args.extend_from_slice(flags);
-    let o = deltac(&args);
+    (deltac(&args), out)
+}
+
+fn run(dir: &Path, name: &str, text: &str, flags: &[&str]) -> (Vec<Row>, String) {
+    let flags = [&["--no-plots"], flags].concat();
+    let (o, out) = launch(dir, name, text, &flags);
     let msg = String::from_utf8(o.stderr).unwrap();
     assert!(o.status.success(), "{name}: {msg}");
     (read_csv(&out.join("results.csv")), msg)
 }
 
 fn fails(dir: &Path, name: &str, text: &str, flags: &[&str]) -> String {
-    let file = dir.join(format!("{name}.toml"));
-    std::fs::write(&file, text).unwrap();
-    let out = dir.join(name);
-    let mut args = vec![
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--quiet",
-    ];
-    args.extend_from_slice(flags);
-    let o = deltac(&args);
+    let (o, out) = launch(dir, name, text, flags);
     assert!(!o.status.success(), "{name} must fail");
     assert!(!out.join("results.csv").exists(), "{name}: results written");
     String::from_utf8(o.stderr).unwrap()

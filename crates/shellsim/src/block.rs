@@ -840,18 +840,25 @@ mod tests {
     use cosmo::Cosmology;
     use profiles::PowerLaw;
 
-    /// |ΔE/E| of block steps only, central ratio 3 from t₀ (N = 10³, c = 10⁻³), with lazy
-    /// drifts below `split_gap` levels under the finest (`None`: the chosen gap).
-    fn crossing_energy_error(split_gap: Option<u8>) -> f64 {
+    /// The crossing case (β = 1, central ratio 3, ΛCDM 0.27/0.73, z_c = 0) at the paper's
+    /// t₀ with `n` shells and safety `c`, before its first step.
+    fn crossing_system(n: usize, c: f64) -> ShellSystem {
         let cosmo = Cosmology::with_densities(0.27, 0.73).expect("ΛCDM");
         let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
         let profile = PowerLaw::new(1.0, 3.0).expect("profile");
         let config = ShellConfig {
             start: StartRule::Paper,
-            ..ShellConfig::with_resolution(1000, 1e-3)
+            ..ShellConfig::with_resolution(n, c)
         };
-        let integrator = ShellIntegrator::new(&cosmo, &profile, seed, &config).expect("start");
-        let mut system = BlockSystem::from_system(integrator.into_system());
+        ShellIntegrator::new(&cosmo, &profile, seed, &config)
+            .expect("start")
+            .into_system()
+    }
+
+    /// |ΔE/E| of block steps only, central ratio 3 from t₀ (N = 10³, c = 10⁻³), with lazy
+    /// drifts below `split_gap` levels under the finest (`None`: the chosen gap).
+    fn crossing_energy_error(split_gap: Option<u8>) -> f64 {
+        let mut system = BlockSystem::from_system(crossing_system(1000, 1e-3));
         system.split_gap = split_gap;
         let start = system.view().energies.total();
         while !system.finished() {
@@ -864,16 +871,7 @@ mod tests {
     /// would); `simulate` then reports the non-finite energies.
     #[test]
     fn a_nan_clock_ends_the_run() {
-        let cosmo = Cosmology::with_densities(0.27, 0.73).expect("ΛCDM");
-        let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
-        let profile = PowerLaw::new(1.0, 3.0).expect("profile");
-        let config = ShellConfig {
-            start: StartRule::Paper,
-            ..ShellConfig::with_resolution(100, 1e-2)
-        };
-        let mut global = ShellIntegrator::new(&cosmo, &profile, seed, &config)
-            .expect("start")
-            .into_system();
+        let mut global = crossing_system(100, 1e-2);
         assert!(!global.finished());
         global.time = f64::NAN;
         assert!(global.finished());
