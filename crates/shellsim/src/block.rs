@@ -476,8 +476,12 @@ impl BlockSystem {
                         mask &= mask - 1;
                         let old = chunk[i];
                         (v[i], chunk[i]) = kick.shell(first + i as i32, r[i], v[i], old);
-                        census[old as usize] -= 1;
-                        census[chunk[i] as usize] += 1;
+                        // Most kicks keep their level: skipping the census there keeps
+                        // successive kicks from waiting on each other's stores to it.
+                        if chunk[i] != old {
+                            census[old as usize] -= 1;
+                            census[chunk[i] as usize] += 1;
+                        }
                     }
                 }
             }
