@@ -5,6 +5,7 @@ use pyo3::prelude::*;
 use rayon::prelude::*;
 
 use cosmo::{Cosmology, CosmologyParams};
+use deltac::Shortest;
 use virial::Overdensity;
 
 use crate::errors::{Failure, Messages};
@@ -41,10 +42,13 @@ pub(crate) fn growth(py: Python<'_>, params: Params, z: Vec<f64>) -> PyResult<Ve
     let c = cosmology(params).map_err(|e| e.to_py(Messages::Python))?;
     map_all(py, z, move |_, z| {
         if !(z.is_finite() && z > -1.0) {
-            return Err(Failure::Value(format!("z = {z}: allowed −1 < z < ∞")));
+            return Err(Failure::Value(format!(
+                "z = {}: allowed −1 < z < ∞",
+                Shortest(z)
+            )));
         }
         c.growth(1.0 / (1.0 + z))
-            .map_err(|e| Failure::Value(format!("growth (z = {z}): {e}")))
+            .map_err(|e| Failure::Value(format!("growth (z = {}): {e}", Shortest(z))))
     })
 }
 
@@ -61,7 +65,10 @@ pub(crate) fn watson_rescaling(
     let c = cosmology(params).map_err(|e| e.to_py(Messages::Python))?;
     map_all(py, z, move |i, z| {
         if !(z.is_finite() && z > -1.0) {
-            return Err(Failure::Value(format!("z = {z}: allowed −1 < z < ∞")));
+            return Err(Failure::Value(format!(
+                "z = {}: allowed −1 < z < ∞",
+                Shortest(z)
+            )));
         }
         let d = if mean {
             Overdensity::Mean(delta[i])

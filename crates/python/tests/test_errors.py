@@ -78,6 +78,8 @@ VALUE_ERRORS = [
      "analytic collapse (initial.central_ratio = 3, limit 1.479"),
     # helpers
     (lambda: deltac.growth(W, -1.0), "z = -1: allowed −1 < z < ∞"),
+    # a huge value is echoed in its shortest form, as the CLI echoes it, not in 301 digits
+    (lambda: deltac.growth(W, -1e300), "z = -1e300: allowed −1 < z < ∞"),
     (lambda: deltac.watson_rescaling(W, -5.0, 1.0, 0.0), "delta"),
     (lambda: deltac.watson_rescaling(W, 200.0, 0.0, 0.0), "sigma"),
     (lambda: deltac.top_hat_delta_c(W, -0.5), "collapse.z_c = -0.5: allowed z_c ≥ 0"),
