@@ -3,11 +3,13 @@
 //! error columns computed from the three records.
 //!
 //! With `convergence = "estimate"` every point that may run the shell code has two companion
-//! points, at ⌊N/2⌋ shells and at twice every safety factor (`shellsim::companion_configs`),
-//! each its own keyed point file (so resumable and shared with any point of the same
-//! settings). When the results are assembled, the point's record gets a Richardson estimate
-//! from the three (`shellsim::ConvergenceEstimate`: first order in 1/N, second in the safety
-//! factor): for Δ_c its signed error from each resolution, its total absolute error and the
+//! points, both at ⌊N/2⌋ shells, one at the point's safety factors and one at twice every
+//! safety factor (`shellsim::companion_configs`), each its own keyed point file (so resumable
+//! and shared with any point of the same settings). When the results are assembled, the
+//! point's record gets a Richardson estimate from the three (`shellsim::ConvergenceEstimate`:
+//! first order in 1/N from the point and the first companion, second in the safety factor
+//! from the two companions): for Δ_c its signed error from each resolution, its total
+//! absolute error and the
 //! extrapolated value, the total error of R_vir/R_ta, Δ_c/Ω_m and the turn-around energies,
 //! and `converged` against `tolerance`. After shell crossing 𝒰_ta and 𝒦_ta each carry a
 //! chaotic part no Richardson step captures; their difference, which fixes Δ_c, converges at
@@ -41,9 +43,9 @@ pub fn has_companions(point: &Point) -> bool {
         && point.shells.is_some()
 }
 
-/// The companion points of `point` (see the module documentation): with ⌊N/2⌋ shells and
-/// with every safety factor doubled, themselves without companions. `None` where the point
-/// has none.
+/// The companion points of `point` (see the module documentation): with ⌊N/2⌋ shells, and
+/// with ⌊N/2⌋ shells and every safety factor doubled, themselves without companions. `None`
+/// where the point has none.
 pub fn companions(point: &Point) -> Option<[Point; 2]> {
     if !has_companions(point) {
         return None;
@@ -167,11 +169,11 @@ mod tests {
     #[test]
     fn estimate_columns_recover_a_known_error_model() {
         // Δ_c = 100 + 1000/N + 10⁵ c² (first order in 1/N, second in c): runs at
-        // (1000, 10⁻³), (500, 10⁻³), (1000, 2·10⁻³) give E_N = 1, E_c = 0.1, Δ∞ = 100.
+        // (1000, 10⁻³), (500, 10⁻³), (500, 2·10⁻³) give E_N = 1, E_c = 0.1, Δ∞ = 100.
         let q = |n: f64, c: f64| 100.0 + 1000.0 / n + 1e5 * c * c;
         let mut rec = shell_record(1000, 1e-3, q(1000.0, 1e-3));
         let fewer = shell_record(500, 1e-3, q(500.0, 1e-3));
-        let larger = shell_record(1000, 2e-3, q(1000.0, 2e-3));
+        let larger = shell_record(500, 2e-3, q(500.0, 2e-3));
         add_estimate(&mut rec, &fewer, &larger, 1e-3).unwrap();
         let close = |c: &str, want: f64| {
             let got = rec.num(c).unwrap();
@@ -195,11 +197,11 @@ mod tests {
         let mut rec = shell_record(1000, 1e-3, 100.0);
         let mut fewer = shell_record(500, 1e-3, 100.0);
         fewer.set("method", Scalar::text("analytic"));
-        let larger = shell_record(1000, 2e-3, 100.0);
+        let larger = shell_record(500, 2e-3, 100.0);
         let e = add_estimate(&mut rec, &fewer, &larger, 1e-3).unwrap_err();
         assert!(e.contains("fewer-shells companion"), "{e}");
         // a companion with the wrong resolution is refused by shellsim's combination
         let e = add_estimate(&mut rec, &larger, &larger, 1e-3).unwrap_err();
-        assert!(e.contains("fewer_shells.count"), "{e}");
+        assert!(e.contains("fewer_shells.safety"), "{e}");
     }
 }

@@ -161,7 +161,7 @@ fn companions_are_shared_between_points_and_policies() {
             .all(|r| r["method"] == "analytic" || r["convergence"] == "off")
     );
     // `estimate` in the same directory reuses both points and runs only the companions:
-    // (100, 10⁻²) and (200, 2·10⁻²) for N = 200; for N = 400 (400, 2·10⁻²) and (200, 10⁻²),
+    // (100, 10⁻²) and (100, 2·10⁻²) for N = 200; for N = 400 (200, 2·10⁻²) and (200, 10⁻²),
     // which is the point N = 200 itself.
     let (rows, msg) = run(&dir, "share", &text("estimate"), &[]);
     assert!(

@@ -33,7 +33,8 @@ fn energies(potential: f64, kinetic: f64, lambda_potential: f64) -> TurnaroundEn
 #[test]
 fn combine_recovers_a_known_error_model() {
     // Q(N, c) = Q∞ + a/N + b c² for each energy (the model of the module doc): the
-    // combination must return Q∞ and the two terms exactly, also for an odd N (N' = ⌊N/2⌋).
+    // combination must return Q∞ and the two terms exactly, also for an odd N (N' = ⌊N/2⌋),
+    // the step term measured at N' (the companions of `companion_configs`).
     let truth = [2.5, 1.1, 0.43];
     let a = [3.0, -2.0, 1.0];
     let b = [40.0, 15.0, -7.0];
@@ -50,7 +51,7 @@ fn combine_recovers_a_known_error_model() {
     let est = ConvergenceEstimate::combine(
         sample(n, c),
         sample(n / 2, c),
-        sample(n, 2.0 * c),
+        sample(n / 2, 2.0 * c),
         Orders::default(),
     )
     .expect("estimate");
@@ -90,21 +91,26 @@ fn mismatched_companions_are_named_errors() {
     let o = Orders::default();
     let combine = ConvergenceEstimate::combine;
     assert_eq!(
-        name_of(combine(s(100, 0.01), s(100, 0.01), s(100, 0.02), o)),
+        name_of(combine(s(100, 0.01), s(100, 0.01), s(50, 0.02), o)),
         "fewer_shells.count"
     );
     assert_eq!(
-        name_of(combine(s(100, 0.01), s(50, 0.02), s(100, 0.02), o)),
+        name_of(combine(s(100, 0.01), s(50, 0.02), s(50, 0.02), o)),
         "fewer_shells.safety"
     );
+    // the step companion has the fewer-shells companion's count, not the run's
     assert_eq!(
-        name_of(combine(s(100, 0.01), s(50, 0.01), s(100, 0.01), o)),
+        name_of(combine(s(100, 0.01), s(50, 0.01), s(100, 0.02), o)),
+        "larger_step.count"
+    );
+    assert_eq!(
+        name_of(combine(s(100, 0.01), s(50, 0.01), s(50, 0.01), o)),
         "larger_step.safety"
     );
     let mut nan = s(50, 0.01);
     nan.energies.kinetic = f64::NAN;
     assert_eq!(
-        name_of(combine(s(100, 0.01), nan, s(100, 0.02), o)),
+        name_of(combine(s(100, 0.01), nan, s(50, 0.02), o)),
         "fewer_shells.energies"
     );
     let config = ShellConfig::with_resolution(3, 1e-2);
@@ -112,6 +118,13 @@ fn mismatched_companions_are_named_errors() {
         companion_configs(&config),
         Err(ShellError::InvalidConfig { name: "count", .. })
     ));
+    // and `companion_configs` makes what `combine` accepts, for an odd N too
+    let [shells, step] = companion_configs(&ShellConfig::with_resolution(101, 1e-2)).unwrap();
+    assert_eq!((shells.count, shells.safety_dyn), (50, 1e-2));
+    assert_eq!(
+        (step.count, step.safety_dyn, step.safety_a),
+        (50, 2e-2, 2e-2)
+    );
 }
 
 /// Central ratio 1.479 (β = 1, below the no-crossing limit 1.4795 at z_c = 0) from
