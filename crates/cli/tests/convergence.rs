@@ -112,7 +112,7 @@ fn estimates_predict_a_finer_run_after_crossings() {
     // Central ratio 3 (the paper's crossing run, App. C): shells cross from the start, 𝒰_ta
     // and 𝒦_ta scatter by percents, their difference (which fixes Δ_c) converges. The
     // estimate of the run at (1600, 10⁻³) against the run at 4× both resolutions (6400,
-    // 2.5·10⁻⁴): measured 0.0697 against a change of 0.0635 (β = 1) and 0.1255 against 0.0835
+    // 2.5·10⁻⁴): measured 0.0659 against a change of 0.0635 (β = 1) and 0.1408 against 0.0835
     // (β = 2), i.e. the estimate brackets the change and is within 2× of it.
     let dir = scratch("conv-crossing");
     let text = "[cosmology]\npreset = \"wmap7\"\n[collapse]\nmethod = \"shells\"\n\
