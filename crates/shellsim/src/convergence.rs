@@ -16,8 +16,8 @@
 //! ```
 //!
 //! Against the step error measured at N itself, (Q(N, c') − Q(N, c))/((c'/c)^q − 1): the
-//! same within 0.1 % for each energy where no shell crosses (N = 10³, 10⁴, 10⁵ at c = 10⁻²,
-//! N = 10³, 10⁴ at 10⁻³, N = 10³ at 10⁻⁴). After crossings E_c of Δ_c is mostly the chaotic
+//! same within 0.1 % for each energy on the tests' no-crossing case (central ratio 1.479 from
+//! a = 10⁻³; N = 10³, 10⁴, 10⁵ at c = 10⁻², N = 10³, 10⁴ at 10⁻³, N = 10³ at 10⁻⁴). After crossings E_c of Δ_c is mostly the chaotic
 //! part (next paragraph): on the 30 peak points of fig:results_realistic at the paper's (10⁴, 10⁻⁴) it
 //! is ≤ 0.1 |E_N| at either count but of opposite sign at N/2 and N for 10 of them, so
 //! |E_N| + |E_c| moved by −0.6 % … +7 % (median +0.1 %), while the step companions' cost fell
