@@ -1,5 +1,7 @@
 //! A cheap estimate of what a run will cost ([`expected_cost`]), so that a sweep can start
-//! its costliest points first.
+//! its costliest points first and refuse runs above a cost cap.
+//!
+//! # Global steps ([`StepScheme::Global`])
 //!
 //! A fit to measured runs with global steps (ΛCDM 0.27/0.73, z_c = 0, β = 1 power laws of
 //! central ratio 1.1–20 and WMAP7 BBKS peaks of 10⁹–10¹⁵ M_⊙/h, N = 10³–10⁴, c = 10⁻⁴–10⁻³):
@@ -15,46 +17,190 @@
 //!   z_c = 0 no-crossing limit 1.479 (within 15 % for ratios 3–20; independent of c);
 //! - seconds ≈ 1.1 ns per shell-step + 40 ns per crossing on the 2-core development machine
 //!   (the paper's run: 3.35·10⁹ shell-steps and 2.3·10⁷ crossings in 4.6 s).
+//!
+//! # Block steps ([`StepScheme::Block`]) from the paper's t₀
+//!
+//! The central ratio alone does not tell a peak from a power law: at the same ratio a BBKS
+//! peak crosses 20–30× less often and takes 2–3× fewer events, because only its core
+//! collapses before turn-around. The fit therefore also uses the *crossing fraction* f
+//! ([`CostProfile::crossing_fraction`]): the fraction of the (equal-mass) shells whose
+//! δ̄_i(x)/δ̄_i(R_i) exceeds the no-crossing limit, i.e. that fall through the centre before
+//! the outer turn-around (x_f³ with δ̄_i(x_f)/δ̄_i(R_i) = the limit; 0.06–0.45 for the
+//! peaks below, 0.14–0.93 for power laws of ratio 2–20). Fitted to 180 runs of
+//! fig_results_realistic's grid (WMAP7 BBKS peaks (M, M_f) = (10¹⁵, 10¹⁰) … (10⁹, 10³) M_⊙/h,
+//! z_c = 0–10, central ratio 3.2–27.5, N ∈ {5·10³, 10⁴}, c ∈ {10⁻⁴, 2·10⁻⁴}, measured on the
+//! idle 2-core machine, two runs at a time) and 19 power-law runs (ΛCDM 0.27/0.73, z_c = 0,
+//! β = 1, ratio 2–20, N = 10³–4·10³, c = 10⁻³–10⁻⁴, one thread, user seconds):
+//!
+//! - events (the steps of the finest occupied level): c·steps = 34 (ratio − 1)^{0.95}
+//!   f^{0.46} (1 − f)^{−0.28}, within 0.86–1.15× on the peaks and 0.81–1.15× on the power
+//!   laws (N changes them by < 10 % from 10³ to 10⁴); (r̃_in/0.01)^{−s} as above (measured
+//!   for block steps: s = 1.05 at ratio 3, 1.21 at ratio 10, r̃_in 0.01 → 0.003);
+//! - crossings = κ N² with κ = 1.08 f² (1 − f)^{−0.62}, within 0.94–1.09× on the peaks,
+//!   0.78–1.33× on the power laws (independent of c);
+//! - seconds = 0.45 µs per event + 0.19 ns per shell and event + 53 ns per crossing: an
+//!   event steps only the fast shells (power laws: 8–9 % of N), so its cost grows more slowly
+//!   than N (the measured counts give 0.52–1.63× of the measured seconds on single peak runs,
+//!   whose timings scatter with the runs beside them, 0.68–1.37× on the power laws; the
+//!   whole figure's 180 runs to 1.13×, 571 s against 505 s).
+//!
+//! Estimated from the fit's own counts, a single run is within a factor 1.7 and a sweep's
+//! total within 15 % of the measurements above; the 10¹⁵ M_⊙/h points come out costliest.
+//!
+//! Block steps from an early start without crossings never leave the global step (the kicks
+//! never fall below the switch threshold: c·steps 290–298 for ratios 1.1–1.45 at N = 10³,
+//! c = 10⁻³, the early global fit gives 280–297), so they get the global estimate; with
+//! crossings from an early start (only by [`StartRule::ScaleFactor`], deltac starts those at
+//! t₀) the events are 1.4–1.8× the global fit's steps (ratios 3 and 10), not fitted.
+//!
+//! [`StartRule::ScaleFactor`]: crate::StartRule::ScaleFactor
 
-use crate::{ShellConfig, StartKind};
+use profiles::InitialProfile;
+
+use crate::{ShellConfig, StartKind, StepScheme};
 
 /// The exponent s of the steps' dependence (r̃_in/0.01)^{−s} on the inner sphere: measured
 /// on the paper's run (central ratio 3, N = 10⁴, c = 10⁻⁴), 3.30·10⁵, 1.07·10⁶ and 3.53·10⁶
 /// steps at r̃_in = 0.01, 0.003 and 0.001 (×3.25 and ×3.29 per factor 3.33).
 pub const SPHERE_EXPONENT: f64 = 1.0;
 
+/// What the estimate needs to know of the initial profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CostProfile {
+    /// Central ratio δ̄_i(0)/δ̄_i(R_i).
+    pub central_ratio: f64,
+    /// Crossing fraction f = x_f³ ∈ [0, 1], x_f where δ̄_i(x_f)/δ̄_i(R_i) equals the
+    /// no-crossing limit of the central ratio (0 below it): the fraction of the equal-mass
+    /// shells that fall through the centre before the outer turn-around.
+    pub crossing_fraction: f64,
+}
+
+impl CostProfile {
+    /// The central ratio and crossing fraction of `profile` against the no-crossing limit
+    /// `limit` of the central ratio (`collapse::max_central_ratio` at z_c).
+    pub fn of(profile: &dyn InitialProfile, limit: f64) -> CostProfile {
+        let central_ratio = profile.central_ratio();
+        // the shape is non-increasing: bisect x_f on [0, 1] (2⁻⁴⁰ is far below the fit's
+        // accuracy)
+        let (mut inside, mut outside) = (0.0_f64, 1.0_f64);
+        if central_ratio <= limit {
+            outside = 0.0;
+        } else if profile.shape(1.0) > limit {
+            inside = 1.0;
+        }
+        while outside - inside > 1e-12 {
+            let x = 0.5 * (inside + outside);
+            if profile.shape(x) > limit {
+                inside = x;
+            } else {
+                outside = x;
+            }
+        }
+        CostProfile {
+            central_ratio,
+            crossing_fraction: inside.powi(3),
+        }
+    }
+}
+
 /// The expected cost of one run ([`expected_cost`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CostEstimate {
-    /// Global steps.
+    /// Steps: global steps, or block-step events.
     pub steps: f64,
-    /// Shell-steps, N per step.
+    /// Shell-steps, N per step (with block steps N per event, an upper bound of the shells
+    /// an event steps).
     pub shell_steps: f64,
     /// Pairwise shell crossings.
     pub crossings: f64,
-    /// Wall seconds of one core, from the two counts.
+    /// CPU seconds of one core of the 2-core development machine, from the counts.
     pub seconds: f64,
 }
 
-/// The expected cost of a run with `config` of a profile of central ratio δ̄_i(0)/δ̄_i(R_i)
-/// started by `start` (the paper's t₀ when the profile crosses before turn-around, an early
-/// start otherwise): see the module documentation for the fit and its accuracy. Only the
-/// order of magnitude and the ranking are meant.
-pub fn expected_cost(config: &ShellConfig, central_ratio: f64, start: StartKind) -> CostEstimate {
-    let excess = (central_ratio - 1.0).max(0.0);
+/// The expected cost of a run with `config` (its [`ShellConfig::steps`] scheme) of a
+/// profile described by `profile`, started by `start` (the paper's t₀ when the profile
+/// crosses before turn-around, an early start otherwise): see the module documentation for
+/// the fits and their accuracy. Meant for the order of magnitude and the ranking.
+pub fn expected_cost(config: &ShellConfig, profile: &CostProfile, start: StartKind) -> CostEstimate {
+    let sphere = (config.inner_radius / 0.01).powf(-SPHERE_EXPONENT);
+    let n = config.count as f64;
+    let ratio = profile.central_ratio;
+    if config.steps == StepScheme::Block && start == StartKind::Bounce {
+        let f = profile.crossing_fraction.clamp(0.0, 1.0 - 1e-9);
+        let per_safety = 34.0 * (ratio - 1.0).max(0.0).powf(0.95) * f.powf(0.46)
+            / (1.0 - f).powf(0.28);
+        let steps = per_safety * sphere / config.safety_dyn;
+        let crossings = 1.08 * f * f / (1.0 - f).powf(0.62) * n * n;
+        return CostEstimate {
+            steps,
+            shell_steps: steps * n,
+            crossings,
+            seconds: 4.5e-7 * steps + 1.9e-10 * n * steps + 5.3e-8 * crossings,
+        };
+    }
+    let excess = (ratio - 1.0).max(0.0);
     let per_safety = match start {
         StartKind::Bounce => 10.7 * excess.powf(1.5),
-        StartKind::Early => 299.0 * (central_ratio / 1.479).max(1.0).powf(0.93),
+        StartKind::Early => 299.0 * (ratio / 1.479).max(1.0).powf(0.93),
     };
-    let sphere = (config.inner_radius / 0.01).powf(-SPHERE_EXPONENT);
     let steps = per_safety * sphere / config.safety_dyn;
-    let n = config.count as f64;
     let shell_steps = steps * n;
-    let crossings = 0.133 * (central_ratio - 1.479).max(0.0).powf(1.31) * n * n;
+    let crossings = 0.133 * (ratio - 1.479).max(0.0).powf(1.31) * n * n;
     CostEstimate {
         steps,
         shell_steps,
         crossings,
         seconds: 1.1e-9 * shell_steps + 4e-8 * crossings,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// fig_results_realistic's 10¹⁵ M_⊙/h peak (M_f = 10¹⁰ M_⊙/h, WMAP7, CAMB spectrum) at
+    /// z_c = 0 and the paper's resolution with block steps: central ratio 27.532 and crossing
+    /// fraction 0.4484 (x_f = 0.7654 against the limit 1.4803), measured on the idle
+    /// development machine at 6 539 140 events, 32 083 039 crossings and 12.6–15.8 s of CPU
+    /// (notes/baseline, one.toml).
+    #[test]
+    fn block_fit_matches_the_paper_resolution_run_of_a_massive_peak() {
+        let config = ShellConfig {
+            steps: StepScheme::Block,
+            ..ShellConfig::with_resolution(10_000, 1e-4)
+        };
+        let profile = CostProfile {
+            central_ratio: 27.532,
+            crossing_fraction: 0.4484,
+        };
+        let cost = expected_cost(&config, &profile, StartKind::Bounce);
+        // the stated accuracies on the peaks: events 0.86–1.15×, crossings 0.94–1.09×
+        let events = cost.steps / 6_539_140.0;
+        assert!((0.86..1.15).contains(&events), "{cost:?}");
+        let crossings = cost.crossings / 32_083_039.0;
+        assert!((0.94..1.09).contains(&crossings), "{cost:?}");
+        // a single run within a factor 1.7 of its CPU time
+        assert!(
+            (12.6 / 1.7..15.8 * 1.7).contains(&cost.seconds),
+            "{cost:?}"
+        );
+        // the global fit for the same run: c·steps 10.7 (ratio − 1)^1.5 = 1462 per 10⁻⁴
+        let global = expected_cost(
+            &ShellConfig::with_resolution(10_000, 1e-4),
+            &profile,
+            StartKind::Bounce,
+        );
+        assert!((global.steps / 1.462e7 - 1.0).abs() < 1e-3, "{global:?}");
+    }
+
+    #[test]
+    fn crossing_fraction_of_a_power_law_is_where_its_shape_meets_the_limit() {
+        // β = 1: δ̄_i(x)/δ̄_i(R_i) = C − (C − 1) x, so x_f = (C − limit)/(C − 1)
+        let profile = profiles::PowerLaw::new(1.0, 3.0).unwrap();
+        let f = CostProfile::of(&profile, 1.5).crossing_fraction;
+        assert!((f - 0.75_f64.powi(3)).abs() < 1e-9, "{f}");
+        // below the limit nothing crosses
+        let below = profiles::PowerLaw::new(1.0, 1.3).unwrap();
+        assert_eq!(CostProfile::of(&below, 1.5).crossing_fraction, 0.0);
     }
 }

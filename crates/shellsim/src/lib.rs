@@ -43,7 +43,7 @@ pub use convergence::{
     ConvergenceEstimate, Estimate, EstimatedRun, Orders, RefineOptions, RefineStop, Refined,
     Refinement, Resolution, Sample, companion_configs, refine, refine_with, simulate_with_estimate,
 };
-pub use cost::{CostEstimate, SPHERE_EXPONENT, expected_cost};
+pub use cost::{CostEstimate, CostProfile, SPHERE_EXPONENT, expected_cost};
 pub use error::ShellError;
 pub use initial::{StartKind, StartState};
 pub use profiles::TurnaroundEnergies;
