@@ -135,10 +135,10 @@ pub struct Reproduce<'a> {
 /// write `out/index.html`. Failing runs are listed in the index; the command then fails.
 /// Without `resume`, each run's earlier point files are removed first (never by a shard,
 /// whose directory other shards share). With `paper`, the shell-code run files run at the
-/// paper's resolution (an estimate of the time is printed first; the cost cap applies only
-/// where `opts.max_cost` is set); every shell-code figure's
-/// title says at which resolution it was made. `shells` says whether the shell-code run files
-/// run whole, as one shard, or are collected from their shards.
+/// paper's resolution (an estimate of the time is printed first and checked against the
+/// cost cap, once for all of them); every shell-code figure's title says at which
+/// resolution it was made. `shells` says whether the shell-code run files run whole, as
+/// one shard, or are collected from their shards.
 pub fn reproduce(
     runs: &Path,
     out: &Path,
@@ -160,19 +160,9 @@ pub fn reproduce(
                 .to_string(),
         });
     }
-    // the paper's resolution is asked for by name: its estimate is printed, and the cost cap
-    // applies only where --max-cost is given
-    let uncapped;
-    let opts = if paper && opts.max_cost.is_none() {
-        uncapped = RunOptions {
-            max_cost: Some(f64::INFINITY),
-            ..opts.clone()
-        };
-        &uncapped
-    } else {
-        opts
-    };
     let files = run_files(runs, only)?;
+    // one memo of the library stages for the estimate and every run
+    let eval = deltac::Evaluator::new();
     if files.is_empty() {
         return Err(CliError::output(
             runs,
@@ -193,7 +183,7 @@ pub fn reproduce(
         for (file, l) in files.iter().zip(&all).filter(|(_, l)| uses_shells(l)) {
             let mut o = opts.clone();
             o.out = Some(out.join(run::stem(file)));
-            let (n, seconds) = run::estimate(l, &o, resume || shells == ShellRuns::Shard)?;
+            let (n, seconds) = run::estimate(l, &o, resume || shells == ShellRuns::Shard, &eval)?;
             runs_to_do += n;
             cost += seconds;
         }
@@ -248,7 +238,8 @@ pub fn reproduce(
                 Ok((run::plan(&loaded, opts.overrides)?.len(), 0, true, figures))
             })
         } else {
-            run::run_loaded(&loaded, &o).map(|s| (s.total, s.evaluated, s.complete, s.figures))
+            run::run_loaded_with(&loaded, &o, &eval)
+                .map(|s| (s.total, s.evaluated, s.complete, s.figures))
         };
         let seconds = t0.elapsed().as_secs_f64();
         let mut entry = Entry {

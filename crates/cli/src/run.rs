@@ -15,6 +15,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use deltac::Evaluator;
+use shellsim::CostProfile;
 
 use crate::atomic::{clean_temporaries, create_new, write_atomic};
 use crate::error::CliError;
@@ -402,6 +403,16 @@ fn shard_marker(dir: &Path, shard: Shard) -> PathBuf {
 
 /// [`run`] of a run file already parsed (from a file or, in Python, from a dict).
 pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliError> {
+    run_loaded_with(loaded, opts, &Evaluator::new())
+}
+
+/// [`run_loaded`] with the library stages remembered by `eval` (`deltac reproduce` shares
+/// one between its estimate and its runs, so that no ν solve is repeated).
+pub fn run_loaded_with(
+    loaded: &Loaded,
+    opts: &RunOptions,
+    eval: &Evaluator,
+) -> Result<RunSummary, CliError> {
     check_threads(opts.threads)?;
     let file = loaded.file.as_path();
     let dir = out_dir(loaded, &opts.out);
@@ -462,7 +473,6 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
     let lock = if whole { Some(lock) } else { None };
     let figure = loaded.run.output.figure.unwrap_or(FigureKind::DeltaC);
     let with_traces = traces::needed(figure) && loaded.run.output.plots.unwrap_or(true);
-    let eval = Evaluator::new();
     let ctx = Context {
         file: loaded.file.clone(),
     };
@@ -480,7 +490,7 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
         None => None,
     };
     let (todo, recomputed) = in_pool(pool.as_ref(), || {
-        jobs(&plan, Some(&dir), opts.shard, with_traces, &eval)
+        jobs(&plan, Some(&dir), opts.shard, with_traces, eval)
     })?;
     let threads = opts
         .threads
@@ -507,9 +517,9 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
                 let stored = if j.primary {
                     let kind = with_traces.then_some(figure);
                     let shells = record_shells.as_deref();
-                    evaluate_point(&eval, &ctx, j.index, &j.planned, kind, shells)
+                    evaluate_point(eval, &ctx, j.index, &j.planned, kind, shells)
                 } else {
-                    evaluate_companion(&eval, &ctx, j.index, &j.planned)
+                    evaluate_companion(eval, &ctx, j.index, &j.planned)
                 };
                 let result = stored.and_then(|stored| points::write(&dir, &stored));
                 bar.inc(1);
@@ -556,17 +566,23 @@ pub fn run_loaded(loaded: &Loaded, opts: &RunOptions) -> Result<RunSummary, CliE
 /// What a run of `loaded` with `opts` would cost before it starts: the number of shell runs
 /// to do (points and companions, of `opts.shard`; with `reuse`, skipping the valid points
 /// stored in its output directory) and their expected CPU seconds ([`schedule::shell_cost`]).
-/// `deltac reproduce` sums it over its run files to check the cap once, before any runs.
+/// `deltac reproduce` sums it over its run files to check the cap once, before any runs;
+/// `eval` remembers the profiles made on the way for the runs ([`run_loaded_with`]).
 ///
 /// # Errors
 /// The run file's points cannot be planned, or a stored point cannot be read.
-pub fn estimate(loaded: &Loaded, opts: &RunOptions, reuse: bool) -> Result<(usize, f64), CliError> {
+pub fn estimate(
+    loaded: &Loaded,
+    opts: &RunOptions,
+    reuse: bool,
+    eval: &Evaluator,
+) -> Result<(usize, f64), CliError> {
     let plan = Plan::new(loaded, opts.overrides)?;
     let figure = loaded.run.output.figure.unwrap_or(FigureKind::DeltaC);
     let with_traces = traces::needed(figure) && loaded.run.output.plots.unwrap_or(true);
     let dir = out_dir(loaded, &opts.out);
     let stored = reuse.then_some(dir.as_path());
-    let (todo, _) = jobs(&plan, stored, opts.shard, with_traces, &Evaluator::new())?;
+    let (todo, _) = jobs(&plan, stored, opts.shard, with_traces, eval)?;
     let runs = todo.iter().filter(|j| j.cost > 0.0).count();
     Ok((runs, todo.iter().map(|j| j.cost).sum()))
 }
@@ -601,24 +617,40 @@ impl Planned {
     }
 }
 
-/// Whether the shell code will run for `point`, at which central ratio, and whether shells
-/// cross before turn-around: from its stored record when there is one, else from the library
-/// at stage `profile` (remembered by `eval` for the evaluation). `None` for no shell run, or
-/// where the profile cannot be made (the evaluation then reports why).
-fn shell_run(eval: &Evaluator, point: &Point, stored: Option<&Record>) -> Option<(f64, bool)> {
+/// Whether the shell code will run for a point, as far as its cost is concerned.
+#[derive(Debug, Clone, Copy)]
+enum ShellRun {
+    /// It will: the profile as the cost fit needs it, and whether shells cross before
+    /// turn-around (the run starts at the paper's t₀; else at the early start).
+    Planned(CostProfile, bool),
+    /// It did: the point is stored, its profile is made (a ν solve for peaks) only if a
+    /// companion still has to run.
+    Stored,
+}
+
+/// Whether the shell code will run for `point`: from its stored record when there is one,
+/// else from the library at stage `profile` (remembered by `eval` for the evaluation).
+/// `None` for no shell run, or where the profile cannot be made (the evaluation then reports
+/// why).
+fn shell_run(eval: &Evaluator, point: &Point, stored: Option<&Record>) -> Option<ShellRun> {
     point.shells.as_ref()?;
     if let Some(rec) = stored {
-        if rec.get("method").csv() != "shells" {
-            return None;
-        }
-        let central = rec.num("central_ratio")?;
-        return Some((central, central > rec.num("central_ratio_max")?));
+        return (rec.get("method").csv() == "shells").then_some(ShellRun::Stored);
     }
+    let (profile, crosses) = cost_profile(eval, point)?;
+    (crosses || point.method == deltac::Method::Shells)
+        .then_some(ShellRun::Planned(profile, crosses))
+}
+
+/// The profile of `point` as the cost fit needs it ([`CostProfile::of`] against the
+/// no-crossing limit at z_c) and whether its shells cross before turn-around; `None` where
+/// the profile cannot be made.
+fn cost_profile(eval: &Evaluator, point: &Point) -> Option<(CostProfile, bool)> {
     let cosmology = cosmo::Cosmology::new(point.cosmology).ok()?;
     let context = eval.context(&cosmology, point.z_c, point.seed).ok()?;
-    let central = eval.profile(&context, &point.initial).ok()?.central_ratio();
-    let crosses = !context.no_crossing(central);
-    (crosses || point.method == deltac::Method::Shells).then_some((central, crosses))
+    let profile = eval.profile(&context, &point.initial).ok()?;
+    let cost = CostProfile::of(profile.as_ref(), context.max_central_ratio());
+    Some((cost, !context.no_crossing(cost.central_ratio)))
 }
 
 /// What `shard` has to evaluate, with the number of stored points that failed validation:
@@ -646,7 +678,7 @@ fn jobs(
         owned.push((j, p, stored));
     }
     // which points run the shell code (a ν solve for peaks: in parallel)
-    let runs: Vec<Option<(f64, bool)>> = owned
+    let runs: Vec<Option<ShellRun>> = owned
         .par_iter()
         .map(|(_, p, stored)| shell_run(eval, &p.point, stored.as_ref()))
         .collect();
@@ -654,11 +686,21 @@ fn jobs(
     let mut jobs = Vec::new();
     for ((j, p, stored), run) in owned.into_iter().zip(runs) {
         seen.insert(p.key.clone());
-        let cost = |point: &Point| match (run, &point.shells) {
-            (Some((central, crosses)), Some(config)) => {
-                schedule::shell_cost(config, central, crosses).seconds
+        let planned = match run {
+            Some(ShellRun::Planned(profile, crosses)) => Some((profile, crosses)),
+            _ => None,
+        };
+        let cost = |point: &Point| {
+            let known = match run {
+                Some(ShellRun::Stored) => cost_profile(eval, point),
+                _ => planned,
+            };
+            match (known, &point.shells) {
+                (Some((profile, crosses)), Some(config)) => {
+                    schedule::shell_cost(config, &profile, crosses).seconds
+                }
+                _ => 0.0,
             }
-            _ => 0.0,
         };
         let companions = match run {
             Some(_) => convergence::companions(&p.point),
@@ -669,7 +711,8 @@ fn jobs(
                 .point
                 .convergence
                 .is_some_and(|c| c.mode == crate::schema::ConvergenceMode::Refine);
-            // a refined point runs its first companions itself (its refinements are unknown)
+            // a refined point runs its first companions itself; its further rounds (up to
+            // max_shells and min_safety) are not estimated (README)
             let factor = if refine { 2.0 } else { 1.0 };
             jobs.push(Job {
                 index: j,

@@ -1,7 +1,8 @@
 //! What a run will cost and in which order its points run (issues 12 and 13).
 //!
-//! Each shell run's cost is `shellsim::expected_cost` (a fit of steps ∝ 1/c in the central
-//! ratio and crossings ∝ N², in CPU seconds of the 2-core development machine). A run whose
+//! Each shell run's cost is `shellsim::expected_cost` (fits of steps ∝ 1/c and crossings ∝ N²
+//! for the config's step scheme, in the profile's central ratio and, for block steps, its
+//! crossing fraction; CPU seconds of the 2-core development machine). A run whose
 //! shell runs add up to more than its cap (`--max-cost`, default [`DEFAULT_MAX_COST`]) is
 //! refused before any of them starts; a long one prints its estimate first. The points then
 //! run costliest first, each worker taking the next point when it is free, so that no long
@@ -12,7 +13,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use deltac::ShellConfig;
-use shellsim::{CostEstimate, StartKind};
+use shellsim::{CostEstimate, CostProfile, StartKind};
 
 use crate::error::CliError;
 
@@ -22,16 +23,15 @@ pub const DEFAULT_MAX_COST: f64 = 3600.0;
 /// Estimated CPU seconds above which a run prints its estimate before it starts.
 pub const ANNOUNCE_COST: f64 = 60.0;
 
-/// The expected cost of a shell run with `config` of a profile of central ratio `central`
-/// (`crosses`: shells cross before turn-around, so the run starts at the paper's t₀; else
-/// at the early start).
-pub fn shell_cost(config: &ShellConfig, central: f64, crosses: bool) -> CostEstimate {
+/// The expected cost of a shell run with `config` of `profile` (`crosses`: shells cross
+/// before turn-around, so the run starts at the paper's t₀; else at the early start).
+pub fn shell_cost(config: &ShellConfig, profile: &CostProfile, crosses: bool) -> CostEstimate {
     let start = if crosses {
         StartKind::Bounce
     } else {
         StartKind::Early
     };
-    shellsim::expected_cost(config, central, start)
+    shellsim::expected_cost(config, profile, start)
 }
 
 /// A duration in words: seconds, minutes or hours.

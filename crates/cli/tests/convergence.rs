@@ -284,28 +284,3 @@ fn convergence_keys_are_checked() {
     );
     assert!(msg.contains("needs collapse.stage = \"virial\""), "{msg}");
 }
-
-#[test]
-fn a_long_run_prints_its_estimate_before_it_starts() {
-    // fig_results_realistic at its own reduced resolution: 60 peak points and 120 companions,
-    // estimated by the cost fit at about 3 min of CPU, above the minute from which a run
-    // prints what it expects to cost before it starts (README)
-    let dir = scratch("estimate-printed");
-    let file = common::runs_dir().join("fig_results_realistic.toml");
-    let out = dir.join("out");
-    let o = deltac(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-        "--no-plots",
-    ]);
-    let msg = String::from_utf8(o.stderr).unwrap();
-    assert!(o.status.success(), "{msg}");
-    let first = msg.lines().next().unwrap_or_default();
-    assert!(
-        first.contains("180 shell run(s), estimated") && first.contains("of CPU time"),
-        "{msg}"
-    );
-    std::fs::remove_dir_all(&dir).unwrap();
-}

@@ -121,14 +121,18 @@ pub struct CostEstimate {
 /// profile described by `profile`, started by `start` (the paper's t₀ when the profile
 /// crosses before turn-around, an early start otherwise): see the module documentation for
 /// the fits and their accuracy. Meant for the order of magnitude and the ranking.
-pub fn expected_cost(config: &ShellConfig, profile: &CostProfile, start: StartKind) -> CostEstimate {
+pub fn expected_cost(
+    config: &ShellConfig,
+    profile: &CostProfile,
+    start: StartKind,
+) -> CostEstimate {
     let sphere = (config.inner_radius / 0.01).powf(-SPHERE_EXPONENT);
     let n = config.count as f64;
     let ratio = profile.central_ratio;
     if config.steps == StepScheme::Block && start == StartKind::Bounce {
         let f = profile.crossing_fraction.clamp(0.0, 1.0 - 1e-9);
-        let per_safety = 34.0 * (ratio - 1.0).max(0.0).powf(0.95) * f.powf(0.46)
-            / (1.0 - f).powf(0.28);
+        let per_safety =
+            34.0 * (ratio - 1.0).max(0.0).powf(0.95) * f.powf(0.46) / (1.0 - f).powf(0.28);
         let steps = per_safety * sphere / config.safety_dyn;
         let crossings = 1.08 * f * f / (1.0 - f).powf(0.62) * n * n;
         return CostEstimate {
@@ -180,10 +184,7 @@ mod tests {
         let crossings = cost.crossings / 32_083_039.0;
         assert!((0.94..1.09).contains(&crossings), "{cost:?}");
         // a single run within a factor 1.7 of its CPU time
-        assert!(
-            (12.6 / 1.7..15.8 * 1.7).contains(&cost.seconds),
-            "{cost:?}"
-        );
+        assert!((12.6 / 1.7..15.8 * 1.7).contains(&cost.seconds), "{cost:?}");
         // the global fit for the same run: c·steps 10.7 (ratio − 1)^1.5 = 1462 per 10⁻⁴
         let global = expected_cost(
             &ShellConfig::with_resolution(10_000, 1e-4),

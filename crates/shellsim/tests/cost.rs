@@ -3,7 +3,9 @@
 
 use cosmo::Cosmology;
 use profiles::PowerLaw;
-use shellsim::{CostProfile, ShellConfig, StartKind, StartRule, StepScheme, expected_cost, simulate};
+use shellsim::{
+    CostProfile, ShellConfig, StartKind, StartRule, StepScheme, expected_cost, simulate,
+};
 
 /// The fits of the `cost` module hold to 15 % (steps from t₀), 25 % (steps from an early
 /// start) and 15 % (crossings) on their calibration runs; 1.35× leaves room for the N and
@@ -72,9 +74,16 @@ fn block_step_fit_matches_measured_power_law_runs() {
     for ratio in [3.0, 10.0] {
         let profile = PowerLaw::new(1.0, ratio).expect("profile");
         let run = simulate(&cosmo, &profile, seed, &config).expect("run");
-        let cost = expected_cost(&config, &CostProfile::of(&profile, limit), StartKind::Bounce);
+        let cost = expected_cost(
+            &config,
+            &CostProfile::of(&profile, limit),
+            StartKind::Bounce,
+        );
         let events = cost.steps / run.steps as f64;
-        assert!((0.81..1.15).contains(&events), "ratio {ratio}: {cost:?} vs {run:?}");
+        assert!(
+            (0.81..1.15).contains(&events),
+            "ratio {ratio}: {cost:?} vs {run:?}"
+        );
         let crossings = cost.crossings / run.crossings as f64;
         assert!((0.78..1.33).contains(&crossings), "ratio {ratio}: {cost:?}");
         assert!(cost.seconds > previous, "ratio {ratio}: {cost:?}");
