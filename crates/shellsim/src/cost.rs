@@ -29,27 +29,33 @@
 //! peaks below, 0.14–0.93 for power laws of ratio 2–20). Fitted to 180 runs of
 //! fig_results_realistic's grid (WMAP7 BBKS peaks (M, M_f) = (10¹⁵, 10¹⁰) … (10⁹, 10³) M_⊙/h,
 //! z_c = 0–10, central ratio 3.2–27.5, N ∈ {5·10³, 10⁴}, c ∈ {10⁻⁴, 2·10⁻⁴}, measured on the
-//! idle 2-core machine, two runs at a time) and 19 power-law runs (ΛCDM 0.27/0.73, z_c = 0,
+//! idle 2-core machine, two runs at a time) and 16 power-law runs (ΛCDM 0.27/0.73, z_c = 0,
 //! β = 1, ratio 2–20, N = 10³–4·10³, c = 10⁻³–10⁻⁴, one thread, user seconds):
 //!
 //! - events (the steps of the finest occupied level): c·steps = 34 (ratio − 1)^{0.95}
 //!   f^{0.46} (1 − f)^{−0.28}, within 0.86–1.15× on the peaks and 0.81–1.15× on the power
-//!   laws (N changes them by < 10 % from 10³ to 10⁴); (r̃_in/0.01)^{−s} as above (measured
+//!   laws (−10 % from N = 10³ to 4·10³ on power laws, from 5·10³ to 10⁴ on peaks, left out);
+//!   (r̃_in/0.01)^{−s} as above (measured
 //!   for block steps: s = 1.05 at ratio 3, 1.21 at ratio 10, r̃_in 0.01 → 0.003);
 //! - crossings = κ N² with κ = 1.08 f² (1 − f)^{−0.62}, within 0.94–1.09× on the peaks,
 //!   0.78–1.33× on the power laws (independent of c);
 //! - seconds = 0.45 µs per event + 0.19 ns per shell and event + 53 ns per crossing: an
-//!   event steps only the fast shells (power laws: 8–9 % of N), so its cost grows more slowly
-//!   than N (the measured counts give 0.52–1.63× of the measured seconds on single peak runs,
-//!   whose timings scatter with the runs beside them, 0.68–1.37× on the power laws; the
-//!   whole figure's 180 runs to 1.13×, 571 s against 505 s).
+//!   event steps only the fast shells (power laws: 8.4–9.4 % of N), so its cost grows more
+//!   slowly than N (from the measured counts: 0.54–1.60× of the measured seconds on single
+//!   peak runs, whose timings scatter with the runs beside them, 0.60–1.07× on the power
+//!   laws).
 //!
-//! Estimated from the fit's own counts, a single run is within a factor 1.7 and a sweep's
-//! total within 15 % of the measurements above; the 10¹⁵ M_⊙/h points come out costliest.
+//! From the fit's own counts a single run is within 0.52–1.63× (peaks) and 0.68–1.37×
+//! (power laws) of its measured seconds, a sweep's total within 15 %: fig_results_realistic
+//! at the paper's resolution 571 s against 505 s (the runs' seconds; 498 s of CPU), its 30
+//! points of z_c ∈ {0, 0.5, 1, 2, 3, 5} 292 s against 272 s (267 s of CPU), at its own
+//! resolution (N = 2000, c = 10⁻³, outside the fitted range) 22 s against 20 s of CPU; its
+//! 36 runs of 10¹⁵ M_⊙/h peaks are estimated costliest (measured: all but one above every
+//! other run).
 //!
 //! Block steps from an early start without crossings never leave the global step (the kicks
 //! never fall below the switch threshold: c·steps 290–298 for ratios 1.1–1.45 at N = 10³,
-//! c = 10⁻³, the early global fit gives 280–297), so they get the global estimate; with
+//! c = 10⁻³, the early global fit gives 299), so they get the global estimate; with
 //! crossings from an early start (only by [`StartRule::ScaleFactor`], deltac starts those at
 //! t₀) the events are 1.4–1.8× the global fit's steps (ratios 3 and 10), not fitted.
 //!
@@ -183,8 +189,11 @@ mod tests {
         assert!((0.86..1.15).contains(&events), "{cost:?}");
         let crossings = cost.crossings / 32_083_039.0;
         assert!((0.94..1.09).contains(&crossings), "{cost:?}");
-        // a single run within a factor 1.7 of its CPU time
-        assert!((12.6 / 1.7..15.8 * 1.7).contains(&cost.seconds), "{cost:?}");
+        // a single peak run within the stated 0.52–1.63× of its CPU time
+        assert!(
+            (0.52 * 12.6..1.63 * 15.8).contains(&cost.seconds),
+            "{cost:?}"
+        );
         // the global fit for the same run: c·steps 10.7 (ratio − 1)^1.5 = 1462 per 10⁻⁴
         let global = expected_cost(
             &ShellConfig::with_resolution(10_000, 1e-4),
