@@ -619,7 +619,7 @@ impl Planned {
 
 /// Whether the shell code will run for a point, as far as its cost is concerned.
 #[derive(Debug, Clone, Copy)]
-enum ShellRun {
+enum ShellPlan {
     /// It will: the profile as the cost fit needs it, and whether shells cross before
     /// turn-around (the run starts at the paper's t₀; else at the early start).
     Planned(CostProfile, bool),
@@ -632,14 +632,14 @@ enum ShellRun {
 /// else from the library at stage `profile` (remembered by `eval` for the evaluation).
 /// `None` for no shell run, or where the profile cannot be made (the evaluation then reports
 /// why).
-fn shell_run(eval: &Evaluator, point: &Point, stored: Option<&Record>) -> Option<ShellRun> {
+fn shell_run(eval: &Evaluator, point: &Point, stored: Option<&Record>) -> Option<ShellPlan> {
     point.shells.as_ref()?;
     if let Some(rec) = stored {
-        return (rec.get("method").csv() == "shells").then_some(ShellRun::Stored);
+        return (rec.get("method").csv() == "shells").then_some(ShellPlan::Stored);
     }
     let (profile, crosses) = cost_profile(eval, point)?;
     (crosses || point.method == deltac::Method::Shells)
-        .then_some(ShellRun::Planned(profile, crosses))
+        .then_some(ShellPlan::Planned(profile, crosses))
 }
 
 /// The profile of `point` as the cost fit needs it ([`CostProfile::of`] against the
@@ -678,7 +678,7 @@ fn jobs(
         owned.push((j, p, stored));
     }
     // which points run the shell code (a ν solve for peaks: in parallel)
-    let runs: Vec<Option<ShellRun>> = owned
+    let runs: Vec<Option<ShellPlan>> = owned
         .par_iter()
         .map(|(_, p, stored)| shell_run(eval, &p.point, stored.as_ref()))
         .collect();
@@ -687,12 +687,12 @@ fn jobs(
     for ((j, p, stored), run) in owned.into_iter().zip(runs) {
         seen.insert(p.key.clone());
         let planned = match run {
-            Some(ShellRun::Planned(profile, crosses)) => Some((profile, crosses)),
+            Some(ShellPlan::Planned(profile, crosses)) => Some((profile, crosses)),
             _ => None,
         };
         let cost = |point: &Point| {
             let known = match run {
-                Some(ShellRun::Stored) => cost_profile(eval, point),
+                Some(ShellPlan::Stored) => cost_profile(eval, point),
                 _ => planned,
             };
             match (known, &point.shells) {
