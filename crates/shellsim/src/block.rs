@@ -450,9 +450,11 @@ impl BlockSystem {
                 let (r, v) = (&radius[lo..hi], &mut velocity[lo..hi]);
                 let first = lo as i32 + 1;
                 left -= mask.count_ones();
-                if mask.count_ones() >= DENSE_CHUNK {
-                    let mut old = [0u8; LEVEL_CHUNK];
-                    old[..chunk.len()].copy_from_slice(chunk);
+                // Only whole chunks take the dense pass: its copies and comparisons are then
+                // of a known length, inlined rather than calls to memcpy and memcmp.
+                if chunk.len() == LEVEL_CHUNK && mask.count_ones() >= DENSE_CHUNK {
+                    let chunk = <&mut [u8; LEVEL_CHUNK]>::try_from(chunk).expect("whole");
+                    let old = *chunk;
                     // Selected into a scratch copy and copied back: a select stored to where
                     // it was loaded from becomes a masked store, slow on some CPUs.
                     let mut kicked = [0.0f64; LEVEL_CHUNK];
@@ -463,12 +465,16 @@ impl BlockSystem {
                         *out = if is_due { v_new } else { v };
                         *lv = if is_due { new } else { *lv };
                     }
-                    v.copy_from_slice(&kicked[..v.len()]);
-                    if chunk[..] != old[..chunk.len()] {
-                        for (&a, &b) in old.iter().zip(chunk.iter()) {
-                            census[a as usize] -= 1;
-                            census[b as usize] += 1;
-                        }
+                    <&mut [f64; LEVEL_CHUNK]>::try_from(v)
+                        .expect("whole")
+                        .copy_from_slice(&kicked);
+                    let mut changed = (0..LEVEL_CHUNK)
+                        .fold(0u32, |m, i| m | u32::from(chunk[i] != old[i]) << i);
+                    while changed != 0 {
+                        let i = changed.trailing_zeros() as usize;
+                        changed &= changed - 1;
+                        census[old[i] as usize] -= 1;
+                        census[chunk[i] as usize] += 1;
                     }
                 } else {
                     while mask != 0 {
@@ -689,25 +695,24 @@ fn due_mask(levels: &[u8], due: u8) -> u32 {
     // Bit 8i times 2^{7(k+1)} lands on bit 56 + i exactly for k = 7 − i; no two products
     // share a bit, so nothing carries.
     const GATHER: u64 = 0x0102_0408_1020_4080;
+    let flags_of = |x: u64| {
+        let flags = ((x | HIGH) - u64::from(due) * ONES) & HIGH;
+        ((flags >> 7).wrapping_mul(GATHER) >> 56) as u32
+    };
+    // Whole words are loaded as they are (a copy of a slice of unknown length would be a
+    // call to memcpy); only a short last word goes through a padded copy.
+    let (words, tail) = levels.as_chunks::<8>();
     let mut mask = 0u32;
-    for (w, word) in levels.chunks(8).enumerate() {
+    for (w, word) in words.iter().enumerate() {
+        mask |= flags_of(u64::from_le_bytes(*word)) << (8 * w);
+    }
+    if !tail.is_empty() {
         let mut bytes = [0u8; 8];
-        bytes[..word.len()].copy_from_slice(word);
-        let x = u64::from_le_bytes(bytes);
-        let flags = ((x | HIGH) - u64::from(due) * ONES) & HIGH & low_bytes(word.len());
-        mask |= (((flags >> 7).wrapping_mul(GATHER) >> 56) as u32) << (8 * w);
+        bytes[..tail.len()].copy_from_slice(tail);
+        let low = (1u32 << tail.len()) - 1;
+        mask |= (flags_of(u64::from_le_bytes(bytes)) & low) << (8 * words.len());
     }
     mask
-}
-
-/// The mask of the lowest `len` (≤ 8) bytes of a word.
-#[inline(always)]
-fn low_bytes(len: usize) -> u64 {
-    if len >= 8 {
-        u64::MAX
-    } else {
-        (1u64 << (8 * len)) - 1
-    }
 }
 
 /// The highest rank whose level is above `threshold` (0 if none), scanning whole chunks from

@@ -24,53 +24,64 @@ impl Descents {
         self.ranges.is_empty()
     }
 
-    /// Records the descents of `radius`, the ranks from `lo` on, where the shell below `lo` is
-    /// at `prev` (−∞ for none). Chunks must be scanned in ascending order of rank.
+    /// Records the descents of `radius` (at most [`MAX_SCAN`] ranks), the ranks from `lo` on,
+    /// where the shell below `lo` is at `prev` (−∞ for none). Chunks must be scanned in
+    /// ascending order of rank.
     ///
-    /// A vectorisable count first; a chunk with a few descents records each of them, one
-    /// with many the range from the first to the last.
+    /// One pass packs the comparisons of neighbours into bit masks (64 pairs a word, a
+    /// vectorised compare); a chunk with a few descents records each of them, one with many
+    /// the range from the first to the last.
     #[inline(always)]
     pub(crate) fn scan(&mut self, radius: &[f64], lo: usize, prev: f64) {
-        let inner = radius
-            .iter()
-            .zip(&radius[1..])
-            .fold(0u32, |n, (&a, &b)| n + u32::from(b < a));
-        let edge = radius.first().is_some_and(|&r| r < prev);
-        if inner == 0 && !edge {
+        assert!(radius.len() <= MAX_SCAN, "a scan of {} ranks", radius.len());
+        let Some((&first, rest)) = radius.split_first() else {
+            return;
+        };
+        // Bit j of word w: a descent at rank 64w + j + 1 of the chunk.
+        let mut words = [0u64; SCAN_WORDS];
+        let pairs = |below: &[f64], above: &[f64]| {
+            below
+                .iter()
+                .zip(above)
+                .enumerate()
+                .fold(0u64, |m, (j, (b, a))| m | u64::from(a < b) << j)
+        };
+        let (below, above) = (&radius[..rest.len()], rest);
+        let (bc, bt) = below.as_chunks::<64>();
+        let (ac, at) = above.as_chunks::<64>();
+        for ((word, b), a) in words.iter_mut().zip(bc).zip(ac) {
+            *word = pairs(b, a);
+        }
+        if !bt.is_empty() {
+            words[bc.len()] = pairs(bt, at);
+        }
+        let edge = first < prev;
+        let count = words.iter().map(|w| w.count_ones()).sum::<u32>() + u32::from(edge);
+        if count == 0 {
             return;
         }
-        let count = inner + u32::from(edge);
+        let ranks = words.iter().enumerate().flat_map(|(w, &word)| {
+            let mut bits = word;
+            std::iter::from_fn(move || {
+                (bits != 0).then(|| {
+                    let j = bits.trailing_zeros() as usize;
+                    bits &= bits - 1;
+                    64 * w + j + 1
+                })
+            })
+        });
+        let edge_rank = edge.then_some(0);
         if 4 * count as usize <= radius.len() {
-            // Few descents: each is a range of its own, found from 8-pair comparison masks.
-            if edge {
-                self.ranges.push((lo, lo));
+            // Few descents: each is a range of its own.
+            for i in edge_rank.into_iter().chain(ranks) {
+                self.ranges.push((lo + i, lo + i));
             }
-            let (below, above) = (&radius[..radius.len() - 1], &radius[1..]);
-            let (bc, bt) = below.as_chunks::<8>();
-            let (ac, at) = above.as_chunks::<8>();
-            let mut push_mask = |base: usize, mut mask: u32| {
-                while mask != 0 {
-                    let i = lo + base + mask.trailing_zeros() as usize + 1;
-                    self.ranges.push((i, i));
-                    mask &= mask - 1;
-                }
-            };
-            for (c, (b, a)) in bc.iter().zip(ac).enumerate() {
-                let mask = (0..8).fold(0u32, |m, j| m | u32::from(a[j] < b[j]) << j);
-                push_mask(8 * c, mask);
-            }
-            let tail = bt.iter().zip(at).enumerate();
-            let mask = tail.fold(0u32, |m, (j, (b, a))| m | u32::from(a < b) << j);
-            push_mask(8 * bc.len(), mask);
             return;
         }
-        let descent = |i: &usize| radius[*i] < if *i == 0 { prev } else { radius[*i - 1] };
-        if let (Some(first), Some(last)) = (
-            (0..radius.len()).find(descent),
-            (0..radius.len()).rfind(descent),
-        ) {
-            self.ranges.push((lo + first, lo + last));
-        }
+        let top = words.iter().enumerate().rev().find(|(_, w)| **w != 0);
+        let last = top.map_or(0, |(w, &word)| 64 * w + 64 - word.leading_zeros() as usize);
+        let first = edge_rank.or_else(|| ranks.clone().next()).unwrap_or(0);
+        self.ranges.push((lo + first, lo + last));
     }
 
     /// Forgets the last drift's descents and scans all of `radius` in chunks of `chunk` ranks.
@@ -84,6 +95,11 @@ impl Descents {
         }
     }
 }
+
+/// Words of descent flags of one [`Descents::scan`].
+const SCAN_WORDS: usize = 4;
+/// The most ranks one [`Descents::scan`] takes: one flag per neighbouring pair.
+pub(crate) const MAX_SCAN: usize = 64 * SCAN_WORDS + 1;
 
 /// The arrays that move with the radii, shell by shell.
 pub(crate) trait Payload {
