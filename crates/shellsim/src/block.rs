@@ -715,20 +715,23 @@ fn due_mask(levels: &[u8], due: u8) -> u32 {
     mask
 }
 
-/// The highest rank whose level is above `threshold` (0 if none), scanning whole chunks from
-/// the top with a vectorised test first.
+/// The highest rank whose level is above `threshold` (0 if none), scanning [`TOP_CHUNK`]
+/// levels at a time from the top by their maximum (a vectorised reduction) first.
 #[inline(always)]
 fn last_above(levels: &[u8], threshold: u8) -> usize {
-    let chunks = levels.len().div_ceil(LEVEL_CHUNK);
-    for c in (0..chunks).rev() {
-        let lo = c * LEVEL_CHUNK;
-        let chunk = &levels[lo..(lo + LEVEL_CHUNK).min(levels.len())];
-        if chunk.iter().fold(false, |any, &l| any | (l > threshold)) {
+    let mut hi = levels.len();
+    for chunk in levels.rchunks(TOP_CHUNK) {
+        let lo = hi - chunk.len();
+        if chunk.iter().fold(0u8, |m, &l| m.max(l)) > threshold {
             return lo + chunk.iter().rposition(|&l| l > threshold).unwrap_or(0);
         }
+        hi = lo;
     }
     0
 }
+
+/// Levels per chunk of [`last_above`].
+const TOP_CHUNK: usize = 256;
 
 /// The kick of one due shell at one event: its closing half kick and, unless closing, its
 /// new level and opening half kick (see [`BlockSystem::kick_pass`]).
