@@ -14,15 +14,16 @@
 //! base step all shells are synchronised: energies are sampled and levels reassigned there.
 //!
 //! Cost per event: the shells below a split rank are drifted at every event, scanned for
-//! descents of the radius order while still in L1 and re-sorted; the shells above it (all on
-//! levels ≤ a coarse level) only at events where one of them is due, or when the inner ones
-//! could reach them (checked every event against their largest speed, so the ranks stay
-//! exact). The coarse level is chosen at each base step to minimise the shells drifted per
-//! event (see [`BlockSystem::choose_split`]). The levels are kept by rank and moved by the
+//! descents of the radius order while still in L1 and re-sorted; above it two lazy tiers
+//! (all shells at or above a tier's split are on levels ≤ its coarse level) are drifted only
+//! at events where one of their shells is due, or when the shells below could reach them
+//! (checked at every event against the largest speed at and above the tier, so the ranks
+//! stay exact). The levels are chosen at each base step to minimise the shells drifted per
+//! event (see [`BlockSystem::choose_tiers`]). The levels are kept by rank and moved by the
 //! insertion sort with the radii and velocities; a census of the levels gives the number of
 //! due shells and the finest level without a pass, and the due shells are found 32 ranks at a
-//! time by a mask, the scan stopping at the last one: a chunk with many due shells is kicked
-//! by one branch-free pass, one with few shell by shell along its mask.
+//! time by a mask, the scan stopping at the last one: a whole chunk with many due shells is
+//! kicked by one branch-free pass, one with few shell by shell along its mask.
 //!
 //! Measured (issue 13, N = 10⁴, c = 10⁻⁴, CPU seconds on a 2-core AVX2 EPYC): the 10¹⁵ M_⊙/h
 //! peak takes 16.7 s (1.9·10⁹ kicks in 6.8·10⁶ events, 3.1·10⁷ crossings), the central-ratio-3
@@ -45,6 +46,8 @@ use crate::system::{ShellSystem, code_energies};
 const TICK_BITS: u32 = 40;
 /// Number of levels 0..=TICK_BITS.
 const LEVELS: usize = TICK_BITS as usize + 1;
+/// Lazily drifted tiers above the eager ranks (see [`BlockSystem::choose_tiers`]).
+const TIERS: usize = 2;
 /// Ranks per chunk of the drift's order check (see [`Descents::scan`]).
 const SORT_BLOCK: usize = 256;
 /// A base step spans at least 2^MIN_DEPTH finest steps, so that its O(N) set-up (all own
@@ -94,9 +97,9 @@ pub(crate) struct BlockSystem {
     /// Scratch: the rank ranges the last re-sort changed (not needed here: every kick takes
     /// the rank of its shell at that event).
     reranked: Vec<(usize, usize)>,
-    /// Levels between the finest and the lazily drifted ones; `None`: chosen at each base
-    /// step (see [`BlockSystem::choose_split`]).
-    split_gap: Option<u8>,
+    /// Levels between the finest and the coarsest level of each lazy tier; `None`: chosen
+    /// at each base step (see [`BlockSystem::choose_tiers`]).
+    tier_gaps: Option<[u8; TIERS]>,
     dynamics: Dynamics,
     rule: StepRule,
     time: f64,
@@ -114,9 +117,6 @@ pub(crate) struct BlockSystem {
 struct KickPass {
     /// The finest occupied level after the pass (over all ranks).
     finest: u8,
-    /// The highest rank passed whose level is finer than the lazily drifted ones (0: none;
-    /// only looked for when asked).
-    top_fine: usize,
     /// Shells kicked.
     kicked: u64,
 }
@@ -136,7 +136,7 @@ impl BlockSystem {
             step: [0.0; LEVELS],
             descents: Descents::default(),
             reranked: Vec::new(),
-            split_gap: None,
+            tier_gaps: None,
             dynamics: s.dynamics,
             rule: s.rule,
             time: s.time,
@@ -268,11 +268,15 @@ impl BlockSystem {
             top_of[l as usize] = top;
         }
         let mut finest = self.census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
-        // Shells of level ≤ coarse are drifted lazily: only at events where one of them is
-        // due, or when the inner ones might reach them.
-        let (coarse, mut split) = self.choose_split(finest, &top_of);
-        let mut outer_speed = self.outer_speed(split);
-        let mut outer_tick: u64 = 0;
+        // The lazy tiers: tier t holds the ranks from split[t] up to the next tier's split,
+        // all on levels ≤ coarse[t]; it is drifted only at events where one of its shells may
+        // be due, or when the shells below it might reach it.
+        let (coarse, mut split) = self.choose_tiers(finest, &top_of);
+        let bound = |split: &[usize; TIERS], t: usize| split.get(t).copied().unwrap_or(n);
+        // The tick each tier was last drifted to, and max |u| over its ranks and all above.
+        let mut tier_tick = [0u64; TIERS];
+        let mut speed = [0.0f64; TIERS];
+        self.tier_speeds(&split, TIERS, &mut speed);
         let mut now: u64 = 0;
         while now < full {
             // The next end of a finest step (a level that just emptied may leave `now` off
@@ -281,33 +285,41 @@ impl BlockSystem {
             let next = (now / stride + 1) * stride;
             let due = (TICK_BITS - next.trailing_zeros().min(TICK_BITS)) as u8;
             self.descents.clear();
-            self.drift(0, split, (next - now) as f64 * tick);
-            let mut outer_moved = due <= coarse;
-            // The ranks below `sorted` are in radius order.
-            let mut sorted = 0;
-            if !outer_moved {
-                self.restore_order(0, split);
-                sorted = split;
-                // The outer shells moved at most outer_speed × elapsed since they were drifted.
-                let reach = outer_speed * (next - outer_tick) as f64 * tick;
-                outer_moved = split < n && self.radius[split - 1] >= self.radius[split] - reach;
+            self.drift(0, split[0], (next - now) as f64 * tick);
+            // Ranks below `top` are drifted to `next`, those below `sorted` in radius order.
+            let (mut top, mut sorted, mut t) = (split[0], 0, 0);
+            while t < TIERS {
+                let end = bound(&split, t + 1);
+                if end > top && due > coarse[t] {
+                    self.restore_order(sorted, top);
+                    sorted = top;
+                    // The shells of this tier and above moved at most speed[t] × elapsed
+                    // since they were drifted.
+                    let reach = speed[t] * (next - tier_tick[t]) as f64 * tick;
+                    if self.radius[top - 1] < self.radius[top] - reach {
+                        break;
+                    }
+                }
+                self.drift(top, end, (next - tier_tick[t]) as f64 * tick);
+                tier_tick[t] = next;
+                top = end;
+                t += 1;
             }
-            if outer_moved && split < n {
-                self.drift(split, n, (next - outer_tick) as f64 * tick);
-                outer_tick = next;
-            }
-            if outer_moved {
-                self.restore_order(sorted, n);
-            }
+            self.restore_order(sorted, top);
             now = next;
             self.events += 1;
-            let below = if outer_moved { n } else { split };
-            let pass = self.kick_pass(below, due, coarse, now == full, outer_moved);
+            let pass = self.kick_pass(top, due, now == full);
             self.kicks += pass.kicked;
             finest = pass.finest;
-            if outer_moved {
-                split = split.max(pass.top_fine + 1).min(n);
-                outer_speed = self.outer_speed(split);
+            if t > 0 {
+                // Shells the kicks refined or the sort moved in the drifted tiers raise their
+                // splits (the tiers above were not touched).
+                for (tier, s) in split.iter_mut().enumerate().take(t) {
+                    *s = (*s)
+                        .max(last_above(&self.level[..top], coarse[tier]) + 1)
+                        .min(n);
+                }
+                self.tier_speeds(&split, t, &mut speed);
             }
         }
         self.time = if last {
@@ -317,37 +329,51 @@ impl BlockSystem {
         };
     }
 
-    /// The coarsest eagerly drifted level and the split rank: every shell at or above the
-    /// split is on that level or coarser.
+    /// The coarsest level of each lazy tier and the rank where it starts: every shell at or
+    /// above split[t] is on level coarse[t] or coarser.
     ///
-    /// The shells below the split are drifted at every event, all shells at the events where
-    /// a lazy one is due, at least every 2^{finest − coarse} events; the level is chosen to
-    /// minimise split + N/2^{finest − coarse}, the shells drifted per event.
+    /// The shells below split[0] are drifted at every event, those of tier t at the events
+    /// where one of its levels is due, every 2^{finest − coarse[t]} events (or when the ones
+    /// below might reach them); the levels are chosen to minimise
+    /// split[0] + Σ_t split[t + 1]/2^{finest − coarse[t]} (split[TIERS] = N), the shells
+    /// drifted and scanned per event. Equal levels leave a tier empty.
     #[inline(always)]
-    fn choose_split(&self, finest: u8, top_of: &[usize; LEVELS]) -> (u8, usize) {
+    fn choose_tiers(&self, finest: u8, top_of: &[usize; LEVELS]) -> ([u8; TIERS], [usize; TIERS]) {
         let n = self.radius.len();
         let split_for = |coarse: u8| {
             let top = top_of[coarse as usize + 1..=finest as usize].iter().max();
             top.copied().unwrap_or(0).clamp(1, n)
         };
-        if let Some(gap) = self.split_gap {
-            let coarse = finest.saturating_sub(gap);
-            return (coarse, split_for(coarse));
+        let tiers = |gaps: [u8; TIERS]| {
+            let coarse = gaps.map(|g| finest.saturating_sub(g));
+            (coarse, coarse.map(split_for))
+        };
+        if let Some(gaps) = self.tier_gaps {
+            return tiers(gaps);
         }
-        (1..=finest)
-            .map(|gap| {
-                let coarse = finest - gap;
-                let split = split_for(coarse);
-                (split + (n >> gap), coarse, split)
-            })
-            .min()
-            .map_or((0, split_for(0)), |(_, coarse, split)| (coarse, split))
+        let cost = |(coarse, split): &([u8; TIERS], [usize; TIERS])| {
+            let above = split.iter().skip(1).chain([&n]);
+            let lazy: usize = above.zip(coarse).map(|(&s, &c)| s >> (finest - c)).sum();
+            split[0] + lazy
+        };
+        (1..=finest.max(1))
+            .flat_map(|inner| (inner..=finest.max(1)).map(move |outer| [inner, outer]))
+            .map(tiers)
+            .min_by_key(cost)
+            .expect("at least one choice")
     }
 
-    /// max |u| over the ranks at and above `split` (the lazy shells).
+    /// speed[t] = max |u| over the ranks at and above split[t], for the tiers below `upto`
+    /// (those above keep theirs).
     #[inline(always)]
-    fn outer_speed(&self, split: usize) -> f64 {
-        max_abs(self.velocity[split..].iter().copied())
+    fn tier_speeds(&self, split: &[usize; TIERS], upto: usize, speed: &mut [f64; TIERS]) {
+        let n = self.radius.len();
+        let mut above = speed.get(upto).copied().unwrap_or(0.0);
+        for t in (0..upto).rev() {
+            let end = split.get(t + 1).copied().unwrap_or(n);
+            above = above.max(max_abs(self.velocity[split[t]..end].iter().copied()));
+            speed[t] = above;
+        }
     }
 
     /// Drift of the shells of rank lo..hi by `delta`, with the inner sphere
@@ -413,18 +439,11 @@ impl BlockSystem {
     ///
     /// The census gives the number of due shells, so the scan of the levels stops at the
     /// last one. The levels are scanned [`LEVEL_CHUNK`] at a time for a mask of the due ones
-    /// ([`due_mask`]); a chunk with at least [`DENSE_CHUNK`] due shells is kicked by one
+    /// ([`due_mask`]); a whole chunk with at least [`DENSE_CHUNK`] due shells is kicked by one
     /// branch-free pass over it, one with fewer shell by shell along its mask, with the same
     /// arithmetic. The census follows the levels that changed.
     #[inline(always)]
-    fn kick_pass(
-        &mut self,
-        below: usize,
-        due: u8,
-        coarse: u8,
-        closing: bool,
-        find_top: bool,
-    ) -> KickPass {
+    fn kick_pass(&mut self, below: usize, due: u8, closing: bool) -> KickPass {
         let kick = Kick::new(&self.dynamics, &self.rule, self.step[0], due);
         let count: u32 = self.census[due as usize..].iter().sum();
         let census = &mut self.census;
@@ -468,8 +487,8 @@ impl BlockSystem {
                     <&mut [f64; LEVEL_CHUNK]>::try_from(v)
                         .expect("whole")
                         .copy_from_slice(&kicked);
-                    let mut changed = (0..LEVEL_CHUNK)
-                        .fold(0u32, |m, i| m | u32::from(chunk[i] != old[i]) << i);
+                    let mut changed =
+                        (0..LEVEL_CHUNK).fold(0u32, |m, i| m | u32::from(chunk[i] != old[i]) << i);
                     while changed != 0 {
                         let i = changed.trailing_zeros() as usize;
                         changed &= changed - 1;
@@ -493,14 +512,8 @@ impl BlockSystem {
             }
         }
         let finest = census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
-        let top_fine = if find_top {
-            last_above(levels, coarse)
-        } else {
-            0
-        };
         KickPass {
             finest,
-            top_fine,
             kicked: u64::from(count),
         }
     }
@@ -867,11 +880,11 @@ mod tests {
             .into_system()
     }
 
-    /// |ΔE/E| of block steps only, central ratio 3 from t₀ (N = 10³, c = 10⁻³), with lazy
-    /// drifts below `split_gap` levels under the finest (`None`: the chosen gap).
-    fn crossing_energy_error(split_gap: Option<u8>) -> f64 {
+    /// |ΔE/E| of block steps only, central ratio 3 from t₀ (N = 10³, c = 10⁻³), with the lazy
+    /// tiers `tier_gaps` levels under the finest (`None`: the chosen gaps).
+    fn crossing_energy_error(tier_gaps: Option<[u8; TIERS]>) -> f64 {
         let mut system = BlockSystem::from_system(crossing_system(1000, 1e-3));
-        system.split_gap = split_gap;
+        system.tier_gaps = tier_gaps;
         let start = system.view().energies.total();
         while !system.finished() {
             system.block_step();
@@ -942,11 +955,12 @@ mod tests {
     #[test]
     fn lazy_drifts_keep_the_energy_of_eager_ones() {
         // The global step conserves energy to 4.3e-5 on this run (c² law, issue 5 note); block
-        // steps gave 8.9e-5 with the default gap of 3 levels and 6.9e-5 with 7, where nearly
-        // all shells are on the finer levels and drifted eagerly. A sort skipped when no
+        // steps gave 4.0e-5 with the chosen tiers, 4.9e-5 with one lazy tier 3 or 7 levels
+        // under the finest (at 7 nearly all shells are on the finer levels and drifted
+        // eagerly) and 5.7e-6 with tiers 2 and 5 levels under it. A sort skipped when no
         // shell was lazy (fixed) gave 5e-2 there, so 3e-4 (7× the global run) separates them.
         const BOUND: f64 = 3e-4;
-        for gap in [None, Some(3), Some(7)] {
+        for gap in [None, Some([3, 3]), Some([7, 7]), Some([2, 5])] {
             let error = crossing_energy_error(gap);
             assert!(error < BOUND, "gap {gap:?}: |dE/E| = {error:e}");
         }

@@ -369,8 +369,14 @@ fn block_steps_match_global_steps() {
     // must agree on it to 2·10⁻⁴ (seen 3e-5 and 1e-5) and on 𝒰^Λ to 10⁻³ (seen 1.5e-4).
     const BINDING_AGREE: f64 = 2e-4;
     const LAMBDA_AGREE: f64 = 1e-3;
-    // 𝒰_ta and 𝒦_ta alone: the chaotic spread (block and global differ by 8e-3, seen).
-    const AGREE_CROSSING: f64 = 2e-2;
+    // 𝒰_ta and 𝒦_ta alone only within their chaotic spread: global runs at c from 0.98e-3
+    // to 1.02e-3 (a 4 % change of the step error) span 3.3 % in 𝒦_ta on the crossing run
+    // and 8.5 % on the peak (5.5 % between c = 1e-3 and 1.01e-3 alone), their binding
+    // 𝒰_ta − 𝒦_ta 1.1e-4 and 4e-5 (issue 13). Block steps with one lazy tier differed from
+    // global by 1.9 % and 0.7 % in 𝒦_ta, with two by 2.6 % and 6.1 % (𝒰_ta − 𝒦_ta by 6e-5
+    // and 3e-5); so the band is about twice the chaotic spread and catches only gross
+    // errors (a wrong rank), the binding energy above is the real check.
+    const AGREE_CROSSING: f64 = 0.15;
     let check = |cosmo: &Cosmology, seed: f64, g: ShellRun, b: ShellRun| {
         // After crossings most shells are over-resolved by the global step: block phases
         // skip most kicks (seen: 4.6·10³ and 2.8·10³ shell-steps per shell against 3.4·10⁴
