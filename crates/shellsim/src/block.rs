@@ -547,14 +547,17 @@ impl BlockSystem {
 /// Global steps taken between checks of whether block steps would pay.
 const CHECK_INTERVAL: u64 = 256;
 /// Switch to block steps below this Σ τ_min/τ_i / N: a block kick (with its share of the
-/// per-event passes and the power-of-two rounding, ×1.5 on average) costs a few fused
-/// global shell-steps, so block steps pay only where they skip most kicks. On the issue 5
-/// runs 0.1 and 0.25 differ by < 4 % in wall time, and the no-crossing run keeps the global
-/// step throughout with either.
-const TO_BLOCK: f64 = 0.25;
+/// per-event passes and the power-of-two rounding, 1.5–1.7× more events than global steps)
+/// costs a few fused global shell-steps, so block steps pay only where they skip most
+/// kicks. Measured (issue 13, N = 10⁴, c = 10⁻⁴, central ratio 3): from t₀, where the
+/// fraction is ~0.1, block steps take 2.2× less CPU time than global ones; from a = 10⁻³,
+/// where it stays between 0.15 and 0.25 after the core collapses, they took 8 % more
+/// (1.76·10³ kicks and 3.9·10³ drifts per event, 1.7× the global steps), so there the
+/// global step is kept. The no-crossing run keeps the global step throughout.
+const TO_BLOCK: f64 = 0.15;
 /// Switch back to global steps above this fraction (twice [`TO_BLOCK`], so that a fraction
 /// near the threshold does not flip the scheme at every check).
-const TO_GLOBAL: f64 = 0.5;
+const TO_GLOBAL: f64 = 0.3;
 
 /// The integrator of [`crate::StepScheme::Block`]: block steps while they skip most kicks,
 /// the fused global step while nearly all shells need about the same step (an early start

@@ -13,7 +13,7 @@ pub enum StepScheme {
     /// Individual power-of-two steps: each shell takes the largest Δt̃_max/2^k below its own
     /// criteria (a hierarchical KDK leapfrog), see the `block` module. The integrator
     /// switches to block steps once the kicks they would take, Σ τ_min/τ_i over N, fall below
-    /// 0.25 (they skip more than 75 % of the kicks) and back to the global step above 0.5.
+    /// 0.15 (they skip more than 85 % of the kicks) and back to the global step above 0.3.
     Block,
 }
 
