@@ -20,6 +20,8 @@
 //! 𝒰^Λ sit at the mass-binning floor of ~10⁻⁴ at N = 10⁴. Block against global steps on the
 //! crossing case (central ratio 3, from t₀): |Δ𝒦| = 1.5·10⁻², 2.7·10⁻³, 4.1·10⁻⁴ at
 //! N = 2000, 4000, 10⁴ (c = 10⁻³) and 7.6·10⁻⁵ at the paper's resolution; 𝒰 about half that.
+//! These are mostly the chaotic part of the multistream core: at N = 10⁴, c = 10⁻³ global runs
+//! whose c differs by 1 % differ by 1.1·10⁻³ in 𝒦, while 𝒰 − 𝒦 moves by ~10⁻⁵ (issue 13).
 
 use collapse::TurnaroundEnergies;
 use cosmo::Cosmology;
@@ -182,9 +184,18 @@ fn reduced_resolution_converges_to_the_analytic_mapping_as_c_squared() {
     assert!(drift_at_paper < ENERGY_DRIFT_TOL, "{drift_at_paper:e}");
 }
 
-/// Block against global steps at N = 10⁴, c = 10⁻³ on the crossing case: measured |Δ𝒦| =
-/// 4.1·10⁻⁴, |Δ𝒰| = 1.9·10⁻⁴ (table above); the runs' own energy tolerance, 10⁻³, bounds it.
+/// Block against global steps at N = 10⁴, c = 10⁻³ on the crossing case, 𝒰^Λ: the runs' own
+/// energy tolerance, 10⁻³, bounds it (measured 2·10⁻⁶).
 const BLOCK_GLOBAL_TOL: f64 = 1e-3;
+/// The same for 𝒰 and 𝒦 alone, which carry the chaotic part of the multistream core: global
+/// runs at c from 0.98·10⁻³ to 1.02·10⁻³ span 1.1·10⁻³ in 𝒦 (c = 10⁻³ against 0.99·10⁻³
+/// alone: 1.1·10⁻³), and block runs differ from global by 4·10⁻⁴ to 1.2·10⁻³ in 𝒦 with
+/// the moment they switch schemes (issue 13); so about twice that spread.
+const BLOCK_GLOBAL_CHAOTIC: f64 = 3e-3;
+/// The same for the binding energy 𝒰 − 𝒦 + ζ𝒰^Λ that sets Δ_c (eq:cubic_gen), which the
+/// chaos leaves alone: 𝒰 − 𝒦 moved by ≤ 1.6·10⁻⁵ over those global runs and by 1.3·10⁻⁵
+/// between block and global.
+const BLOCK_GLOBAL_BINDING: f64 = 1e-4;
 
 #[test]
 fn reduced_resolution_block_steps_agree_with_global_steps() {
@@ -200,7 +211,16 @@ fn reduced_resolution_block_steps_agree_with_global_steps() {
         b.steps
     );
     let d = differences(b.energies, g.energies);
-    assert!(d.iter().all(|x| x.abs() < BLOCK_GLOBAL_TOL), "{d:?}");
+    assert!(
+        d[0].abs() < BLOCK_GLOBAL_CHAOTIC && d[1].abs() < BLOCK_GLOBAL_CHAOTIC,
+        "{d:?}"
+    );
+    assert!(d[2].abs() < BLOCK_GLOBAL_TOL, "{d:?}");
+    let (cosmo, seed) = lcdm();
+    let zeta = virial::zeta(&cosmo, seed).expect("ζ");
+    let binding = |e: TurnaroundEnergies| e.potential - e.kinetic + zeta * e.lambda_potential;
+    let db = binding(b.energies) / binding(g.energies) - 1.0;
+    assert!(db.abs() < BLOCK_GLOBAL_BINDING, "binding {db:e}");
 }
 
 #[test]
