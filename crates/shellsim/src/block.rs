@@ -25,17 +25,18 @@
 //! time by a mask, the scan stopping at the last one: a whole chunk with many due shells is
 //! kicked by one branch-free pass, one with few shell by shell along its mask.
 //!
-//! Measured (issue 13, N = 10⁴, c = 10⁻⁴, CPU seconds on a 2-core AVX2 EPYC): the 10¹⁵ M_⊙/h
-//! peak takes 16.7 s (1.9·10⁹ kicks in 6.8·10⁶ events, 3.1·10⁷ crossings), the central-ratio-3
-//! run from t₀ 4.2 s against 6.8 s with the global step. The kicks take about half of the
-//! time (~25 instructions per kick in the vectorised chunk pass), the drift and descent scan
-//! a third (the events where the lazy shells are due, one in 2^{finest − coarse}, drift and
-//! scan all N shells), the sort 2–5 %. From an early start, once the core has collapsed,
-//! block steps are ~9× faster than global ones (issue 5). Where nearly all shells need about
-//! the same step (the expanding phase of an early start) the skipped kicks cannot pay for
-//! the per-event passes and the power-of-two rounding (1.5× more events than global steps),
-//! so [`BlockRun`] takes the fused global step there and switches to block steps only where
-//! Σ τ_min/τ_i / N < [`TO_BLOCK`].
+//! Measured (issue 13, N = 10⁴, c = 10⁻⁴, CPU seconds on a 2-core AVX-512 EPYC, Zen 4): a
+//! 10¹⁵ M_⊙/h peak (M_f = 10⁻⁵ M, Eisenstein–Hu spectrum) takes 11.1 s (1.9·10⁹ kicks in
+//! 7.1·10⁶ events, 580 shells drifted per event, 3.1·10⁷ crossings), the central-ratio-3 run
+//! from t₀ 1.7–2.4 s against 4.9 s with the global step. The kicks take half of the time
+//! (90 % of them in whole-chunk passes, 31 of 32 shells due), the drift and descent scan 28 %,
+//! the base-step set-up and event loop 10 %, the sort 5 %, the due masks 3 %. From the early
+//! start (a = 10⁻³) of the same run the global step takes 7.6·10⁶ steps (23× those from t₀,
+//! 105 s) and Σ τ_min/τ_i / N stays between 0.15 and 0.5 over its last 70 %: block steps
+//! there took 1.76·10³ kicks and 3.9·10³ drifts per event in 1.7× as many events as
+//! global steps, 5–10 % more time than the global step (20 % with one lazy tier), so [`BlockRun`] keeps the fused global
+//! step wherever Σ τ_min/τ_i / N ≥ [`TO_BLOCK`] (also where nearly all shells need about the
+//! same step, the expanding phase of an early start).
 
 use crate::integrator::{Dynamics, EventCounts, StepRule, from_key, magnitude_key, max_abs};
 use crate::order::{self, Descents, Payload};
@@ -550,10 +551,10 @@ const CHECK_INTERVAL: u64 = 256;
 /// per-event passes and the power-of-two rounding, 1.5–1.7× more events than global steps)
 /// costs a few fused global shell-steps, so block steps pay only where they skip most
 /// kicks. Measured (issue 13, N = 10⁴, c = 10⁻⁴, central ratio 3): from t₀, where the
-/// fraction is ~0.1, block steps take 2.2× less CPU time than global ones; from a = 10⁻³,
-/// where it stays between 0.15 and 0.25 after the core collapses, they took 8 % more
-/// (1.76·10³ kicks and 3.9·10³ drifts per event, 1.7× the global steps), so there the
-/// global step is kept. The no-crossing run keeps the global step throughout.
+/// fraction is ~0.1, block steps take 2.6× less CPU time than global ones; from a = 10⁻³,
+/// where it stays between 0.15 and 0.5 over the last 70 % of the run, they took 5–10 %
+/// more (1.76·10³ kicks and 3.9·10³ drifts per event, 1.7× as many events as global
+/// steps), so there the global step is kept. The no-crossing run keeps the global step throughout.
 const TO_BLOCK: f64 = 0.15;
 /// Switch back to global steps above this fraction (twice [`TO_BLOCK`], so that a fraction
 /// near the threshold does not flip the scheme at every check).
