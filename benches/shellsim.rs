@@ -154,8 +154,11 @@ fn shell_steps(c: &mut Criterion) {
 
 /// Whole runs of the central-ratio-3 power law with each step scheme: the paper's run at
 /// N = 10⁴, c = 10⁻³ (a tenth of the paper's steps) and the early start at N = 10³,
-/// c = 10⁻³ to H₀t = 0.25 (issue 5's table: 5.2× at N = 10⁴, c = 10⁻⁴). The ratio of the
-/// global to the block time of a case is the speed-up of block steps there.
+/// c = 10⁻³ to H₀t = 0.25. The ratio of the global to the block time of a case is the
+/// speed-up of block steps there. Measured (issue 13, thread CPU time, AVX-512 Zen 4): paper
+/// 1.14 s global, 0.79 s block; early 0.40 s and 0.43 s (with the inner sphere a fraction of
+/// 𝔛_c block steps no longer pay from the early start, see the block module; with the old,
+/// deeper sphere issue 5 measured 5.2× at N = 10⁴, c = 10⁻⁴).
 fn schemes(c: &mut Criterion) {
     let (cosmo, seed) = lcdm();
     let profile = PowerLaw::new(1.0, 3.0).expect("profile");
