@@ -53,7 +53,16 @@ impl Descents {
             *word = pairs(b, a);
         }
         if !bt.is_empty() {
-            words[bc.len()] = pairs(bt, at);
+            // The last pairs as a whole word too where there are 64: the 64 pairs ending at
+            // the top, shifted down past the ones the words below hold.
+            words[bc.len()] = match rest.len().checked_sub(64) {
+                Some(off) => {
+                    let b = <&[f64; 64]>::try_from(&below[off..]).expect("64 pairs");
+                    let a = <&[f64; 64]>::try_from(&above[off..]).expect("64 pairs");
+                    pairs(b, a) >> (64 - bt.len())
+                }
+                None => pairs(bt, at),
+            };
         }
         let edge = first < prev;
         let count = words.iter().map(|w| w.count_ones()).sum::<u32>() + u32::from(edge);
