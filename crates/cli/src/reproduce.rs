@@ -17,11 +17,12 @@ pub const PAPER_SHELLS: u64 = 10_000;
 /// … and safety factors 10⁻⁴.
 pub const PAPER_SAFETY: f64 = 1e-4;
 
-/// The repository's runs/ (next to this crate), else ./runs.
+/// The repository's runs/ (next to this crate; as a plain path, not `crates/cli/../../runs`,
+/// since messages name files under it), else ./runs.
 pub fn default_runs_dir() -> PathBuf {
     let repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../runs");
     if repo.is_dir() {
-        repo
+        repo.canonicalize().unwrap_or(repo)
     } else {
         PathBuf::from("runs")
     }

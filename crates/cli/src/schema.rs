@@ -366,8 +366,8 @@ pub struct ShellsSection {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum ConvergenceMode {
-    /// Companion runs at N/2 shells and at 2× the safety factors, and a Richardson estimate
-    /// of each shell point's error (the default).
+    /// Companion runs at ⌊N/2⌋ shells, at the point's and at 2× its safety factors, and a
+    /// Richardson estimate of each shell point's error (the default).
     #[default]
     Estimate,
     /// As `estimate`, doubling the dominant resolution until the tolerance or a cap.

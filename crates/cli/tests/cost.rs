@@ -9,8 +9,8 @@ use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 
 /// fig_results_realistic at the paper's resolution (10⁴ shells, safety 10⁻⁴, block steps):
-/// measured at 497.6 CPU s for its 60 points and 120 companions (254.5 s wall on the 2-core
-/// development machine, notes/baseline paper60.toml). The run prints its estimate first; the
+/// measured at 354 CPU s for its 60 points and 120 companions (the runs' `seconds`; 179 s
+/// wall within `reproduce --paper-resolution` on the idle 2-core development machine). The run prints its estimate first; the
 /// estimate is within the cost fit's 1.5× of the measurement, so the default cap (1 h) lets it
 /// start. Killed once the estimate is out.
 #[test]
@@ -50,7 +50,7 @@ fn the_paper_resolution_figure_prints_its_estimate_and_passes_the_default_cap() 
         .and_then(|rest| rest.split_once(" min of CPU time"))
         .and_then(|(m, _)| m.parse().ok())
         .unwrap_or_else(|| panic!("{first}"));
-    let measured = 497.6 / 60.0;
+    let measured = 354.2 / 60.0;
     assert!(
         (measured / 1.5..measured * 1.5).contains(&minutes),
         "estimated {minutes} min, measured {measured:.1} min: {first}"

@@ -39,19 +39,22 @@
 //!   for block steps: s = 1.05 at ratio 3, 1.21 at ratio 10, r̃_in 0.01 → 0.003);
 //! - crossings = κ N² with κ = 1.08 f² (1 − f)^{−0.62}, within 0.94–1.09× on the peaks,
 //!   0.78–1.33× on the power laws (independent of c);
-//! - seconds = 0.45 µs per event + 0.19 ns per shell and event + 53 ns per crossing: an
+//! - seconds = 0.36 µs per event + 0.15 ns per shell and event + 42 ns per crossing: an
 //!   event steps only the fast shells (power laws: 8.4–9.4 % of N), so its cost grows more
-//!   slowly than N (from the measured counts: 0.54–1.60× of the measured seconds on single
-//!   peak runs, whose timings scatter with the runs beside them, 0.60–1.07× on the power
-//!   laws).
+//!   slowly than N. First fitted to the runs' own counts (0.54–1.60× of the measured seconds
+//!   on single peak runs, whose timings scatter with the runs beside them, 0.60–1.07× on the
+//!   power laws), then scaled by 0.79 for the faster block steps of issue 13 (two lazy tiers,
+//!   no library copies in the kick pass): on the same 180 runs, measured seconds over the
+//!   unscaled counts' seconds went from 0.876 to 0.695.
 //!
-//! From the fit's own counts a single run is within 0.52–1.63× (peaks) and 0.68–1.37×
-//! (power laws) of its measured seconds, a sweep's total within 15 %: fig_results_realistic
-//! at the paper's resolution 571 s against 505 s (the runs' seconds; 498 s of CPU), its 30
-//! points of z_c ∈ {0, 0.5, 1, 2, 3, 5} 292 s against 272 s (267 s of CPU), at its own
-//! resolution (N = 2000, c = 10⁻³, outside the fitted range) 22 s against 20 s of CPU; its
-//! 36 runs of 10¹⁵ M_⊙/h peaks are estimated costliest (measured: all but one above every
-//! other run).
+//! A sweep's total is within 15 %. At the paper's resolution, with the step companion at
+//! (⌊N/2⌋, 2c) and the scaled coefficients, on the idle machine: fig_results_realistic
+//! 399 s estimated against 354 s (the runs' seconds; 392 s of CPU for the whole
+//! `reproduce --paper-resolution`); its 30 points of z_c ∈ {0, 0.5, 1, 2, 3, 5} 204 s against
+//! 191 s (190 s of CPU); at its own resolution (N = 2000, c = 10⁻³, outside the fitted range)
+//! 16 s against 15.5 s. Its 12 runs of 10¹⁵ M_⊙/h peaks at (N, c), the largest central
+//! ratio and crossing fraction, are estimated costliest (the fit grows with both) and
+//! measured so: 7.1–12.0 s against at most 5.5 s for any other run.
 //!
 //! Block steps from an early start without crossings never leave the global step (the kicks
 //! never fall below the switch threshold: c·steps 290–298 for ratios 1.1–1.45 at N = 10³,
@@ -145,7 +148,7 @@ pub fn expected_cost(
             steps,
             shell_steps: steps * n,
             crossings,
-            seconds: 4.5e-7 * steps + 1.9e-10 * n * steps + 5.3e-8 * crossings,
+            seconds: 3.6e-7 * steps + 1.5e-10 * n * steps + 4.2e-8 * crossings,
         };
     }
     let excess = (ratio - 1.0).max(0.0);
@@ -171,8 +174,9 @@ mod tests {
     /// fig_results_realistic's 10¹⁵ M_⊙/h peak (M_f = 10¹⁰ M_⊙/h, WMAP7, CAMB spectrum) at
     /// z_c = 0 and the paper's resolution with block steps: central ratio 27.532 and crossing
     /// fraction 0.4484 (x_f = 0.7654 against the limit 1.4803), measured on the idle
-    /// development machine at 6 539 140 events, 32 083 039 crossings and 12.6–15.8 s of CPU
-    /// (notes/baseline, one.toml).
+    /// development machine at 6 664 548 events, 32 028 498 crossings and 11.2–12.0 s (the
+    /// point run alone with one thread, and beside another run; 6 539 140 events and
+    /// 12.6–15.8 s before the block-step changes of issue 13 moved the chaotic part).
     #[test]
     fn block_fit_matches_the_paper_resolution_run_of_a_massive_peak() {
         let config = ShellConfig {
@@ -185,13 +189,13 @@ mod tests {
         };
         let cost = expected_cost(&config, &profile, StartKind::Bounce);
         // the stated accuracies on the peaks: events 0.86–1.15×, crossings 0.94–1.09×
-        let events = cost.steps / 6_539_140.0;
+        let events = cost.steps / 6_664_548.0;
         assert!((0.86..1.15).contains(&events), "{cost:?}");
-        let crossings = cost.crossings / 32_083_039.0;
+        let crossings = cost.crossings / 32_028_498.0;
         assert!((0.94..1.09).contains(&crossings), "{cost:?}");
         // a single peak run within the stated 0.52–1.63× of its CPU time
         assert!(
-            (0.52 * 12.6..1.63 * 15.8).contains(&cost.seconds),
+            (0.52 * 11.2..1.63 * 12.0).contains(&cost.seconds),
             "{cost:?}"
         );
         // the global fit for the same run: c·steps 10.7 (ratio − 1)^1.5 = 1462 per 10⁻⁴
