@@ -34,9 +34,10 @@
 //! start (a = 10⁻³) of the same run the global step takes 7.6·10⁶ steps (23× those from t₀,
 //! 105 s) and Σ τ_min/τ_i / N stays between 0.15 and 0.5 over its last 70 %: block steps
 //! there took 1.76·10³ kicks and 3.9·10³ drifts per event in 1.7× as many events as
-//! global steps, 5–10 % more time than the global step (20 % with one lazy tier), so [`BlockRun`] keeps the fused global
-//! step wherever Σ τ_min/τ_i / N ≥ [`TO_BLOCK`] (also where nearly all shells need about the
-//! same step, the expanding phase of an early start).
+//! global steps, 5–10 % more time than the global step (20 % with one lazy tier), so
+//! [`BlockRun`] keeps the fused global step wherever Σ τ_min/τ_i / N ≥ [`TO_BLOCK`] (also
+//! where nearly all shells need about the same step, the expanding phase of an early
+//! start).
 
 use crate::integrator::{Dynamics, EventCounts, StepRule, from_key, magnitude_key, max_abs};
 use crate::order::{self, Descents, Payload};
@@ -554,7 +555,8 @@ const CHECK_INTERVAL: u64 = 256;
 /// fraction is ~0.1, block steps take 2.6× less CPU time than global ones; from a = 10⁻³,
 /// where it stays between 0.15 and 0.5 over the last 70 % of the run, they took 5–10 %
 /// more (1.76·10³ kicks and 3.9·10³ drifts per event, 1.7× as many events as global
-/// steps), so there the global step is kept. The no-crossing run keeps the global step throughout.
+/// steps), so there the global step is kept. The no-crossing run keeps the global step
+/// throughout.
 const TO_BLOCK: f64 = 0.15;
 /// Switch back to global steps above this fraction (twice [`TO_BLOCK`], so that a fraction
 /// near the threshold does not flip the scheme at every check).

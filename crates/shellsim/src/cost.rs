@@ -89,25 +89,20 @@ impl CostProfile {
     /// `limit` of the central ratio (`collapse::max_central_ratio` at z_c).
     pub fn of(profile: &dyn InitialProfile, limit: f64) -> CostProfile {
         let central_ratio = profile.central_ratio();
-        // the shape is non-increasing: bisect x_f on [0, 1] (2⁻⁴⁰ is far below the fit's
-        // accuracy)
-        let (mut inside, mut outside) = (0.0_f64, 1.0_f64);
-        if central_ratio <= limit {
-            outside = 0.0;
+        // the shape falls from the central ratio at x = 0 to 1 at the edge: x_f by the
+        // project's root finder where it meets the limit inside; a profile it cannot follow
+        // (a non-finite shape) counts as crossing throughout, the costliest guess
+        let x_f = if central_ratio <= limit {
+            0.0
         } else if profile.shape(1.0) > limit {
-            inside = 1.0;
-        }
-        while outside - inside > 1e-12 {
-            let x = 0.5 * (inside + outside);
-            if profile.shape(x) > limit {
-                inside = x;
-            } else {
-                outside = x;
-            }
-        }
+            1.0
+        } else {
+            let meets = |x: f64| profile.shape(x) - limit;
+            numerics::brent(meets, 0.0, 1.0, numerics::Brent::default()).unwrap_or(1.0)
+        };
         CostProfile {
             central_ratio,
-            crossing_fraction: inside.powi(3),
+            crossing_fraction: x_f.powi(3),
         }
     }
 }
