@@ -1,6 +1,7 @@
 //! The cost estimate end to end (issue 13): a run prints it before it starts, the paper's
 //! figure at the paper's resolution passes the default cap, and a block-step run that really
-//! costs more than its cap is refused before any point runs.
+//! does more work than one under its cap is refused before any point runs. Nothing here
+//! measures time: the estimate is a fit of fixed coefficients, and work is counted.
 
 mod common;
 
@@ -9,10 +10,10 @@ use std::io::{BufRead, BufReader};
 use std::process::{Command, Stdio};
 
 /// fig_results_realistic at the paper's resolution (10⁴ shells, safety 10⁻⁴, block steps):
-/// measured at 354 CPU s for its 60 points and 120 companions (the runs' `seconds`; 179 s
-/// wall within `reproduce --paper-resolution` on the idle 2-core development machine). The run prints its estimate first; the
-/// estimate is within the cost fit's 1.5× of the measurement, so the default cap (1 h) lets it
-/// start. Killed once the estimate is out.
+/// its 60 points and 120 convergence companions are 180 shell runs, and the run prints their
+/// estimate before it starts (docs/performance.md compares the estimate with measured
+/// runs). The estimate is below the default cap (1 h), so the run starts. Killed once the
+/// estimate is out.
 #[test]
 fn the_paper_resolution_figure_prints_its_estimate_and_passes_the_default_cap() {
     let dir = scratch("estimate-printed");
@@ -50,29 +51,33 @@ fn the_paper_resolution_figure_prints_its_estimate_and_passes_the_default_cap() 
         .and_then(|rest| rest.split_once(" min of CPU time"))
         .and_then(|(m, _)| m.parse().ok())
         .unwrap_or_else(|| panic!("{first}"));
-    let measured = 354.2 / 60.0;
+    let default_cap_minutes = 60.0;
     assert!(
-        (measured / 1.5..measured * 1.5).contains(&minutes),
-        "estimated {minutes} min, measured {measured:.1} min: {first}"
+        minutes > 0.0 && minutes < default_cap_minutes,
+        "estimated {minutes} min: {first}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
-/// A block-step run of a power law of central ratio 20 (N = 1000, c = 10⁻³, from t₀):
-/// estimated at 1.2 s and measured at 1.2 CPU s on the development machine, so a cap of
-/// 0.5 s refuses it; run anyway, its own `seconds` confirm that it costs more than that cap.
+/// A block-step run of a power law of central ratio 20 (N = 1000, c = 10⁻³, from t₀) is
+/// estimated at about 1.2 CPU s, one of central ratio 3 at about 0.04 s (the block fit of
+/// `shellsim::cost`), so a cap of 0.5 s refuses the first before any point runs and lets the
+/// second through. Run anyway, the refused one really does more work: more block events and
+/// more crossings (counts, so the check holds on any machine).
 #[test]
-fn a_block_run_above_its_cap_is_refused_and_really_costs_more() {
+fn a_block_run_above_its_cap_is_refused_and_really_does_more_work() {
     let dir = scratch("cost-cap-block");
-    let text = "[cosmology]\npreset = \"wmap7\"\n[collapse]\nz_c = 0\nmethod = \"shells\"\n\
-        [initial]\nprofile = \"power-law\"\nbeta = 1\ncentral_ratio = 20\n[final]\n\
-        profile = \"nfw\"\nconcentration = 4\n[shells]\ncount = 1000\nsafety = 1e-3\n\
-        steps = \"block\"\nconvergence = \"off\"\n";
-    let file = dir.join("cap.toml");
-    std::fs::write(&file, text).unwrap();
-    let out = dir.join("cap");
-    let run = |cap: &str| {
-        deltac(&[
+    let run = |ratio: &str, cap: &str| {
+        let text = format!(
+            "[cosmology]\npreset = \"wmap7\"\n[collapse]\nz_c = 0\nmethod = \"shells\"\n\
+            [initial]\nprofile = \"power-law\"\nbeta = 1\ncentral_ratio = {ratio}\n[final]\n\
+            profile = \"nfw\"\nconcentration = 4\n[shells]\ncount = 1000\nsafety = 1e-3\n\
+            steps = \"block\"\nconvergence = \"off\"\n"
+        );
+        let file = dir.join(format!("cap-{ratio}.toml"));
+        std::fs::write(&file, text).unwrap();
+        let out = dir.join(format!("cap-{ratio}"));
+        let o = deltac(&[
             "run",
             file.to_str().unwrap(),
             "--out",
@@ -81,9 +86,10 @@ fn a_block_run_above_its_cap_is_refused_and_really_costs_more() {
             "--no-plots",
             "--max-cost",
             cap,
-        ])
+        ]);
+        (o, out)
     };
-    let refused = run("0.5");
+    let (refused, out) = run("20", "0.5");
     let msg = String::from_utf8(refused.stderr).unwrap();
     assert!(!refused.status.success(), "{msg}");
     assert!(
@@ -91,18 +97,18 @@ fn a_block_run_above_its_cap_is_refused_and_really_costs_more() {
         "{msg}"
     );
     assert!(!out.join("results.csv").exists(), "no point ran");
-    let ran = run("10");
+    let work = |(o, out): (std::process::Output, std::path::PathBuf)| {
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let rows = read_csv(&out.join("results.csv"));
+        assert_eq!(rows.len(), 1);
+        (num(&rows[0], "steps"), num(&rows[0], "crossings"))
+    };
+    let (cheap_steps, cheap_crossings) = work(run("3", "0.5"));
+    let (steps, crossings) = work(run("20", "10"));
     assert!(
-        ran.status.success(),
-        "{}",
-        String::from_utf8_lossy(&ran.stderr)
-    );
-    let rows = read_csv(&out.join("results.csv"));
-    assert_eq!(rows.len(), 1);
-    let seconds = num(&rows[0], "seconds");
-    assert!(
-        seconds > 0.5,
-        "the run took {seconds} s, below the cap it was refused at"
+        steps > cheap_steps && crossings > cheap_crossings,
+        "central ratio 20: {steps} events, {crossings} crossings; central ratio 3 (under the \
+         cap): {cheap_steps} events, {cheap_crossings} crossings"
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }

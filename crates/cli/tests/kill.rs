@@ -1,22 +1,33 @@
-//! The kill -9 harness: a run killed at pseudo-random moments (a fixed seed, so a failure
-//! reproduces), then run to the end, gives the bytes of an uninterrupted run, and leaves no
-//! lock, temporary or incomplete-results marker behind.
+//! The kill -9 harness: a run killed while its points are running, at pseudo-random points
+//! of its progress (a fixed seed, so a failure reproduces), then run to the end, gives the
+//! bytes of an uninterrupted run, and leaves no lock, temporary or incomplete-results marker
+//! behind. Each kill waits on the store (a count of finished point files), never on a clock,
+//! and the harness fails unless every kill left some points done and some still to do.
 
 mod common;
 
 use common::scratch;
 use std::path::Path;
 use std::process::{Command, Stdio};
-use std::time::Instant;
+use std::time::Duration;
 
-/// Twelve points, half through the shell code (central ratio 2.5 is beyond the analytic
-/// limit), so that a kill lands during evaluation, point writes and the results.
-const RUN: &str = "[collapse]\nz_c = [0, 1, 2]\n[initial]\nprofile = \"power-law\"\n\
-    beta = [1, 3]\ncentral_ratio = [1.3, 2.5]\n[final]\nprofile = \"nfw\"\nconcentration = 4\n\
-    [shells]\ncount = 200\nsafety = 3e-3\n[output]\nplots = true\n";
+/// 24 points, all through the shell code (central ratios 2.5 and 3 are beyond the analytic
+/// limit), on one thread so that they finish one at a time, each taking far longer than
+/// the store is polled.
+const RUN: &str = "[collapse]\nz_c = [0, 0.5, 1, 2, 3, 4]\n[initial]\nprofile = \"power-law\"\n\
+    beta = [1, 3]\ncentral_ratio = [2.5, 3]\n[final]\nprofile = \"nfw\"\nconcentration = 4\n\
+    [shells]\ncount = 400\nsafety = 1e-3\n[output]\nplots = true\n";
 
-/// Kills per test: enough to land in each phase of a run at this size, few enough for CI.
+/// The point files of [`RUN`]: each of its 24 points and its two convergence companions
+/// (`convergence = "estimate"`, the default) are stored as a file each.
+const POINTS: usize = 3 * 24;
+
+/// Kills per test: each advances the store by a point file or two, so eight leave room to
+/// spare.
 const TRIALS: u64 = 8;
+
+/// How often the store is looked at while waiting for the next kill.
+const POLL: Duration = Duration::from_millis(1);
 
 /// Seed of the kill moments.
 const SEED: u64 = 0x9e37_79b9_7f4a_7c15;
@@ -29,6 +40,8 @@ fn command(file: &Path, out: &Path) -> Command {
         "--out",
         out.to_str().unwrap(),
         "--quiet",
+        "--threads",
+        "1",
     ])
     .stdout(Stdio::null())
     .stderr(Stdio::null());
@@ -62,28 +75,60 @@ fn leftovers(dir: &Path) -> Vec<String> {
     found
 }
 
+/// Finished point files under `out/points` (a temporary file is not one).
+fn points_done(out: &Path) -> usize {
+    std::fs::read_dir(out.join("points")).map_or(0, |entries| {
+        entries
+            .filter(|e| {
+                let name = e
+                    .as_ref()
+                    .unwrap()
+                    .file_name()
+                    .to_string_lossy()
+                    .into_owned();
+                name.ends_with(".json") && !name.contains(".tmp.")
+            })
+            .count()
+    })
+}
+
 #[test]
-fn runs_killed_at_random_moments_resume_to_the_same_bytes() {
+fn runs_killed_while_points_run_resume_to_the_same_bytes() {
     let dir = scratch("kill");
     let file = dir.join("small.toml");
     std::fs::write(&file, RUN).unwrap();
     let reference = dir.join("reference");
-    let t0 = Instant::now();
     assert!(command(&file, &reference).status().unwrap().success());
-    let full = t0.elapsed();
+    assert_eq!(points_done(&reference), POINTS);
     let want = results(&reference);
     let out = dir.join("killed");
     let mut state = SEED;
-    for _ in 0..TRIALS {
-        // 64-bit LCG (Knuth's MMIX constants): the kill moment in [0, 1.2 × a full run)
+    for trial in 0..TRIALS {
+        let before = points_done(&out);
+        assert!(
+            before + 1 < POINTS,
+            "kill {trial}: {before} of {POINTS} points done, no room left for a kill mid-run"
+        );
+        // 64-bit LCG (Knuth's MMIX constants): kill once 1 or 2 more point files are done
         state = state
             .wrapping_mul(6_364_136_223_846_793_005)
             .wrapping_add(1_442_695_040_888_963_407);
-        let fraction = (state >> 11) as f64 / (1u64 << 53) as f64;
+        let target = (before + 1 + (state >> 63) as usize).min(POINTS - 1);
         let mut child = command(&file, &out).spawn().unwrap();
-        std::thread::sleep(full.mul_f64(1.2 * fraction));
+        while points_done(&out) < target {
+            assert!(
+                child.try_wait().unwrap().is_none(),
+                "kill {trial}: the run ended before {target} points were done"
+            );
+            std::thread::sleep(POLL);
+        }
         let _ = child.kill(); // SIGKILL on Unix
         child.wait().unwrap();
+        let after = points_done(&out);
+        assert!(
+            before < after && after < POINTS,
+            "kill {trial} did not land while points ran: {before} → {after} of {POINTS} done"
+        );
     }
     let status = command(&file, &out).status().unwrap();
     assert!(status.success(), "the run after the kills completes");

@@ -296,7 +296,9 @@ proptest! {
     #[test]
     fn x_ta_satisfies_its_cubic(om in 0.05..1.5f64, ol in 0.0..1.0f64, excess in 1e-3..50.0f64) {
         // eq:cubic_ta: Ω_Λx³ + (Ω_k − 5dΩ_m/3)x + Ω_m = 0, smallest positive root.
-        let Ok(c) = Cosmology::with_densities(om, ol) else { return Ok(()) };
+        let built = Cosmology::with_densities(om, ol);
+        prop_assume!(built.is_ok(), "no such universe: {:?}", built);
+        let c = built.unwrap();
         let d = critical_seed(&c).max(-1.0) + excess;
         let x = turnaround_radius(&c, d).unwrap();
         let a1 = c.omega_k() - 5.0 / 3.0 * d * om;
@@ -313,7 +315,9 @@ proptest! {
     #[test]
     fn below_critical_there_is_no_turnaround(om in 0.05..1.5f64, ol in 0.0..1.0f64,
                                               shortfall in 1e-6..10.0f64) {
-        let Ok(c) = Cosmology::with_densities(om, ol) else { return Ok(()) };
+        let built = Cosmology::with_densities(om, ol);
+        prop_assume!(built.is_ok(), "no such universe: {:?}", built);
+        let c = built.unwrap();
         let d_cr = critical_seed(&c);
         let d = d_cr - shortfall * d_cr.abs().max(1e-3);
         match ShellOrbit::new(&c, d) {

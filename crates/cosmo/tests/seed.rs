@@ -212,7 +212,9 @@ proptest! {
     fn seed_increases_with_collapse_redshift(om in 0.1..1.0f64, ol in 0.0..0.9f64,
                                              z1 in 0.0..20.0f64, dz in 1e-3..5.0f64) {
         // Earlier collapse needs a larger seed (t_TA decreases with d, sec. spherical_collapse).
-        let Ok(c) = Cosmology::with_densities(om, ol) else { return Ok(()) };
+        let built = Cosmology::with_densities(om, ol);
+        prop_assume!(built.is_ok(), "no such universe: {:?}", built);
+        let c = built.unwrap();
         let s1 = seed_exact(&c, z1).unwrap();
         let s2 = seed_exact(&c, z1 + dz).unwrap();
         prop_assert!(s2 > s1, "{s1} at {z1} vs {s2} at {}", z1 + dz);

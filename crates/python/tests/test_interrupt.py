@@ -1,21 +1,39 @@
 """Ctrl-C stops a long computation: KeyboardInterrupt is raised while the shell code runs
 (the work runs on a worker thread with the GIL released; the caller polls for signals)."""
 
+import os
 import signal
 import subprocess
 import sys
 import textwrap
+
+import pytest
 
 #: Far longer than the interrupt needs (it is raised within one 50 ms poll), far shorter than
 #: the computation (a sweep of shell runs at the paper's resolution: minutes per point).
 WAIT_S = 120
 
 
+def _threads(pid):
+    """The number of threads of process `pid` (Linux's /proc)."""
+    return len(os.listdir(f"/proc/{pid}/task"))
+
+
+def _wait_for_more_threads(p, than):
+    """Blocks until process `p` has more than `than` threads: the call's worker has started.
+    Fails if the process ends first."""
+    while _threads(p.pid) <= than:
+        if p.poll() is not None:
+            raise AssertionError(f"the script ended before the call started: {p.communicate()}")
+        os.sched_yield()
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="needs Linux's /proc")
 def test_sigint_raises_keyboard_interrupt_during_shell_runs():
     script = textwrap.dedent("""
-        import sys, deltac
+        import os, sys, deltac
         cosmo = deltac.Cosmology.wmap7()
-        print("start", flush=True)
+        print("start", len(os.listdir("/proc/self/task")), flush=True)
         try:
             deltac.delta_c(cosmo, [0.0, 1.0, 2.0, 3.0], deltac.PowerLaw(1.0, 3.0),
                            deltac.NFW(5.0), method="shells",
@@ -27,12 +45,11 @@ def test_sigint_raises_keyboard_interrupt_during_shell_runs():
     """)
     p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True, stdin=subprocess.DEVNULL)
-    assert p.stdout.readline().strip() == "start"
-    # Let the worker start its shell runs, then press Ctrl-C.
-    try:
-        p.wait(timeout=1.0)
-    except subprocess.TimeoutExpired:
-        pass
+    word, threads = p.stdout.readline().split()
+    assert word == "start"
+    # Press Ctrl-C once the call has started its worker thread (the script's own threads,
+    # NumPy's included, are all counted when it prints "start").
+    _wait_for_more_threads(p, than=int(threads))
     p.send_signal(signal.SIGINT)
     try:
         out, err = p.communicate(timeout=WAIT_S)
