@@ -324,6 +324,12 @@ fn fill(out: &Outcome, mut rec: Record) -> Record {
         rec.set("u_vir", num(v.potential));
         rec.set("u_vir_lambda", num(v.lambda_potential));
     }
+    if let Some(b) = out.binding {
+        rec.set("binding", num(b));
+    }
+    if let Some(d) = out.delta_c_identity {
+        rec.set("delta_c_identity", num(d));
+    }
     if let Some(r) = out.radius_ratio {
         rec.set("radius_ratio", num(r));
     }

@@ -195,7 +195,11 @@ pub fn validate(p: &StoredPoint, key: &str, inputs: &Record) -> Result<(), Strin
     let stage = r.get("stage").csv();
     let mut required = Vec::new();
     if matches!(stage.as_str(), "turnaround" | "virial") {
-        required.extend(["x_ta", "u_ta", "k_ta"]);
+        required.extend(["x_ta", "binding"]);
+        // 𝒰_ta and 𝒦_ta exist where a solver ran; the energy identity gives B alone
+        if r.get("method").csv() != "energy" {
+            required.extend(["u_ta", "k_ta"]);
+        }
     }
     if stage == "virial" {
         required.extend(["method", "u_vir", "radius_ratio", "delta_c"]);

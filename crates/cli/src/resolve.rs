@@ -406,8 +406,7 @@ pub fn resolve(
                 &mut files,
             )?;
             if table.central_ratio() > deltac::MAX_SHELL_CENTRAL_RATIO
-                && method != Method::Analytic
-                && stage >= Stage::Turnaround
+                && method.may_run_shells(stage)
             {
                 return Err(cx.invalid(
                     "initial.file",
@@ -431,7 +430,7 @@ pub fn resolve(
         None
     };
 
-    let shells = if method != Method::Analytic && stage >= Stage::Turnaround {
+    let shells = if method.may_run_shells(stage) {
         Some(resolve_shells(&cx, run, ov)?)
     } else {
         None
@@ -841,8 +840,8 @@ mod tests {
     /// A power law with shells settings `shells` (a TOML fragment).
     fn with_shells(shells: &str) -> String {
         format!(
-            "[initial]\nprofile = \"power-law\"\nbeta = 1\ncentral_ratio = 3\n[final]\n\
-             profile = \"nfw\"\nconcentration = 5\n[shells]\n{shells}\n"
+            "[collapse]\nmethod = \"shells\"\n[initial]\nprofile = \"power-law\"\nbeta = 1\n\
+             central_ratio = 3\n[final]\nprofile = \"nfw\"\nconcentration = 5\n[shells]\n{shells}\n"
         )
     }
 
@@ -912,8 +911,8 @@ mod tests {
         let nfw = "profile = \"nfw\"\nconcentration = 5";
         let shell_cap = "the shell code runs central ratios ≤ 100 (above, the core collapses thousands of its dynamical times before the outer turn-around: the steps grow as (ratio − 1)^1.5 and the inner sphere sets the result)";
         let cases = [
-            (power_law("1e308", nfw), format!("initial.central_ratio = 1e308: {shell_cap}")),
-            (power_law("1000", nfw), format!("initial.central_ratio = 1000: {shell_cap}")),
+            (format!("[collapse]\nmethod = \"shells\"\n{}", power_law("1e308", nfw)), format!("initial.central_ratio = 1e308: {shell_cap}")),
+            (format!("[collapse]\nmethod = \"shells\"\n{}", power_law("1000", nfw)), format!("initial.central_ratio = 1000: {shell_cap}")),
             (power_law("0.5", nfw), "initial.central_ratio = 0.5: allowed δ̄_i(0)/δ̄_i(R_i) ≥ 1, or \"max\"".to_string()),
             (power_law("2", "profile = \"nfw\"\nconcentration = 1000"), "final.concentration = 1000: allowed 0 < c ≤ 100 (simulated halos: 3–30)".to_string()),
             (power_law("2", "profile = \"hernquist\"\nconcentration = 0"), "final.concentration = 0: allowed 0 < c ≤ 100 (simulated halos: 3–30)".to_string()),
@@ -929,23 +928,27 @@ mod tests {
         for (text, expected) in cases {
             assert_eq!(resolve_err(&text), format!("f.toml: {expected}"), "{text}");
         }
-        // With the analytic method the shell code's cap does not apply (the mapping refuses
-        // a ratio above the no-crossing limit itself, at evaluation).
-        let run: RunFile = toml::from_str(&format!(
-            "[collapse]\nmethod = \"analytic\"\n{}",
-            power_law("1000", nfw)
-        ))
-        .unwrap();
-        assert!(
-            resolve(
-                Path::new("f.toml"),
-                Path::new("."),
-                &Tables::default(),
-                &run,
-                Overrides::default()
-            )
-            .is_ok()
-        );
+        // Where no shell code runs the shell code's cap does not apply: the mapping refuses a
+        // ratio above the no-crossing limit itself, at evaluation, and the energy identity
+        // (`energy`, and `auto` at stage virial) holds for any ratio.
+        for method in ["analytic", "energy", "auto"] {
+            let run: RunFile = toml::from_str(&format!(
+                "[collapse]\nmethod = \"{method}\"\n{}",
+                power_law("1000", nfw)
+            ))
+            .unwrap();
+            assert!(
+                resolve(
+                    Path::new("f.toml"),
+                    Path::new("."),
+                    &Tables::default(),
+                    &run,
+                    Overrides::default()
+                )
+                .is_ok(),
+                "{method}"
+            );
+        }
     }
 
     #[test]

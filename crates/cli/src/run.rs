@@ -638,7 +638,7 @@ fn shell_run(eval: &Evaluator, point: &Point, stored: Option<&Record>) -> Option
         return (rec.get("method").csv() == "shells").then_some(ShellPlan::Stored);
     }
     let (profile, crosses) = cost_profile(eval, point)?;
-    (crosses || point.method == deltac::Method::Shells)
+    (point.method.turnaround_solver(point.stage, crosses) == Some(deltac::Solver::Shells))
         .then_some(ShellPlan::Planned(profile, crosses))
 }
 

@@ -11,10 +11,9 @@ use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::Duration;
 
-/// 24 points, all through the shell code (central ratios 2.5 and 3 are beyond the analytic
-/// limit), on one thread so that they finish one at a time, each taking far longer than
+/// 24 points, all through the shell code (`method = "shells"`), on one thread so that they finish one at a time, each taking far longer than
 /// the store is polled.
-const RUN: &str = "[collapse]\nz_c = [0, 0.5, 1, 2, 3, 4]\n[initial]\nprofile = \"power-law\"\n\
+const RUN: &str = "[collapse]\nz_c = [0, 0.5, 1, 2, 3, 4]\nmethod = \"shells\"\n[initial]\nprofile = \"power-law\"\n\
     beta = [1, 3]\ncentral_ratio = [2.5, 3]\n[final]\nprofile = \"nfw\"\nconcentration = 4\n\
     [shells]\ncount = 400\nsafety = 1e-3\n[output]\nplots = true\n";
 

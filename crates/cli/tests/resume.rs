@@ -8,8 +8,10 @@ mod common;
 use common::{deltac, runs_dir, scratch, without_seconds};
 use std::path::Path;
 
-/// A small run with analytic and shell points (so both paths are resumed and sharded).
-const RUN: &str = "[cosmology]\npreset = \"wmap7\"\n[collapse]\nz_c = [0, 1, 2]\n\
+/// A small run with analytic, energy-identity and shell points (so every path is resumed and
+/// sharded).
+const RUN: &str = "[cosmology]\npreset = \"wmap7\"\n[collapse]\nz_c = [0, 2]\n\
+    method = [\"auto\", \"shells\"]\n\
     [initial]\nprofile = \"power-law\"\nbeta = [1, 3]\ncentral_ratio = [1.3, 2.5]\n\
     [final]\nprofile = \"nfw\"\nconcentration = 4\n[shells]\ncount = 200\nsafety = 3e-3\n\
     [output]\nplots = false\n";
@@ -50,8 +52,9 @@ fn deleted_points_are_recomputed_to_identical_results() {
     points.sort();
     assert_eq!(
         points.len(),
-        12 + 2 * 6,
-        "3 z_c × 2 β × 2 central ratios, and two companions of each of the 6 shell points"
+        16 + 2 * 8,
+        "2 z_c × 2 methods × 2 β × 2 central ratios, and two companions of each of the 8 \
+         shell points"
     );
     for p in points.iter().step_by(3) {
         std::fs::remove_file(p).unwrap();
@@ -59,8 +62,8 @@ fn deleted_points_are_recomputed_to_identical_results() {
     let msg = ok(&["run", &file, "--out", o, "--quiet"]);
     assert_eq!(
         common::evaluated(&msg),
-        8,
-        "only the 8 deleted points (companions included) rerun: {msg}"
+        11,
+        "only the 11 deleted points (every third of 32, companions included) rerun: {msg}"
     );
     assert_eq!(without_seconds(&out.join("results.csv")), csv);
     assert_eq!(without_seconds(&out.join("results.json")), json);
@@ -122,7 +125,7 @@ fn collect_refuses_missing_shards() {
     let r = deltac(&["collect", o]);
     assert!(!r.status.success());
     let msg = String::from_utf8(r.stderr).unwrap();
-    assert!(msg.contains("6 of 12 points not computed"), "{msg}");
+    assert!(msg.contains("8 of 16 points not computed"), "{msg}");
     assert!(!out.join("results.csv").exists());
 }
 

@@ -33,4 +33,7 @@ pub use mapping_eds::{EDS_MAX_CENTRAL_RATIO, EdsMapping};
 pub use mapping_gen::GeneralMapping;
 /// Re-exported from `profiles`, its home (kept so that callers of `collapse` keep compiling).
 pub use profiles::TurnaroundEnergies;
-pub use turnaround::{AnalyticCollapse, TurnaroundSample, energy_identity, turnaround_energies};
+pub use turnaround::{
+    AnalyticCollapse, TurnaroundSample, binding_energy, energy_identity, quartic_moment,
+    turnaround_energies,
+};

@@ -272,35 +272,59 @@ pub fn turnaround_energies(
     AnalyticCollapse::new(cosmo, profile, seed)?.energies()
 }
 
-/// The right-hand side of the energy identity, from the initial profile alone:
+/// The total energy at turn-around from the initial profile alone, the energy identity:
 ///
-///   𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ = 5𝔛_ta ∫₀¹ x⁴ [(5/3) shape(x) δ̄_i(R_i)/a_i − Ω_k/Ω_m] dx.
+///   B = 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ = 𝔛_ta [(5/3) m₄ δ̄_i(R_i)/a_i − Ω_k/Ω_m],   m₄ = 5∫₀¹ x⁴ shape(x) dx.
 ///
-/// Derivation: each shell conserves its energy per unit mass, which at the initial time is
+/// Derivation: each shell's energy per unit mass at the initial time is
 /// (H0²/2)(r_i/a_i)² [Ω_k − (5/3) d(x) Ω_m] by eq:eq_of_motion. Summing over the mass
 /// dm = 3M x² dx and dividing by 3GM²/(5R_ta) = 3M H0² Ω_m R_ta²/(10𝔛_ta³) (eq:mass), with
 /// r_i/a_i = x R_ta/𝔛_ta, gives 𝒦_ta − 𝒰_ta − ζ𝒰_ta^Λ = 5𝔛_ta∫x⁴[Ω_k/Ω_m − (5/3)d(x)]dx. In E-dS
-/// (𝔛_ta = 3/(5 seed)) it reads 𝒰_ta − 𝒦_ta = 5∫₀¹ x⁴ shape(x) dx, and 1 for a top-hat.
+/// (𝔛_ta = 3/(5 seed)) it reads 𝒰_ta − 𝒦_ta = m₄, and 1 for a top-hat.
+///
+/// Only the *total* energy enters, and the total is conserved through shell crossing and
+/// reflection (the paper's eq:cubic_gen assumes only global conservation), so B holds for
+/// every profile whose outer shell is not crossed before it turns around, past the
+/// no-crossing limit too: eq:cubic_gen then gives R_vir/R_ta and Δ_c with no shell code.
 ///
 /// # Errors
-/// When the outer shell has no turn-around.
+/// When the outer shell has no turn-around, or m₄ has no closed form and its quadrature does
+/// not converge.
+#[doc(alias = "B")]
 pub fn energy_identity(
     cosmo: &Cosmology,
     profile: &dyn InitialProfile,
     seed: f64,
 ) -> Result<f64, CollapseError> {
     let x_ta = cosmo::turnaround_radius(cosmo, seed)?;
-    let curvature = cosmo.omega_k() / cosmo.omega_m();
+    Ok(binding_energy(cosmo, x_ta, seed, quartic_moment(profile)?))
+}
+
+/// B = 𝔛_ta [(5/3) m₄ seed − Ω_k/Ω_m] for a known 𝔛_ta and m₄ (see [`energy_identity`]).
+pub fn binding_energy(cosmo: &Cosmology, x_ta: f64, seed: f64, quartic_moment: f64) -> f64 {
+    x_ta * (5.0 / 3.0 * quartic_moment * seed - cosmo.omega_k() / cosmo.omega_m())
+}
+
+/// m₄ = 5∫₀¹ x⁴ shape(x) dx: the profile's own exact form where it has one
+/// ([`InitialProfile::quartic_moment`]), else a tanh-sinh quadrature of `shape` to 1e-12.
+///
+/// # Errors
+/// [`CollapseError::NoConvergence`] when the quadrature does not converge.
+#[doc(alias = "m4")]
+pub fn quartic_moment(profile: &dyn InitialProfile) -> Result<f64, CollapseError> {
+    if let Some(m4) = profile.quartic_moment() {
+        return Ok(m4);
+    }
     let estimate = ENERGY_RULE.integrate(0.0, 1.0, |x| {
-        Ok::<_, CollapseError>(x.powi(4) * (5.0 / 3.0 * profile.shape(x) * seed - curvature))
+        Ok::<_, CollapseError>(5.0 * x.powi(4) * profile.shape(x))
     })?;
     if !estimate.converged {
         return Err(CollapseError::NoConvergence {
-            what: "energy identity",
+            what: "quartic moment m₄ of the initial profile",
             difference: estimate.change,
         });
     }
-    Ok(5.0 * x_ta * estimate.value)
+    Ok(estimate.value)
 }
 
 fn check_seed(seed: f64) -> Result<(), CollapseError> {

@@ -44,14 +44,50 @@ impl Preset {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum Method {
-    /// The analytic mapping where no shell crosses before turn-around (central ratio at or
-    /// below the no-crossing limit, eq:t_ta_max), the shell code otherwise.
+    /// Δ_c from the energy identity for every profile (as [`Method::Energy`]); the split of
+    /// the turn-around energy into 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ from the analytic mapping where no
+    /// shell crosses before turn-around (central ratio at or below the no-crossing limit,
+    /// eq:t_ta_max), and at stage `turnaround` from the shell code where shells cross.
     #[default]
     Auto,
-    /// The analytic mapping (refuses a profile whose shells cross).
+    /// Δ_c, R_vir/R_ta and the total turn-around energy B from the energy identity alone
+    /// (`collapse::energy_identity`): exact for every profile whose outer shell is not
+    /// crossed before turn-around, no mapping and no shell code.
+    Energy,
+    /// The analytic mapping (refuses a profile whose shells cross); Δ_c from its energies.
     Analytic,
-    /// The Lagrangian shell code (App. C).
+    /// The Lagrangian shell code (App. C); Δ_c from its energies, the check of the identity.
     Shells,
+}
+
+impl Method {
+    /// The solver that computes 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ for a request of `stage` whose shells
+    /// do (`crosses`) or do not cross before turn-around; `None` where the energy identity
+    /// alone answers (see [`Method`]).
+    pub fn turnaround_solver(self, stage: Stage, crosses: bool) -> Option<Solver> {
+        match self {
+            Method::Energy => None,
+            Method::Analytic => Some(Solver::Analytic),
+            Method::Shells => Some(Solver::Shells),
+            Method::Auto if !crosses => Some(Solver::Analytic),
+            Method::Auto => (stage == Stage::Turnaround).then_some(Solver::Shells),
+        }
+    }
+
+    /// Whether Δ_c and B come from the energy identity (`auto`, `energy`) rather than from a
+    /// solver's energies (`analytic`, `shells`).
+    pub fn binding_from_identity(self) -> bool {
+        matches!(self, Method::Auto | Method::Energy)
+    }
+
+    /// Whether a request of `stage` may run the shell code (for some profile).
+    pub fn may_run_shells(self, stage: Stage) -> bool {
+        match self {
+            Method::Shells => stage >= Stage::Turnaround,
+            Method::Auto => stage == Stage::Turnaround,
+            Method::Energy | Method::Analytic => false,
+        }
+    }
 }
 
 /// The solver a point actually used.
@@ -59,6 +95,8 @@ pub enum Method {
 #[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 #[cfg_attr(feature = "serde", serde(rename_all = "kebab-case"))]
 pub enum Solver {
+    /// The energy identity alone (no 𝒰_ta, 𝒦_ta split).
+    Energy,
     /// The analytic x → y mapping (sec. mapping_gen).
     Analytic,
     /// The shell code.
@@ -66,9 +104,10 @@ pub enum Solver {
 }
 
 impl Solver {
-    /// `analytic` or `shells`, as in the `method` output column.
+    /// `energy`, `analytic` or `shells`, as in the `method` output column.
     pub fn name(self) -> &'static str {
         match self {
+            Solver::Energy => "energy",
             Solver::Analytic => "analytic",
             Solver::Shells => "shells",
         }
@@ -384,7 +423,7 @@ impl InitialSpec {
                 "allowed δ̄_i(0)/δ̄_i(R_i) ≥ 1, or \"max\"",
             ));
         }
-        if v > MAX_SHELL_CENTRAL_RATIO && method != Method::Analytic && stage >= Stage::Turnaround {
+        if v > MAX_SHELL_CENTRAL_RATIO && method.may_run_shells(stage) {
             return Err(shell_central_ratio_error(
                 "initial.central_ratio",
                 Shortest(v).to_string(),

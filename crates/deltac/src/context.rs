@@ -164,6 +164,25 @@ impl CollapseContext {
         virial::radius_ratio_for_zeta(self.zeta, turnaround, virial)
     }
 
+    /// The total turn-around energy B = 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ of a profile of moment
+    /// m₄ = 5∫₀¹ x⁴ shape(x) dx, from the energy identity (`collapse::energy_identity`).
+    #[doc(alias = "B")]
+    pub fn binding(&self, quartic_moment: f64) -> f64 {
+        collapse::binding_energy(&self.cosmology, self.x_ta, self.seed.value, quartic_moment)
+    }
+
+    /// R_vir/R_ta for a total turn-around energy B (eq:cubic_gen with this context's ζ).
+    ///
+    /// # Errors
+    /// As [`Self::radius_ratio`].
+    pub fn radius_ratio_for_binding(
+        &self,
+        binding: f64,
+        virial: &VirialEnergies,
+    ) -> Result<f64, virial::VirialError> {
+        virial::radius_ratio_for_binding(self.zeta, binding, virial)
+    }
+
     /// Δ_c for the given R_vir/R_ta (eq:delta_c_gen), relative to the critical density at z_c.
     ///
     /// # Errors

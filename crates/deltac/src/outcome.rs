@@ -104,8 +104,15 @@ pub struct Outcome {
     pub turnaround: Option<TurnaroundEnergies>,
     /// 𝒰_vir, 𝒰_vir^Λ.
     pub virial: Option<VirialEnergies>,
+    /// The total turn-around energy B = 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ that R_vir/R_ta and Δ_c use:
+    /// from the energy identity under `auto` and `energy`, from the solver's energies under
+    /// `analytic` and `shells` (from stage `turnaround`).
+    pub binding: Option<f64>,
     /// R_vir/R_ta (eq:cubic_gen).
     pub radius_ratio: Option<f64>,
     /// Δ_c (eq:delta_c_gen).
     pub delta_c: Option<DeltaC>,
+    /// Δ_c (critical) from the energy identity, where Δ_c itself came from a solver's
+    /// energies (`analytic`, `shells`): the exact value the solver is checked against.
+    pub delta_c_identity: Option<f64>,
 }

@@ -69,7 +69,6 @@ struct ResolvedInitial {
 /// Turn-around energies and, from the shell code, its diagnostics.
 #[derive(Debug, Clone)]
 struct Turnaround {
-    solver: Solver,
     energies: TurnaroundEnergies,
     shells: Option<ShellDiagnostics>,
 }
@@ -82,6 +81,7 @@ pub struct Evaluator {
     solvers: Memo<SolverKey, Arc<PeakSolver>>,
     initials: Memo<InitialKey, ResolvedInitial>,
     turnarounds: Memo<TurnaroundKey, Turnaround>,
+    quartic_moments: Memo<InitialKey, f64>,
 }
 
 impl Evaluator {
@@ -163,13 +163,9 @@ impl Evaluator {
         if request.stage == Stage::Profile {
             return Ok(out);
         }
-        let solver = match request.method {
-            Method::Analytic => Solver::Analytic,
-            Method::Shells => Solver::Shells,
-            Method::Auto if context.no_crossing(central) => Solver::Analytic,
-            Method::Auto => Solver::Shells,
-        };
-        if solver == Solver::Shells {
+        let crosses = !context.no_crossing(central);
+        let solver = request.method.turnaround_solver(request.stage, crosses);
+        if solver == Some(Solver::Shells) {
             if let Err(shellsim::ShellError::InvalidConfig {
                 name,
                 value,
@@ -186,17 +182,38 @@ impl Evaluator {
                 return Err(central_ratio_too_high(&request.initial, central));
             }
         }
-        let key = TurnaroundKey {
-            initial: initial_key,
-            solver,
-            shells: (solver == Solver::Shells).then(|| format!("{:?}", request.shells)),
+        let ta = match solver {
+            Some(solver) => {
+                let key = TurnaroundKey {
+                    initial: initial_key.clone(),
+                    solver,
+                    shells: (solver == Solver::Shells).then(|| format!("{:?}", request.shells)),
+                };
+                Some(self.turnarounds.get_or_try(key, || {
+                    turnaround(context, initial.profile.as_ref(), solver, &request.shells)
+                })?)
+            }
+            None => None,
         };
-        let ta = self.turnarounds.get_or_try(key, || {
-            turnaround(context, initial.profile.as_ref(), solver, &request.shells)
+        let quartic_moment = self.quartic_moments.get_or_try(initial_key, || {
+            collapse::quartic_moment(initial.profile.as_ref()).map_err(Step::at(format!(
+                "energy identity (m₄ of initial.profile = \"{}\")",
+                request.initial.kind_name()
+            )))
         })?;
-        out.solver = Some(ta.solver);
-        out.turnaround = Some(ta.energies);
-        out.shells = ta.shells;
+        let identity = context.binding(quartic_moment);
+        out.solver = Some(solver.unwrap_or(Solver::Energy));
+        let binding = match &ta {
+            Some(ta) if !request.method.binding_from_identity() => {
+                ta.energies.binding(context.zeta())
+            }
+            _ => identity,
+        };
+        out.binding = Some(binding);
+        if let Some(ta) = ta {
+            out.turnaround = Some(ta.energies);
+            out.shells = ta.shells;
+        }
         if request.stage == Stage::Turnaround {
             return Ok(out);
         }
@@ -211,7 +228,7 @@ impl Evaluator {
             final_spec.kind_name()
         );
         let ratio = context
-            .radius_ratio(&ta.energies, &virial_energies)
+            .radius_ratio_for_binding(binding, &virial_energies)
             .map_err(Step::at(what.clone()))?;
         let dc = context.delta_c(ratio).map_err(Step::at(what))?;
         out.radius_ratio = Some(ratio);
@@ -219,6 +236,13 @@ impl Evaluator {
             critical: dc.critical(context.cosmology(), context.z_c()),
             mean: context.mean(dc),
         });
+        if !request.method.binding_from_identity() {
+            out.delta_c_identity = context
+                .radius_ratio_for_binding(identity, &virial_energies)
+                .and_then(|r| context.delta_c(r))
+                .ok()
+                .map(|d| d.critical(context.cosmology(), context.z_c()));
+        }
         Ok(out)
     }
 
@@ -441,6 +465,7 @@ fn turnaround(
     let seed = context.seed().value();
     let central = profile.central_ratio();
     match solver {
+        Solver::Energy => unreachable!("Method::turnaround_solver never asks for the identity"),
         Solver::Analytic => {
             let energies = AnalyticCollapse::with_limit(
                 cosmology,
@@ -456,7 +481,6 @@ fn turnaround(
                 Shortest(context.z_c())
             )))?;
             Ok(Turnaround {
-                solver,
                 energies,
                 shells: None,
             })
@@ -475,7 +499,6 @@ fn turnaround(
                 }
             })?;
             Ok(Turnaround {
-                solver,
                 energies: run.energies,
                 shells: Some(ShellDiagnostics {
                     shells: shells.count,

@@ -10,7 +10,7 @@ use deltac::{
 fn refused(initial: InitialSpec, final_profile: FinalSpec, shells: ShellConfig) -> String {
     let request = Request {
         shells,
-        method: Method::Auto,
+        method: Method::Shells,
         ..Request::new(initial, final_profile)
     };
     Evaluator::new()

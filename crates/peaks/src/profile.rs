@@ -14,7 +14,7 @@
 use crate::curvature::theta;
 use crate::error::{PeaksError, Result, check};
 use crate::moments::SmoothedMoments;
-use crate::special::{top_hat_window, window_set};
+use crate::special::{quartic_window_moment, top_hat_window, window_set};
 use crate::spectrum::{LN_K_PANEL, PowerSpectrum, check_radius, ln_k_panels};
 use profiles::InitialProfile;
 use std::f64::consts::PI;
@@ -355,6 +355,19 @@ impl InitialProfile for PeakProfile {
     /// δ̄_i(0)/δ̄_i(R_i) = S(0)/S(R_i).
     fn central_ratio(&self) -> f64 {
         self.s_center / self.s_edge
+    }
+    /// m₄ = 5∫₀¹ x⁴ S(xR_i) dx / S(R_i) = Σ_j g_j M(k_j R_i)/S(R_i) with M(y) = 5∫₀¹ x⁴ W(yx) dx
+    /// in closed form: the x- and k-integrals swapped, so m₄ is one k-sum of the exact profile
+    /// (not of its interpolant).
+    fn quartic_moment(&self) -> Option<f64> {
+        let r = self.lagrangian_radius;
+        let sum: f64 = self
+            .k
+            .iter()
+            .zip(&self.g)
+            .map(|(&k, &g)| g * quartic_window_moment(k * r))
+            .sum();
+        Some(sum / self.s_edge)
     }
     /// central_ratio − shape(x), x² times an interpolant of depth/x² built from the
     /// cancellation-free sum of (1 − W): full relative precision down to x = 0.

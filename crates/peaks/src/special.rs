@@ -6,6 +6,35 @@ const SERIES_BELOW: f64 = 1.0;
 /// Number of series terms: the first omitted term is < 1e-17 of the leading one for y < 1.
 const SERIES_TERMS: usize = 10;
 
+/// Below this argument [`quartic_window_moment`] uses its series: at y = 2 the closed form
+/// cancels by a factor 3 only, and 14 series terms leave < 1e-18 of the sum.
+const QUARTIC_SERIES_BELOW: f64 = 2.0;
+/// Terms of the series of [`quartic_window_moment`].
+const QUARTIC_SERIES_TERMS: i32 = 14;
+
+/// 5∫₀¹ x⁴ W(yx) dx = 15[(3 − y²) sin y − 3y cos y]/y⁵ (1 at y = 0): the weight of one
+/// k-mode of a top-hat-averaged profile in the moment m₄ = 5∫₀¹ x⁴ shape(x) dx. Below y = 2
+/// it is the series 15 Σ (−1)ⁿ (2n + 2) y²ⁿ / [(2n + 3)! (2n + 5)], term by term the
+/// integral of W's series.
+pub(crate) fn quartic_window_moment(y: f64) -> f64 {
+    let y = y.abs();
+    if y < QUARTIC_SERIES_BELOW {
+        let t = y * y;
+        // a_n = (−1)ⁿ (2n + 2) tⁿ/(2n + 3)!, a_0 = 2/3!
+        let mut a = 2.0 / 6.0;
+        let mut sum = a / 5.0;
+        for n in 1..QUARTIC_SERIES_TERMS {
+            let m = f64::from(n);
+            a *= -t * (2.0 * m + 2.0) / (2.0 * m * (2.0 * m + 2.0) * (2.0 * m + 3.0));
+            sum += a / (2.0 * m + 5.0);
+        }
+        15.0 * sum
+    } else {
+        let (sin, cos) = y.sin_cos();
+        15.0 * ((3.0 - y * y) * sin - 3.0 * y * cos) / y.powi(5)
+    }
+}
+
 /// Top-hat window in k space, W(y) = 3 j₁(y)/y = 3(sin y − y cos y)/y³; W(0) = 1.
 pub(crate) fn top_hat_window(y: f64) -> f64 {
     let y = y.abs();
@@ -161,6 +190,23 @@ mod tests {
             assert!(close(dw, top_hat_window_derivative(y)), "W' at y = {y}");
             assert!(close(a0, j0(y)) && close(a1, j1(y)), "j0, j1 at y = {y}");
         }
+    }
+
+    /// 5∫₀¹ x⁴ W(yx) dx against a 64-point Gauss–Legendre sum of the window itself (an
+    /// independent path: the integrand is smooth, and 64 points integrate it to ~1e-15 for
+    /// y ≤ 40), on both sides of the series switch at y = 2.
+    #[test]
+    fn quartic_window_moment_matches_quadrature_of_the_window() {
+        let rule = numerics::GaussLegendre::<64>::compute();
+        for &y in &[0.0, 1e-4, 0.5, 1.999_999, 2.000_001, 3.7, 12.0, 40.0] {
+            let direct = 5.0 * rule.integrate(0.0, 1.0, |x| x.powi(4) * top_hat_window(y * x));
+            let moment = quartic_window_moment(y);
+            assert!(
+                (moment - direct).abs() < 1e-14,
+                "y = {y}: {moment} against {direct}"
+            );
+        }
+        assert_eq!(quartic_window_moment(0.0), 1.0);
     }
 
     /// Derivative against a central difference of the window (independent path).

@@ -29,6 +29,12 @@ impl TurnaroundEnergies {
         kinetic: 0.0,
         lambda_potential: 1.0,
     };
+
+    /// The total energy B = 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ in units of GM²/R_ta (eq:cubic_gen).
+    #[doc(alias = "B")]
+    pub fn binding(&self, zeta: f64) -> f64 {
+        self.potential - self.kinetic + zeta * self.lambda_potential
+    }
 }
 
 /// 𝒰_vir (eq:zeta) and 𝒰_vir^Λ (eq:U_lam_non_dim) of the virialized profile ϱ(w).

@@ -25,4 +25,15 @@ pub trait InitialProfile: Send + Sync + std::fmt::Debug {
     fn depth(&self, x: f64) -> f64 {
         self.central_ratio() - self.shape(x)
     }
+
+    /// The moment m₄ = 5∫₀¹ x⁴ shape(x) dx of the energy identity (issue 19): the total
+    /// energy at turn-around is B = 𝔛_ta[(5/3)(δ̄_i(R_i)/a_i) m₄ − Ω_k/Ω_m], whatever crosses.
+    /// 1 for the top-hat.
+    ///
+    /// `None` (the default) where the profile has no exact form; callers then integrate
+    /// `shape` (`collapse::quartic_moment` does, with a checked quadrature).
+    #[doc(alias = "m4")]
+    fn quartic_moment(&self) -> Option<f64> {
+        None
+    }
 }

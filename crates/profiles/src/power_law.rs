@@ -62,6 +62,12 @@ impl InitialProfile for PowerLaw {
         self.central_ratio
     }
 
+    /// 5∫₀¹ x⁴ [C − (C − 1)x^β] dx = 1 + (C − 1) β/(β + 5), formed from C − 1 without
+    /// cancellation.
+    fn quartic_moment(&self) -> Option<f64> {
+        Some(1.0 + self.excess * self.beta / (self.beta + 5.0))
+    }
+
     /// (C − 1) x^β, with no cancellation.
     fn depth(&self, x: f64) -> f64 {
         self.excess * x.clamp(0.0, 1.0).powf(self.beta)

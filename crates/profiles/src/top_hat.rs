@@ -19,6 +19,10 @@ impl InitialProfile for TopHat {
     fn depth(&self, _x: f64) -> f64 {
         0.0
     }
+    /// 5∫₀¹ x⁴ dx = 1.
+    fn quartic_moment(&self) -> Option<f64> {
+        Some(1.0)
+    }
 }
 
 /// Uniform virialized sphere: ϱ ≡ 1, 𝓜 = w³, 𝒰_vir = 𝒰_vir^Λ = 1 (eq:zeta, eq:U_lam_non_dim).

@@ -28,4 +28,4 @@ pub use overdensity::{
 };
 /// Re-exported from `profiles`, its home (kept so that callers of `virial` keep compiling).
 pub use profiles::VirialEnergies;
-pub use radius::{radius_ratio, radius_ratio_for_zeta, zeta};
+pub use radius::{radius_ratio, radius_ratio_for_binding, radius_ratio_for_zeta, zeta};

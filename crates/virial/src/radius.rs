@@ -46,7 +46,21 @@ pub fn radius_ratio_for_zeta(
     turnaround: &TurnaroundEnergies,
     virial: &VirialEnergies,
 ) -> Result<f64, VirialError> {
-    let binding = turnaround.potential - turnaround.kinetic + zeta * turnaround.lambda_potential;
+    radius_ratio_for_binding(zeta, turnaround.binding(zeta), virial)
+}
+
+/// R_vir/R_ta from eq:cubic_gen with a given ζ and total turn-around energy
+/// B = 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ, the only way the turn-around state enters (e.g. B from the
+/// energy identity, `collapse::energy_identity`).
+///
+/// # Errors
+/// As [`radius_ratio`].
+#[doc(alias = "B")]
+pub fn radius_ratio_for_binding(
+    zeta: f64,
+    binding: f64,
+    virial: &VirialEnergies,
+) -> Result<f64, VirialError> {
     let no_root = || VirialError::NoVirialRoot {
         binding,
         zeta,
