@@ -1,5 +1,5 @@
 """Python results equal `deltac run` results bit for bit (issue 10): a mixed run file with
-analytic points, shell-code points (reduced resolution: 300 shells, safety 3e-3, as the CLI's
+analytic points, energy-identity points, shell-code points (reduced resolution: 300 shells, safety 3e-3, as the CLI's
 own end-to-end tests) and a peak, through every entry point of the package."""
 
 import json
@@ -15,10 +15,11 @@ SHELLS = {"count": 300, "safety": 3e-3}
 
 MIXED = {
     "cosmology": {"preset": "wmap7"},
-    "collapse": {"z_c": [0.0, 1.0], "seed": "exact", "method": "auto"},
+    "collapse": {"z_c": [0.0, 1.0], "seed": "exact", "method": ["auto", "shells"]},
     "initial": {
         "profile": ["power-law", "peak"],
-        # 1.2 is below the no-crossing limit (analytic), 2.5 above it (shell code).
+        # 1.2 is below the no-crossing limit (auto: the mapping splits B), 2.5 above it
+        # (auto: the energy identity alone).
         "beta": [1.0, 3.0],
         "central_ratio": [1.2, 2.5],
         "mass_msun_h": 1e12,
@@ -38,13 +39,14 @@ def mixed(tmp_path_factory, cli):
     return f, run_cli(cli, f, d / "cli")
 
 
-def test_the_mixed_file_has_analytic_shell_and_peak_points(mixed):
+def test_the_mixed_file_has_analytic_energy_shell_and_peak_points(mixed):
     _, points = mixed
     methods = {(p["initial_profile"], p["method"]) for p in points}
     assert ("power-law", "analytic") in methods
+    assert ("power-law", "energy") in methods
     assert ("power-law", "shells") in methods
     assert any(p["initial_profile"] == "peak" and p["nu"] is not None for p in points)
-    assert len(points) == 2 * (4 + 1) * 2
+    assert len(points) == 2 * 2 * (4 + 1) * 2
 
 
 def test_run_of_the_file_is_bit_identical(mixed):
@@ -88,11 +90,13 @@ def test_collapse_and_delta_c_are_bit_identical(mixed):
     _, points = mixed
     for p in points:
         cosmo, initial, final = _objects(p)
-        got = deltac.collapse(cosmo, p["z_c"], initial, final, shells=SHELLS).as_dict()
+        method = p["method_requested"]
+        got = deltac.collapse(cosmo, p["z_c"], initial, final, method=method,
+                              shells=SHELLS).as_dict()
         assert_same_points([got], [p])
-        dc = deltac.delta_c(cosmo, p["z_c"], initial, final, shells=SHELLS)
+        dc = deltac.delta_c(cosmo, p["z_c"], initial, final, method=method, shells=SHELLS)
         assert dc.hex() == p["delta_c"].hex()
-        mean = deltac.delta_c(cosmo, p["z_c"], initial, final, shells=SHELLS,
+        mean = deltac.delta_c(cosmo, p["z_c"], initial, final, method=method, shells=SHELLS,
                               reference="mean")
         assert mean.hex() == p["delta_c_mean"].hex()
 
@@ -106,7 +110,7 @@ def test_array_z_c_broadcasts_and_matches_scalars(mixed):
     assert got.shape == z.shape
     by_z = {q["z_c"]: q["delta_c"] for q in points
             if all(q[k] == p[k] for k in ("initial_profile", "beta", "central_ratio",
-                                             "final_profile"))}
+                                             "final_profile", "method_requested"))}
     for zz, v in zip(z.ravel(), got.ravel()):
         assert float(v).hex() == by_z[zz].hex()
     assert deltac.delta_c(cosmo, np.zeros((0, 2)), initial, final).shape == (0, 2)

@@ -410,9 +410,13 @@ def delta_c(
     evaluated on all cores, each distinct z_c once). initial: :class:`PowerLaw`,
     :class:`TopHat`, :class:`Peak` or :class:`TableProfile`. final: :class:`NFW`,
     :class:`Einasto`, :class:`Hernquist`, :class:`TopHatHalo` or :class:`TableHalo`.
-    method: ``"auto"`` (the analytic mapping when no shell crosses before turn-around,
-    central ratio ≤ the no-crossing limit eq:t_ta_max; the shell code otherwise),
-    ``"analytic"`` or ``"shells"`` (App. C). seed: ``"exact"`` δ̄_i(R_i)/a_i from the exact
+    method: ``"auto"`` (the default) and ``"energy"`` give Δ_c from the energy identity, exact
+    for every profile: the total turn-around energy B = 𝔛_ta[(5/3) m₄ δ̄_i(R_i)/a_i − Ω_k/Ω_m]
+    with m₄ = 5∫₀¹ x⁴ δ̄_i(x)/δ̄_i(R_i) dx is conserved through shell crossing (``binding``
+    column); ``"auto"`` also splits B into 𝒰_ta, 𝒦_ta by the analytic mapping where no shell
+    crosses before turn-around (central ratio ≤ the no-crossing limit eq:t_ta_max).
+    ``"analytic"`` (the mapping alone) and ``"shells"`` (the shell code of App. C, the
+    identity's check; ``delta_c_identity`` beside it) take Δ_c from their own energies. seed: ``"exact"`` δ̄_i(R_i)/a_i from the exact
     collapse time, or ``"fit"`` (eq:fitting_di_ai). shells: a dict of the run file's
     ``[shells]`` keys (``count``, ``safety``, ``safety_dyn``, ``safety_v``, ``safety_a``,
     ``inner_radius``, ``softening``, ``crossing_steps``, ``epsilon``, ``energy_tolerance``,
@@ -437,7 +441,9 @@ class Collapse:
     """Every column of a run-file point (``results.json``), as attributes; ``None`` where a
     column does not apply. Outputs include ``method`` (the solver used), ``seed``, ``x_ta``
     (𝔛_ta), ``central_ratio_max``, ``zeta`` (ζ), ``u_ta``, ``k_ta``, ``u_ta_lambda``
-    (𝒰_ta, 𝒦_ta, 𝒰_ta^Λ), ``u_vir``, ``u_vir_lambda``, ``radius_ratio`` (R_vir/R_ta),
+    (𝒰_ta, 𝒦_ta, 𝒰_ta^Λ), ``binding`` (B = 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ, the total turn-around
+    energy Δ_c uses), ``delta_c_identity`` (Δ_c of the energy identity beside a solver's own),
+    ``u_vir``, ``u_vir_lambda``, ``radius_ratio`` (R_vir/R_ta),
     ``delta_c`` (over ρ_c), ``delta_c_mean`` (over ρ̄_m), ``delta_c_top_hat``,
     ``delta_c_bryan_norman``, peak quantities ``nu``, ``theta``, ``sigma0``, ``gamma``,
     ``r_star``, ``smoothing_radius_mpc_h``, ``lagrangian_radius_mpc_h`` and the shell code's

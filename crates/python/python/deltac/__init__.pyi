@@ -10,7 +10,7 @@ __version__: str
 
 _Array = npt.NDArray[np.float64]
 _ArrayLike = npt.ArrayLike
-_Method = Literal["auto", "analytic", "shells"]
+_Method = Literal["auto", "energy", "analytic", "shells"]
 _Seed = Literal["exact", "fit"]
 _Reference = Literal["critical", "mean"]
 _Path = Union[str, "os.PathLike[str]"]
