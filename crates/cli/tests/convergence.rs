@@ -284,3 +284,45 @@ fn convergence_keys_are_checked() {
     );
     assert!(msg.contains("needs collapse.stage = \"virial\""), "{msg}");
 }
+
+/// Past shell crossing the energy identity is the exact truth (`delta_c_identity`), so the
+/// estimate's coverage can be measured (issue 19): 16 crossing power laws (β ∈ {1, 3} ×
+/// central ratio ∈ {2, 3, 5, 10} × z_c ∈ {0, 1}, N = 10³, block steps, c = 10⁻³). Measured:
+/// the true error Δ_c − `delta_c_identity` is 0.36–1.35× `delta_c_error` (four of the 16
+/// are above 1×, the +1/N bias that E_N measures landing just above it), and
+/// `delta_c_extrapolated` is nearer the truth than `delta_c` at 14 of the 16 (not at
+/// β = 3, ratio 10, where the step part dominates; docs/performance.md has the 48-case study
+/// with peaks and N = 4·10³). Asserted: true/estimate ≤ 1.5 everywhere, the extrapolation
+/// better at 12 or more.
+#[test]
+fn the_estimate_tracks_the_exact_error_past_shell_crossing() {
+    let dir = scratch("conv-identity");
+    let text = "[cosmology]\npreset = \"wmap7\"\n[collapse]\nz_c = [0, 1]\nmethod = \"shells\"\n\
+        [initial]\nprofile = \"power-law\"\nbeta = [1, 3]\ncentral_ratio = [2, 3, 5, 10]\n\
+        [final]\nprofile = \"nfw\"\nconcentration = 4\n[shells]\ncount = 1000\n\
+        safety = 1e-3\nsteps = \"block\"\n";
+    let (rows, _) = run(&dir, "identity", text, &[]);
+    assert_eq!(rows.len(), 16);
+    let mut worst: f64 = 0.0;
+    let mut improved = 0;
+    for r in &rows {
+        let truth = num(r, "delta_c_identity");
+        let error = num(r, "delta_c") - truth;
+        let ratio = error.abs() / num(r, "delta_c_error");
+        let extrapolated = num(r, "delta_c_extrapolated") - truth;
+        improved += usize::from(extrapolated.abs() < error.abs());
+        assert!(
+            ratio <= 1.5,
+            "β {}, ratio {}, z_c {}: true error {error:e}, estimate {}, extrapolated off by \
+             {extrapolated:e}",
+            r["beta"],
+            r["central_ratio"],
+            r["z_c"],
+            r["delta_c_error"]
+        );
+        worst = worst.max(ratio);
+    }
+    println!("worst true error / estimate: {worst}; extrapolation better at {improved} of 16");
+    assert!(improved >= 12, "the extrapolation is better at {improved} of 16");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
