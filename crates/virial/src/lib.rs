@@ -16,12 +16,19 @@
 //! assert!((d - 18.0 * std::f64::consts::PI.powi(2)).abs() < 1e-8);
 //! ```
 
+mod concentration;
 mod error;
+mod mass_definition;
 mod mass_function;
 mod overdensity;
 mod radius;
 
+pub use concentration::{
+    ConcentrationModel, DELTA_COLLAPSE, Diemer19Inputs, Diemer19Params, concentration,
+    diemer19_c200c, diemer19_from_inputs, diemer19_g, duffy08,
+};
 pub use error::VirialError;
+pub use mass_definition::{MassDefinition, convert_nfw, nfw_mu};
 pub use mass_function::watson_rescaling;
 pub use overdensity::{
     Overdensity, delta_c, delta_c_bryan_norman, delta_c_for_x_ta, delta_c_top_hat,

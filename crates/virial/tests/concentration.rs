@@ -1,0 +1,265 @@
+//! Concentration–mass relations and NFW mass conversions against Colossus 1.4
+//! (`data/concentration_colossus.csv`, `data/nfw_conversion_colossus.csv`, made by
+//! `scripts/concentration_reference.py`), round trips, and properties.
+
+use cosmo::{Cosmology, CosmologyParams};
+use peaks::{EhForm, EisensteinHu};
+use proptest::prelude::*;
+use std::collections::BTreeMap;
+use std::sync::LazyLock;
+use virial::{ConcentrationModel, MassDefinition, concentration, convert_nfw};
+
+/// Largest |c_rust/c_colossus − 1| allowed. Both sides use the same EH98 transfer function
+/// (T_CMB = 2.726 K on both), σ8 normalisation and formulas; what is left is Colossus's own
+/// numerics: its σ(R) comes from a spline table (18 bins per unit of log log R) of integrals
+/// to a relative accuracy of 3e-3 (scipy `quad`, in practice far better), n_eff from the
+/// spline's derivative, α_eff from a spline of D(z), and G⁻¹ from a bicubic spline on an
+/// 80 × 40 (log G, n) grid, where deltac solves each exactly. 1e-3 is the brief's bound;
+/// the largest deviation measured is printed by `concentrations_match_colossus`.
+const COLOSSUS_TOL: f64 = 1e-3;
+/// Largest relative difference from Colossus's `changeMassDefinition`, in M and in c:
+/// Colossus finds x = r/r_s from a cubic spline of 1000 points in log x over 10⁻⁴…10⁴
+/// (its stated accuracy is better than 1e-7), deltac by a root solve to round-off.
+const CONVERSION_TOL: f64 = 1e-6;
+/// A round trip 200c → vir → 200c solves two root problems to ~1e-15 in ln x; 1e-10 leaves
+/// room for the conditioning of μ(x)/x³ at extreme concentrations.
+const ROUND_TRIP_TOL: f64 = 1e-10;
+
+fn data_path(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data")
+        .join(name)
+}
+
+fn rows(name: &str) -> Vec<Vec<String>> {
+    let text = std::fs::read_to_string(data_path(name)).expect("reference file");
+    text.lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| l.split(',').map(str::to_owned).collect())
+        .collect()
+}
+
+/// The script's three cosmologies, built from the same six numbers.
+fn cosmology(name: &str) -> Cosmology {
+    match name {
+        "wmap7" => Cosmology::wmap7(),
+        "planck18" => Cosmology::planck18(),
+        "custom" => Cosmology::new(CosmologyParams {
+            omega_m: 0.25,
+            omega_lambda: 0.75,
+            h: 0.72,
+            omega_b: 0.04,
+            sigma8: 0.9,
+            n_s: 1.0,
+        })
+        .unwrap(),
+        other => panic!("unknown cosmology {other}"),
+    }
+}
+
+struct Setup {
+    cosmo: Cosmology,
+    spectrum: EisensteinHu,
+}
+
+static SETUPS: LazyLock<BTreeMap<&'static str, Setup>> = LazyLock::new(|| {
+    ["wmap7", "planck18", "custom"]
+        .into_iter()
+        .map(|name| {
+            let cosmo = cosmology(name);
+            let spectrum = EisensteinHu::new(&cosmo, EhForm::Wiggles).unwrap();
+            (name, Setup { cosmo, spectrum })
+        })
+        .collect()
+});
+
+fn parse(s: &str) -> f64 {
+    s.parse().unwrap_or_else(|_| panic!("not a number: {s}"))
+}
+
+#[test]
+fn concentrations_match_colossus() {
+    let mut worst: BTreeMap<(String, String), (f64, String)> = BTreeMap::new();
+    let mut failures = Vec::new();
+    let table = rows("concentration_colossus.csv");
+    assert!(table.len() > 1000, "{} rows", table.len());
+    for row in &table {
+        let [cosmo_name, model, mdef, z, mass, c_ref, _calibrated] = &row[..] else {
+            panic!("bad row {row:?}");
+        };
+        let setup = &SETUPS[cosmo_name.as_str()];
+        let model: ConcentrationModel = model.parse().unwrap();
+        let mdef_parsed: MassDefinition = mdef.parse().unwrap();
+        let (z, mass, c_ref) = (parse(z), parse(mass), parse(c_ref));
+        let c = concentration(model, &setup.cosmo, &setup.spectrum, mass, z, mdef_parsed)
+            .unwrap_or_else(|e| panic!("{row:?}: {e}"));
+        let dev = (c / c_ref - 1.0).abs();
+        let entry = worst
+            .entry((model.to_string(), mdef.clone()))
+            .or_insert((0.0, String::new()));
+        if dev > entry.0 {
+            *entry = (
+                dev,
+                format!("{cosmo_name} z = {z} M = {mass:e}: {c} vs {c_ref}"),
+            );
+        }
+        if dev > COLOSSUS_TOL {
+            failures.push(format!("{row:?}: deltac {c}, deviation {dev:.2e}"));
+        }
+    }
+    for ((model, mdef), (dev, at)) in &worst {
+        eprintln!("{model} {mdef}: max |c/c_colossus − 1| = {dev:.2e} ({at})");
+    }
+    assert!(
+        failures.is_empty(),
+        "{} rows off:\n{}",
+        failures.len(),
+        failures.join("\n")
+    );
+}
+
+#[test]
+fn nfw_conversions_match_colossus() {
+    let table = rows("nfw_conversion_colossus.csv");
+    assert!(!table.is_empty());
+    let mut worst = 0.0f64;
+    for row in &table {
+        let [cosmo_name, z, m, c, from, to, m_ref, c_ref] = &row[..] else {
+            panic!("bad row {row:?}");
+        };
+        let setup = &SETUPS[cosmo_name.as_str()];
+        let (m2, c2) = convert_nfw(
+            &setup.cosmo,
+            parse(z),
+            parse(m),
+            parse(c),
+            from.parse().unwrap(),
+            to.parse().unwrap(),
+        )
+        .unwrap();
+        let dev = (m2 / parse(m_ref) - 1.0)
+            .abs()
+            .max((c2 / parse(c_ref) - 1.0).abs());
+        worst = worst.max(dev);
+        assert!(
+            dev < CONVERSION_TOL,
+            "{row:?}: deltac ({m2}, {c2}), {dev:.2e}"
+        );
+    }
+    eprintln!("NFW conversion: max relative deviation from Colossus {worst:.2e}");
+}
+
+#[test]
+fn round_trip_200c_vir_200c() {
+    let setup = &SETUPS["planck18"];
+    let c200 = MassDefinition::Critical(200.0);
+    for z in [0.0, 1.0, 6.0] {
+        for (m, c) in [(1e8, 30.0), (1e12, 7.0), (1e15, 2.5), (1e13, 0.3)] {
+            let (mv, cv) =
+                convert_nfw(&setup.cosmo, z, m, c, c200, MassDefinition::Virial).unwrap();
+            let (m2, c2) =
+                convert_nfw(&setup.cosmo, z, mv, cv, MassDefinition::Virial, c200).unwrap();
+            assert!((m2 / m - 1.0).abs() < ROUND_TRIP_TOL, "z {z} M {m}: {m2}");
+            assert!((c2 / c - 1.0).abs() < ROUND_TRIP_TOL, "z {z} c {c}: {c2}");
+        }
+    }
+}
+
+#[test]
+fn conversion_with_deltac_overdensity() {
+    // The lead's use: Δ_c (relative to critical) from deltac as a mass definition.
+    let cosmo = Cosmology::wmap7();
+    let delta = virial::delta_c_top_hat(&cosmo, 0.0).unwrap();
+    let to = MassDefinition::from(virial::Overdensity::Critical(delta));
+    let (m, c) = convert_nfw(&cosmo, 0.0, 1e12, 7.0, MassDefinition::Critical(200.0), to).unwrap();
+    // Δ_c ≈ 98 < 200: a larger, more concentrated-in-units-of-r_s halo.
+    assert!(m > 1e12 && c > 7.0);
+    let r = to.radius_mpc_h(&cosmo, 0.0, m).unwrap();
+    assert!((to.mass_msun_h(&cosmo, 0.0, r).unwrap() / m - 1.0).abs() < 1e-14);
+}
+
+#[test]
+fn errors_are_typed() {
+    let setup = &SETUPS["wmap7"];
+    let c200 = MassDefinition::Critical(200.0);
+    assert!(matches!(
+        "nfw".parse::<ConcentrationModel>(),
+        Err(virial::VirialError::UnknownConcentrationModel { .. })
+    ));
+    for (m, z) in [
+        (-1.0, 0.0),
+        (f64::NAN, 0.0),
+        (1e12, -1.0),
+        (1e12, f64::INFINITY),
+    ] {
+        let e = concentration(
+            ConcentrationModel::Diemer19,
+            &setup.cosmo,
+            &setup.spectrum,
+            m,
+            z,
+            c200,
+        )
+        .unwrap_err();
+        assert!(
+            matches!(e, virial::VirialError::InvalidArgument { .. }),
+            "{e}"
+        );
+    }
+    let e = virial::duffy08(1e12, 0.0, MassDefinition::Critical(500.0)).unwrap_err();
+    assert!(matches!(e, virial::VirialError::InvalidArgument { value, .. } if value == 500.0));
+    let e = convert_nfw(
+        &setup.cosmo,
+        0.0,
+        1e12,
+        5.0,
+        c200,
+        MassDefinition::Mean(-3.0),
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, virial::VirialError::InvalidArgument { .. }),
+        "{e}"
+    );
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(32))]
+
+    /// Diemer & Joyce's c200c falls with mass at z = 0 from 10⁸ to 10¹⁴ M_⊙/h (the upturn
+    /// sets in at ν ≳ 3, beyond this range).
+    #[test]
+    fn diemer19_decreases_with_mass(log_m in 8.0f64..14.0, step in 0.05f64..1.0) {
+        let setup = &SETUPS["planck18"];
+        let c = |lm: f64| {
+            concentration(
+                ConcentrationModel::Diemer19,
+                &setup.cosmo,
+                &setup.spectrum,
+                10f64.powf(lm),
+                0.0,
+                MassDefinition::Critical(200.0),
+            )
+            .unwrap()
+        };
+        prop_assert!(c(log_m + step) < c(log_m));
+    }
+
+    /// Converting to any definition and back returns the halo.
+    #[test]
+    fn conversion_round_trips(
+        log_m in 6.0f64..16.0,
+        c in 0.5f64..50.0,
+        z in 0.0f64..10.0,
+        delta in 50.0f64..2000.0,
+        mean in any::<bool>(),
+    ) {
+        let cosmo = Cosmology::wmap7();
+        let m = 10f64.powf(log_m);
+        let to = if mean { MassDefinition::Mean(delta) } else { MassDefinition::Critical(delta) };
+        let (m1, c1) = convert_nfw(&cosmo, z, m, c, MassDefinition::Virial, to).unwrap();
+        let (m2, c2) = convert_nfw(&cosmo, z, m1, c1, to, MassDefinition::Virial).unwrap();
+        prop_assert!((m2 / m - 1.0).abs() < ROUND_TRIP_TOL);
+        prop_assert!((c2 / c - 1.0).abs() < ROUND_TRIP_TOL);
+    }
+}
