@@ -20,11 +20,20 @@ Colossus settings, chosen so that its inputs are deltac's:
     peaks::EisensteinHu with EhForm::Wiggles), normalised to sigma8 by Colossus itself;
   * Tcmb0 = 2.726 K, deltac's peaks::T_CMB_KELVIN, instead of Colossus's default 2.7255
     (only the EH98 transfer function sees T_CMB once relspecies = False);
-  * everything else at Colossus's defaults (interpolation tables on, as its diemer19 needs
-    the derivative of sigma(R)).
+  * Colossus's numerical resolution raised (COLOSSUS_NUMERICS below): with its defaults the
+    sigma(R) integrals are done to a relative 3e-3 (scipy quad epsrel), the sigma(R) spline
+    has 18 bins per unit of log10(log10 R range) and the D(z) spline 50 points in ln(1 + z).
+    diemer19 takes n_eff from the derivative of that sigma spline and alpha_eff from the
+    derivative of the D(z) spline; at default resolution these are off by up to 5e-3 in n_eff
+    and 5e-4 in alpha_eff (compared with finite differences of Colossus's own exact sigma
+    and D), which moves c by up to 1.1e-3. The model formulas, the G^-1 table (accurate to
+    < 1e-5 here), delta_c and every other setting are Colossus's defaults (interpolation
+    tables on, as its diemer19 needs the derivative of sigma(R)).
 
 Usage: python3 scripts/concentration_reference.py  (from the repository root; needs colossus,
 numpy and scipy, e.g. in a virtual environment).
+       python3 scripts/concentration_reference.py --colossus-defaults DIR  writes the same
+files into DIR with Colossus's default numerical resolution instead (for comparison).
 """
 import os
 import sys
@@ -42,6 +51,8 @@ COSMOLOGIES = {
     "planck18": (0.3111, 0.02242 / 0.6766**2, 0.6766, 0.8102, 0.9665),
     "custom": (0.25, 0.04, 0.72, 0.9, 1.0),
 }
+# Cosmology attributes overriding Colossus's numerical defaults (3e-3, 18.0, 50).
+COLOSSUS_NUMERICS = dict(accuracy_sigma=1e-7, R_Nbins_sigma=200.0, z_Nbins=500)
 MODELS = ["diemer19", "duffy08"]
 MDEFS = ["200c", "vir", "200m", "500c"]
 REDSHIFTS = [0.0, 0.5, 1.0, 2.0, 4.0, 6.0, 10.0]
@@ -59,19 +70,26 @@ CONVERSIONS = [
 ]
 
 
-def set_cosmology(name):
+def set_cosmology(name, numerics=True):
     om, ob, h, s8, ns = COSMOLOGIES[name]
     params = dict(flat=True, H0=100.0 * h, Om0=om, Ob0=ob, sigma8=s8, ns=ns,
                   relspecies=False, Tcmb0=T_CMB)
-    return cosmology.setCosmology("deltac_" + name, params=params, persistence="")
+    cosmo = cosmology.setCosmology("deltac_" + name, params=params, persistence="")
+    if numerics:
+        # Set before any table is built (they are built on first use).
+        for key, value in COLOSSUS_NUMERICS.items():
+            setattr(cosmo, key, value)
+    return cosmo
 
 
-def header(kind, columns):
+def header(kind, columns, numerics=True):
+    settings = (", ".join(f"{k} = {v}" for k, v in COLOSSUS_NUMERICS.items())
+                if numerics else "Colossus's default numerical resolution")
     return [
         f"# {kind} from Colossus {colossus_version.__version__} (numpy {np.__version__}),",
         "# made by scripts/concentration_reference.py: flat, relspecies = False, power spectrum",
         f"# eisenstein98 normalised to sigma8 by Colossus, Tcmb0 = {T_CMB} K (deltac's EH98 value),",
-        "# other settings Colossus defaults. Cosmologies (Omega_m, Omega_b, h, sigma8, n_s): "
+        f"# numerics: {settings}; other settings Colossus defaults. Cosmologies (Omega_m, Omega_b, h, sigma8, n_s): "
         + "; ".join(f"{k} = {v}" for k, v in COSMOLOGIES.items()),
         "# units: M in M_sun/h; z redshift; c = R_Delta / r_s",
         "# columns: " + ",".join(columns),
@@ -79,16 +97,21 @@ def header(kind, columns):
 
 
 def main():
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    numerics = True
+    out_dir = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "data")
+    if len(sys.argv) == 3 and sys.argv[1] == "--colossus-defaults":
+        numerics, out_dir = False, sys.argv[2]
+    elif len(sys.argv) != 1:
+        sys.exit(__doc__)
     rows = header("Concentration-mass relations c(M, z)",
-                  ["cosmology", "model", "mdef", "z", "mass", "c", "calibrated"])
+                  ["cosmology", "model", "mdef", "z", "mass", "c", "calibrated"], numerics)
     rows[0] += " model diemer19 with statistic = 'median'"
     conv = header("NFW mass-definition conversions (mass_defs.changeMassDefinition, profile nfw)",
                   ["cosmology", "z", "mass_in", "c_in", "mdef_in", "mdef_out", "mass_out",
-                   "c_out"])
+                   "c_out"], numerics)
     dropped = 0
     for name in COSMOLOGIES:
-        set_cosmology(name)
+        set_cosmology(name, numerics)
         for model in MODELS:
             for mdef in MDEFS:
                 for z in REDSHIFTS:
@@ -104,9 +127,9 @@ def main():
         for m, c, z, mdef_in, mdef_out in CONVERSIONS:
             m2, _, c2 = mass_defs.changeMassDefinition(m, c, z, mdef_in, mdef_out)
             conv.append(f"{name},{z:g},{m:.0e},{c:g},{mdef_in},{mdef_out},{m2:.12e},{c2:.12e}")
-    with open(os.path.join(root, "data", "concentration_colossus.csv"), "w") as out:
+    with open(os.path.join(out_dir, "concentration_colossus.csv"), "w") as out:
         out.write("\n".join(rows) + "\n")
-    with open(os.path.join(root, "data", "nfw_conversion_colossus.csv"), "w") as out:
+    with open(os.path.join(out_dir, "nfw_conversion_colossus.csv"), "w") as out:
         out.write("\n".join(conv) + "\n")
     print(f"{len(rows) - 6} concentrations ({dropped} refused by Colossus), "
           f"{len(conv) - 6} conversions", file=sys.stderr)

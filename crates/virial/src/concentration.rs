@@ -29,10 +29,16 @@ use std::str::FromStr;
 /// `DELTA_COLLAPSE` = 1.68647, the Einstein–de Sitter value 3(12π)^{2/3}/20 rounded.
 pub const DELTA_COLLAPSE: f64 = 1.68647;
 
-/// Step in ln R of the five-point central difference for dlnσ/dlnR: the truncation error
-/// (h⁴/30 × the fifth derivative, O(1)) is ~3e-10, and the quadrature noise of σ(R)
-/// (~1e-13 relative) is amplified only to ~1e-11.
-const LN_R_STEP: f64 = 0.01;
+/// Step in ln R of the central difference for dlnσ/dlnR: its truncation error h²/6 × the
+/// third derivative, measured against a five-point stencil for R = 0.004–40 Mpc/h (EH98,
+/// Planck 2018), is ≤ 1e-8, and the quadrature noise of σ(R) (~1e-13 relative) is amplified
+/// only to ~1e-10; n_eff is then good to ~2e-8, three orders below what moves c by 1e-5.
+const LN_R_STEP: f64 = 5e-4;
+
+/// Absolute tolerance in ln M of the native-mass solve: c varies as M^(−0.1) or slower, so
+/// this moves c by ~1e-12 relative, far below any reference, while saving Brent iterations
+/// (each is a full evaluation of the model).
+const LN_MASS_TOL: f64 = 1e-11;
 
 /// A concentration–mass relation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -121,10 +127,13 @@ pub fn concentration(
         return native(mass_msun_h, mdef);
     }
     let from = model.native_definitions()[0];
+    // Every (ln M_n, c_Δ) the solve evaluates, so that the root's c_Δ is not computed twice.
+    let evaluated = std::cell::RefCell::new(Vec::new());
     // F(ln M_n) = ln M_Δ(M_n) − ln M: zero where the native halo has the requested mass.
     let mass_in_mdef = |ln_m: f64| -> Result<f64, VirialError> {
         let m = ln_m.exp();
-        let (m_out, _) = convert_nfw(cosmo, z, m, native(m, from)?, from, mdef)?;
+        let (m_out, c_out) = convert_nfw(cosmo, z, m, native(m, from)?, from, mdef)?;
+        evaluated.borrow_mut().push((ln_m, c_out));
         Ok(m_out.ln() - mass_msun_h.ln())
     };
     // Guess: the native mass with the ratio M_n/M_Δ that the halo of native mass M has.
@@ -162,7 +171,7 @@ pub fn concentration(
         hi,
         Brent {
             x_relative: 0.0,
-            x_absolute: 1e-13,
+            x_absolute: LN_MASS_TOL,
             ..Brent::default()
         },
     )
@@ -172,6 +181,9 @@ pub fn concentration(
             source,
         })
     })?;
+    if let Some(&(_, c)) = evaluated.borrow().iter().find(|(u, _)| *u == ln_native) {
+        return Ok(c);
+    }
     let m_native = ln_native.exp();
     let (_, c) = convert_nfw(cosmo, z, m_native, native(m_native, from)?, from, mdef)?;
     Ok(c)
@@ -253,7 +265,9 @@ pub struct Diemer19Inputs {
     /// δ_c = [`DELTA_COLLAPSE`].
     pub nu: f64,
     /// n_eff = −2 dlnσ/dlnR − 3 at R = κ R_L (Diemer & Joyce's definition through σ(R),
-    /// which Colossus evaluates as `powerSpectrumSlopeFromM(..., slope_type = 'sigma')`).
+    /// which Colossus evaluates as `powerSpectrumSlopeFromM(..., slope_type = 'sigma')` from
+    /// the derivative of its σ(R) spline; here a central difference in ln R, step
+    /// 5×10⁻⁴).
     pub n_eff: f64,
     /// α_eff = dlnD/dlna, the growth rate f(z) ([`Cosmology::growth_rate`]).
     pub alpha_eff: f64,
@@ -283,9 +297,7 @@ impl Diemer19Inputs {
         let ln_sigma = |k: f64| -> Result<f64, VirialError> {
             Ok(sigma_top_hat(spectrum, (ln_r + k * LN_R_STEP).exp())?.ln())
         };
-        let slope = (ln_sigma(-2.0)? - 8.0 * ln_sigma(-1.0)? + 8.0 * ln_sigma(1.0)?
-            - ln_sigma(2.0)?)
-            / (12.0 * LN_R_STEP);
+        let slope = (ln_sigma(1.0)? - ln_sigma(-1.0)?) / (2.0 * LN_R_STEP);
         Ok(Self {
             nu,
             n_eff: -2.0 * slope - 3.0,

@@ -9,14 +9,19 @@ use std::collections::BTreeMap;
 use std::sync::LazyLock;
 use virial::{ConcentrationModel, MassDefinition, concentration, convert_nfw};
 
-/// Largest |c_rust/c_colossus − 1| allowed. Both sides use the same EH98 transfer function
-/// (T_CMB = 2.726 K on both), σ8 normalisation and formulas; what is left is Colossus's own
-/// numerics: its σ(R) comes from a spline table (18 bins per unit of log log R) of integrals
-/// to a relative accuracy of 3e-3 (scipy `quad`, in practice far better), n_eff from the
-/// spline's derivative, α_eff from a spline of D(z), and G⁻¹ from a bicubic spline on an
-/// 80 × 40 (log G, n) grid, where deltac solves each exactly. 1e-3 is the brief's bound;
-/// the largest deviation measured is printed by `concentrations_match_colossus`.
-const COLOSSUS_TOL: f64 = 1e-3;
+/// Largest |c_rust/c_colossus − 1| allowed, every model and definition (the brief asks for
+/// 1e-3; the agreement is better, so the test holds it to 1e-4). Both sides use the same EH98
+/// transfer function (T_CMB = 2.726 K on both), the same σ8 normalisation and the same
+/// formulas; the reference was made with Colossus's numerical resolution raised (see the
+/// CSV header: σ integrals to 1e-7, finer σ(R) and D(z) splines), and what is left is
+/// Colossus's interpolation: n_eff and α_eff are derivatives of its σ(R) and D(z) splines,
+/// and G⁻¹ comes from a bicubic spline on an 80 × 40 (log G, n) grid (good to ≲ 5e-6), where
+/// deltac differentiates σ by a five-point stencil, uses the exact growth rate and solves
+/// G(x) = rhs by Brent. Measured: ≤ 2.5e-5 for diemer19, ≤ 6e-8 for duffy08 (5e-8 in 500c,
+/// from Colossus's interpolated NFW x_Δ). With Colossus's default resolution diemer19 is off
+/// by up to 1.14e-3 (n_eff from its 18-bin σ spline is off by up to 5e-3): the reason for
+/// raising it.
+const COLOSSUS_TOL: f64 = 1e-4;
 /// Largest relative difference from Colossus's `changeMassDefinition`, in M and in c:
 /// Colossus finds x = r/r_s from a cubic spline of 1000 points in log x over 10⁻⁴…10⁴
 /// (its stated accuracy is better than 1e-7), deltac by a root solve to round-off.
@@ -77,30 +82,54 @@ fn parse(s: &str) -> f64 {
     s.parse().unwrap_or_else(|_| panic!("not a number: {s}"))
 }
 
+/// c from deltac for one reference row, and the row's Colossus value.
+fn evaluate(row: &[String]) -> (f64, f64) {
+    let [cosmo_name, model, mdef, z, mass, c_ref, _calibrated] = row else {
+        panic!("bad row {row:?}");
+    };
+    let setup = &SETUPS[cosmo_name.as_str()];
+    let model: ConcentrationModel = model.parse().unwrap();
+    let c = concentration(
+        model,
+        &setup.cosmo,
+        &setup.spectrum,
+        parse(mass),
+        parse(z),
+        mdef.parse().unwrap(),
+    )
+    .unwrap_or_else(|e| panic!("{row:?}: {e}"));
+    (c, parse(c_ref))
+}
+
 #[test]
 fn concentrations_match_colossus() {
-    let mut worst: BTreeMap<(String, String), (f64, String)> = BTreeMap::new();
-    let mut failures = Vec::new();
     let table = rows("concentration_colossus.csv");
     assert!(table.len() > 1000, "{} rows", table.len());
-    for row in &table {
-        let [cosmo_name, model, mdef, z, mass, c_ref, _calibrated] = &row[..] else {
-            panic!("bad row {row:?}");
-        };
-        let setup = &SETUPS[cosmo_name.as_str()];
-        let model: ConcentrationModel = model.parse().unwrap();
-        let mdef_parsed: MassDefinition = mdef.parse().unwrap();
-        let (z, mass, c_ref) = (parse(z), parse(mass), parse(c_ref));
-        let c = concentration(model, &setup.cosmo, &setup.spectrum, mass, z, mdef_parsed)
-            .unwrap_or_else(|e| panic!("{row:?}: {e}"));
+    // The rows that convert from 200c solve for the native mass (~12 model evaluations of
+    // five σ integrals each): spread them over the available cores.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let chunk = table.len().div_ceil(threads);
+    let results: Vec<(f64, f64)> = std::thread::scope(|scope| {
+        let handles: Vec<_> = table
+            .chunks(chunk)
+            .map(|rows| scope.spawn(move || rows.iter().map(|r| evaluate(r)).collect::<Vec<_>>()))
+            .collect();
+        handles
+            .into_iter()
+            .flat_map(|h| h.join().expect("worker panicked"))
+            .collect()
+    });
+    let mut worst: BTreeMap<(String, String), (f64, String)> = BTreeMap::new();
+    let mut failures = Vec::new();
+    for (row, (c, c_ref)) in table.iter().zip(results) {
         let dev = (c / c_ref - 1.0).abs();
         let entry = worst
-            .entry((model.to_string(), mdef.clone()))
+            .entry((row[1].clone(), row[2].clone()))
             .or_insert((0.0, String::new()));
         if dev > entry.0 {
             *entry = (
                 dev,
-                format!("{cosmo_name} z = {z} M = {mass:e}: {c} vs {c_ref}"),
+                format!("{} z = {} M = {}: {c} vs {c_ref}", row[0], row[3], row[4]),
             );
         }
         if dev > COLOSSUS_TOL {
