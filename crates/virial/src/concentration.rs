@@ -13,7 +13,7 @@
 //! let spectrum = peaks::EisensteinHu::new(&cosmo, peaks::EhForm::Wiggles)?;
 //! let model: ConcentrationModel = "diemer19".parse()?;
 //! let c = concentration(model, &cosmo, &spectrum, 1e12, 0.0, MassDefinition::Critical(200.0))?;
-//! assert!((c - 7.2).abs() < 0.3);
+//! assert!((c / 7.97582 - 1.0).abs() < 1e-4); // Colossus 1.4: 7.9758197716
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -203,9 +203,9 @@ pub fn duffy08(mass_msun_h: f64, z: f64, mdef: MassDefinition) -> Result<f64, Vi
     check_mass(mass_msun_h)?;
     check_redshift(z)?;
     let (a, b, c) = match mdef {
-        MassDefinition::Critical(d) if d == 200.0 => (5.71, -0.084, -0.47),
+        MassDefinition::Critical(200.0) => (5.71, -0.084, -0.47),
         MassDefinition::Virial => (7.85, -0.081, -0.71),
-        MassDefinition::Mean(d) if d == 200.0 => (10.14, -0.081, -1.01),
+        MassDefinition::Mean(200.0) => (10.14, -0.081, -1.01),
         MassDefinition::Critical(d) | MassDefinition::Mean(d) => {
             return Err(VirialError::InvalidArgument {
                 name: "Δ of the mass definition for duffy08's direct fit",
@@ -374,7 +374,7 @@ pub fn diemer19_from_inputs(
         nu,
         n_eff: n,
     };
-    if !(target > minimum) || !target.is_finite() {
+    if !target.is_finite() || target <= minimum {
         return Err(no_solution());
     }
     // On the ascending branch f rises with u; −f is the decreasing function for the bracket,

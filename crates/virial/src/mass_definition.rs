@@ -302,7 +302,7 @@ mod tests {
 
     #[test]
     fn mu_series_matches_closed_form_at_the_switch() {
-        let x = 1e-3;
+        let x: f64 = 1e-3;
         let closed = x.ln_1p() - x / (1.0 + x);
         assert!((nfw_mu(x * (1.0 - 1e-12)) / closed - 1.0).abs() < MU_SWITCH_TOL);
     }
