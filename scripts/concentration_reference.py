@@ -19,7 +19,8 @@ Colossus settings, chosen so that its inputs are deltac's:
   * power spectrum 'eisenstein98' (the full EH98 fit with wiggles, like
     peaks::EisensteinHu with EhForm::Wiggles), normalised to sigma8 by Colossus itself;
   * Tcmb0 = 2.726 K, deltac's peaks::T_CMB_KELVIN, instead of Colossus's default 2.7255
-    (only the EH98 transfer function sees T_CMB once relspecies = False);
+    (only the EH98 transfer function sees T_CMB once relspecies = False; the default would
+    move diemer19's c by up to 2.4e-4, duffy08 not at all);
   * Colossus's numerical resolution raised (COLOSSUS_NUMERICS below): with its defaults the
     sigma(R) integrals are done to a relative 3e-3 (scipy quad epsrel), the sigma(R) spline
     has 18 bins per unit of log10(log10 R range) and the D(z) spline 50 points in ln(1 + z).

@@ -250,6 +250,47 @@ fn errors_are_typed() {
         matches!(e, virial::VirialError::InvalidArgument { .. }),
         "{e}"
     );
+    // A normalisation A(n) far below Diemer & Joyce's puts the right-hand side under G's
+    // minimum (G ≈ 2.88 at x ≈ 0.57 for n = −1; here the right side is ≈ 0.05): no concentration.
+    let params = virial::Diemer19Params {
+        a_0: 0.01,
+        ..virial::Diemer19Params::MEDIAN
+    };
+    let inputs = virial::Diemer19Inputs {
+        nu: 1.0,
+        n_eff: -1.0,
+        alpha_eff: 1.0,
+    };
+    let e = virial::diemer19_from_inputs(inputs, &params, 1e12, 0.0).unwrap_err();
+    assert!(
+        matches!(e, virial::VirialError::NoDiemer19Solution { target, minimum, .. } if target < minimum),
+        "{e}"
+    );
+}
+
+#[test]
+fn non_native_definition_is_consistent_with_the_native_fit() {
+    // c_vir(M_vir) from diemer19, converted back to 200c, is diemer19's c200c at that M200c.
+    let setup = &SETUPS["wmap7"];
+    let c200 = MassDefinition::Critical(200.0);
+    for (m, z) in [(1e10, 0.0), (1e14, 1.0)] {
+        let c_vir = concentration(
+            ConcentrationModel::Diemer19,
+            &setup.cosmo,
+            &setup.spectrum,
+            m,
+            z,
+            MassDefinition::Virial,
+        )
+        .unwrap();
+        let (m200, c_back) =
+            convert_nfw(&setup.cosmo, z, m, c_vir, MassDefinition::Virial, c200).unwrap();
+        let c_native = virial::diemer19_c200c(&setup.cosmo, &setup.spectrum, m200, z).unwrap();
+        assert!(
+            (c_back / c_native - 1.0).abs() < 1e-9,
+            "{c_back} vs {c_native}"
+        );
+    }
 }
 
 proptest! {
@@ -272,6 +313,21 @@ proptest! {
             .unwrap()
         };
         prop_assert!(c(log_m + step) < c(log_m));
+    }
+
+    /// Duffy et al. in 500c (not a native definition): converting the result back to 200c
+    /// gives Duffy's own c200c at the converted mass.
+    #[test]
+    fn duffy08_conversion_is_self_consistent(log_m in 8.0f64..16.0, z in 0.0f64..6.0) {
+        let cosmo = Cosmology::planck18();
+        let spectrum = &SETUPS["planck18"].spectrum;
+        let m = 10f64.powf(log_m);
+        let c500 = MassDefinition::Critical(500.0);
+        let c200 = MassDefinition::Critical(200.0);
+        let c = concentration(ConcentrationModel::Duffy08, &cosmo, spectrum, m, z, c500).unwrap();
+        let (m200, c_back) = convert_nfw(&cosmo, z, m, c, c500, c200).unwrap();
+        let native = virial::duffy08(m200, z, c200).unwrap();
+        prop_assert!((c_back / native - 1.0).abs() < 1e-9);
     }
 
     /// Converting to any definition and back returns the halo.
