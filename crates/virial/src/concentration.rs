@@ -278,7 +278,7 @@ impl Diemer19Inputs {
     /// [`Diemer19Params::kappa`].
     ///
     /// # Errors
-    /// [`VirialError::InvalidArgument`] for bad M or z; [`VirialError::Peaks`] when R_L or
+    /// [`VirialError::InvalidArgument`] for bad M, z or κ; [`VirialError::Peaks`] when R_L or
     /// κR_L is outside the spectrum's range; [`VirialError::Cosmo`] if the growth fails.
     pub fn new(
         cosmo: &Cosmology,
@@ -289,6 +289,13 @@ impl Diemer19Inputs {
     ) -> Result<Self, VirialError> {
         check_mass(mass_msun_h)?;
         check_redshift(z)?;
+        if !(kappa.is_finite() && kappa > 0.0) {
+            return Err(VirialError::InvalidArgument {
+                name: "Diemer & Joyce κ",
+                value: kappa,
+                allowed: "finite and > 0 (0.41 for the median fit)",
+            });
+        }
         let a = 1.0 / (1.0 + z);
         let growth = cosmo.growth(a)? / cosmo.growth(1.0)?;
         let r_l = top_hat_radius(cosmo, mass_msun_h)?;
