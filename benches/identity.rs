@@ -9,7 +9,6 @@ use deltac::{
     Evaluator, FinalSpec, GrowthChoice, InitialSpec, Method, PeakSpec, Request, SeedChoice,
     Smoothing, SpectrumChoice,
 };
-use profiles::InitialProfile;
 use std::hint::black_box;
 
 /// fig_results_realistic's (M, M_f) pairs (M_⊙/h) and redshifts.

@@ -323,6 +323,9 @@ fn the_estimate_tracks_the_exact_error_past_shell_crossing() {
         worst = worst.max(ratio);
     }
     println!("worst true error / estimate: {worst}; extrapolation better at {improved} of 16");
-    assert!(improved >= 12, "the extrapolation is better at {improved} of 16");
+    assert!(
+        improved >= 12,
+        "the extrapolation is better at {improved} of 16"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
