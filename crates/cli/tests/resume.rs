@@ -85,6 +85,12 @@ fn shards_collected_equal_the_whole_run() {
     ]);
     let sharded = dir.join("sharded");
     let s = sharded.to_str().unwrap();
+    // The shards on every core the machine gives this test (the CLI refuses more): 2 on the
+    // development machine, 1 under `taskset -c 0`, where only sharding differs.
+    let cores = std::thread::available_parallelism()
+        .map_or(1, usize::from)
+        .min(2)
+        .to_string();
     for k in 0..3 {
         let shard = format!("{k}/3");
         ok(&[
@@ -96,7 +102,7 @@ fn shards_collected_equal_the_whole_run() {
             "--shard",
             &shard,
             "--threads",
-            "2",
+            &cores,
         ]);
         assert!(
             !sharded.join("results.csv").exists(),
