@@ -49,6 +49,10 @@ pub enum Error {
         /// The physics crate's error.
         source: PhysicsError,
     },
+    /// A realistic halo outside the model's domain or without a self-consistent
+    /// concentration.
+    #[error(transparent)]
+    Halo(#[from] crate::halo::HaloError),
 }
 
 impl Error {

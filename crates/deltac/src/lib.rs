@@ -24,6 +24,7 @@
 mod config;
 mod context;
 mod error;
+mod halo;
 mod memo;
 mod outcome;
 mod pipeline;
@@ -35,6 +36,10 @@ pub use config::{
 };
 pub use context::{CollapseContext, Seed, TopHatValues};
 pub use error::{Error, PhysicsError};
+pub use halo::{
+    Concentration, DEFAULT_SMOOTHING_RATIO, HaloError, HaloRequest, MIN_CONCENTRATION,
+    RealisticHalo,
+};
 pub use outcome::{ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics};
 pub use pipeline::{Evaluator, Request};
 
@@ -42,3 +47,4 @@ pub use cosmo::{Cosmology, CosmologyParams};
 pub use numerics::Shortest;
 pub use peaks::{GrowthChoice, SeedChoice};
 pub use shellsim::{ShellConfig, StepScheme};
+pub use virial::{ConcentrationModel, MassDefinition};

@@ -300,7 +300,7 @@ impl Evaluator {
 
     /// The ν solver of a peak's spectrum, computed once per (cosmology, spectrum, cut, growth,
     /// seed choice).
-    fn solver(
+    pub(crate) fn solver(
         &self,
         cosmology: &Cosmology,
         seed: SeedChoice,
