@@ -54,7 +54,8 @@ pub fn mass_function(loaded: &Loaded, records: &[Record], traces: &[Traces]) -> 
     let mut panels: Vec<(String, Panel)> = Vec::new();
     for (rec, t) in records.iter().zip(traces) {
         let pts = curve(t, "watson");
-        if pts.is_empty() {
+        // a halo beyond its turn-around radius is outside the model's domain (figures)
+        if pts.is_empty() || rec.get("inside_turnaround").csv() == "no" {
             continue;
         }
         let key = panel_key(&panel_by, rec);

@@ -36,6 +36,7 @@ pub fn cli_error(ctx: &Context, index: usize, e: Error) -> CliError {
         other => {
             let what = match &other {
                 Error::Physics { step, .. } => step.clone(),
+                Error::Halo(_) => "realistic halo (final.concentration)".to_string(),
                 _ => String::new(),
             };
             CliError::Physics {
@@ -329,6 +330,13 @@ fn fill(out: &Outcome, mut rec: Record) -> Record {
     }
     if let Some(d) = out.delta_c_identity {
         rec.set("delta_c_identity", num(d));
+    }
+    if let Some(h) = out.halo {
+        rec.set("halo_concentration", num(h.concentration));
+        rec.set("concentration_200c", num(h.concentration_200c));
+        rec.set("mass_200c_msun_h", num(h.mass_200c_msun_h));
+        let inside = if h.inside_turnaround { "yes" } else { "no" };
+        rec.set("inside_turnaround", Scalar::text(inside));
     }
     if let Some(r) = out.radius_ratio {
         rec.set("radius_ratio", num(r));

@@ -65,6 +65,17 @@ fn lines(loaded: &Loaded, records: &[Record], x: &str, y: &str, prefix: &str) ->
     series
 }
 
+/// The records of halos that virialize inside their turn-around radius: a realistic halo
+/// beyond it (`inside_turnaround = "no"`) is outside the model's domain and is left out of
+/// Δ_c figures (a gap in its line), never drawn as if it were a result.
+pub fn inside_turnaround(records: &[Record]) -> Vec<Record> {
+    records
+        .iter()
+        .filter(|r| r.get("inside_turnaround").csv() != "no")
+        .cloned()
+        .collect()
+}
+
 fn x_column(loaded: &Loaded, records: &[Record]) -> String {
     if let Some(x) = &loaded.run.output.x {
         return x.clone();
@@ -133,6 +144,7 @@ pub fn panels(
             return Ok(None);
         }
         FigureKind::DeltaC => {
+            let records = &inside_turnaround(records);
             let x = x_column(loaded, records);
             let top_hat_dash = out.top_hat_style.map_or(Dash::Dashed, dash_of);
             let mut panels = Vec::new();

@@ -39,6 +39,11 @@ pub fn axis_label(col: &str) -> String {
         "radius_ratio" => "R_{vir} / R_{ta}".into(),
         "delta_c" => "Δ_{c} (relative to critical)".into(),
         "delta_c_mean" => "Δ_{c} (relative to mean matter)".into(),
+        "delta_c_identity" => "Δ_{c} of the energy identity".into(),
+        "binding" => "B = 𝒰_{ta} − 𝒦_{ta} + ζ𝒰^{Λ}_{ta}".into(),
+        "halo_concentration" => "NFW c at the halo's own Δ_{c}".into(),
+        "concentration_200c" => "c_{200c}".into(),
+        "mass_200c_msun_h" => "M_{200c} [M_{⊙}/h]".into(),
         "u_ta" => "𝒰_{ta} [uniform sphere]".into(),
         "k_ta" => "𝒦_{ta} [uniform sphere]".into(),
         "u_ta_lambda" => "𝒰^{Λ}_{ta} [uniform sphere]".into(),
@@ -97,12 +102,28 @@ pub fn varying(loaded: &Loaded, records: &[Record]) -> Vec<String> {
     cols
 }
 
-/// The varying columns other than `x` and the columns zipped with it: one line each.
+/// The varying columns other than `x` and the columns zipped with it that `x` determines:
+/// one line each. A partner zipped with x that takes several values at one x (pairs such as
+/// (z_c, M) listed for several z_c) still sets the lines.
 pub(crate) fn others_than(loaded: &Loaded, records: &[Record], x: &str) -> Vec<String> {
+    let determined = |c: &String| {
+        let mut seen: Vec<(String, String)> = Vec::new();
+        records.iter().all(|r| {
+            let (xv, cv) = (r.get(x).csv(), r.get(c).csv());
+            match seen.iter().find(|(k, _)| *k == xv) {
+                Some((_, v)) => *v == cv,
+                None => {
+                    seen.push((xv, cv));
+                    true
+                }
+            }
+        })
+    };
     let partners: Vec<String> = zipped_groups(loaded)
         .into_iter()
         .filter(|g| g.iter().any(|c| c == x))
         .flatten()
+        .filter(determined)
         .collect();
     varying(loaded, records)
         .into_iter()

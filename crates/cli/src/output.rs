@@ -91,6 +91,10 @@ pub const OUTPUT_COLUMNS: &[&str] = &[
     "delta_c",
     "delta_c_mean",
     "delta_c_identity",
+    "halo_concentration",
+    "concentration_200c",
+    "mass_200c_msun_h",
+    "inside_turnaround",
     "radius_ratio_top_hat",
     "delta_c_top_hat",
     "delta_c_bryan_norman",
@@ -358,6 +362,7 @@ pub fn inputs(p: &Point) -> Record {
                 alpha = Scalar::num(*a);
                 conc = Scalar::num(*concentration);
             }
+            FinalSpec::NfwRelation { model } => conc = Scalar::text(model.name()),
             FinalSpec::TopHat | FinalSpec::Table(_) => {}
         }
     }

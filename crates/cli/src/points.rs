@@ -31,6 +31,7 @@ const TEXT_OUTPUTS: &[&str] = &[
     "energy_ok",
     "converged",
     "refine_stop",
+    "inside_turnaround",
 ];
 
 /// Writes the canonical text (see the module doc) into `w`.

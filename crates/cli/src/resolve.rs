@@ -18,8 +18,8 @@ use profiles::{InitialProfile, TabulatedFinal, TabulatedInitial};
 
 use crate::error::CliError;
 use crate::schema::{
-    CentralRatio, ConvergenceMode, FigureKind, FinalKind, InitialKind, Key, Method, OneOrMany,
-    Preset, RunFile, SeedChoice, Stage,
+    CentralRatio, Concentration, ConvergenceMode, FigureKind, FinalKind, InitialKind, Key, Method,
+    OneOrMany, Preset, RunFile, SeedChoice, Stage,
 };
 
 /// Defaults of the `[shells]` section: the paper's configuration (App. C).
@@ -556,10 +556,25 @@ fn resolve_final(cx: &Ctx, run: &RunFile, files: &mut Files) -> Result<FinalSpec
         "final.profile",
         "required at stage = \"virial\": one of \"nfw\", \"top-hat\", \"einasto\", \"hernquist\", \"table\"",
     )?;
-    let conc = |cx: &Ctx| cx.require(&f.concentration, "final.concentration", "required: c > 0");
+    let given = |cx: &Ctx| {
+        cx.require(
+            &f.concentration,
+            "final.concentration",
+            "required: c > 0, or \"diemer19\" / \"duffy08\" for an NFW peak halo",
+        )
+    };
+    let conc = |cx: &Ctx| match given(cx)? {
+        Concentration::Fixed(c) => Ok(c),
+        Concentration::Model(model) => Err(cx.invalid(
+            "final.concentration",
+            format!("\"{}\"", model.name()),
+            "a concentration relation applies to profile = \"nfw\" only: give a number",
+        )),
+    };
     let spec = match kind {
-        FinalKind::Nfw => FinalSpec::Nfw {
-            concentration: conc(cx)?,
+        FinalKind::Nfw => match given(cx)? {
+            Concentration::Fixed(concentration) => FinalSpec::Nfw { concentration },
+            Concentration::Model(model) => FinalSpec::NfwRelation { model },
         },
         FinalKind::Hernquist => FinalSpec::Hernquist {
             concentration: conc(cx)?,

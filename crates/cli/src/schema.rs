@@ -7,7 +7,7 @@
 use serde::de::{DeserializeOwned, Error as _};
 use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
-pub use deltac::{CentralRatio, Method, Preset, SeedChoice, Stage, StepScheme};
+pub use deltac::{CentralRatio, Concentration, Method, Preset, SeedChoice, Stage, StepScheme};
 
 /// A key's value: one scalar, or a list of them to sweep over.
 #[derive(Debug, Clone, PartialEq)]
@@ -299,9 +299,10 @@ pub struct FinalSection {
     /// `nfw`, `top-hat`, `einasto`, `hernquist` or `table`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub profile: Key<FinalKind>,
-    /// Concentration c.
+    /// Concentration c, or a concentration–mass relation (`"diemer19"`, `"duffy08"`) solved
+    /// at the halo's own Δ_c (NFW of a peak).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub concentration: Key<f64>,
+    pub concentration: Key<Concentration>,
     /// Einasto α.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub alpha: Key<f64>,

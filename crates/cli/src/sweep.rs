@@ -270,6 +270,7 @@ pub fn expand(run: &RunFile) -> Result<Vec<RunFile>, SweepError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use deltac::Concentration;
 
     fn parse(text: &str) -> RunFile {
         toml::from_str(text).expect("valid run file")
@@ -286,7 +287,10 @@ mod tests {
         let pairs: Vec<(f64, f64)> = points
             .iter()
             .map(|p| {
-                let c = *p.final_.concentration.as_ref().unwrap().get(0);
+                let Concentration::Fixed(c) = *p.final_.concentration.as_ref().unwrap().get(0)
+                else {
+                    panic!("a number")
+                };
                 let b = *p.initial.beta.as_ref().unwrap().get(0);
                 (c, b)
             })
@@ -363,7 +367,11 @@ mod tests {
                 .iter()
                 .map(|p| {
                     let one = |k: &Option<OneOrMany<f64>>| k.as_ref().unwrap().get(0).to_bits();
-                    (one(&p.collapse.z_c), one(&p.initial.beta), one(&p.final_.concentration))
+                    let c = match p.final_.concentration.as_ref().unwrap().get(0) {
+                        Concentration::Fixed(c) => c.to_bits(),
+                        Concentration::Model(m) => panic!("a number, not {m:?}"),
+                    };
+                    (one(&p.collapse.z_c), one(&p.initial.beta), c)
                 })
                 .collect();
             seen.sort_unstable();

@@ -22,6 +22,8 @@ const TESTED: &[&str] = &[
     "fig_non_dim_energies",
     "fig_nu_theta",
     "fig_physical_cond_at_ta",
+    "fig_realistic_domain",
+    "fig_realistic_planck18",
     "fig_results_gen",
     "fig_results_realistic",
     "fig_y_v_z",
@@ -39,6 +41,9 @@ const CLOSED_FORM_TOL: f64 = 1e-9;
 /// to that: measured 3.1e-15 (fig_ke_u_v_beta) and 3.8e-15 (fig_non_dim_energies) on energies
 /// up to 13, i.e. rounding; 1e-12 is the quadrature's own promise.
 const IDENTITY_TOL: f64 = 1e-12;
+/// The shell code against the energy identity at the tests' 300 shells and safety 3e-3: the
+/// mass bins' bias (+2/N ≈ 7e-3, `tests/energy_identity.rs`) and the step error.
+const REDUCED_IDENTITY_TOL: f64 = 2e-2;
 /// Bryan & Norman's fit is good to about 1% (issue 3 allows 1.2%).
 const BRYAN_NORMAN_TOL: f64 = 0.012;
 /// The paper's tab:mf_stuff reproduced within 0.2% (issue 4).
@@ -502,7 +507,14 @@ fn fig_results_realistic() {
     for r in &rows {
         assert_eq!(
             r["method"], "shells",
-            "auto sends peak profiles to the shell code"
+            "the run file asks for the shell code"
+        );
+        // the shell code against the energy identity, its exact answer: at the tests'
+        // reduced resolution (300 shells) the +2/N bias of the mass bins is ~7e-3
+        let off = num(r, "delta_c") / num(r, "delta_c_identity") - 1.0;
+        assert!(
+            off.abs() < REDUCED_IDENTITY_TOL,
+            "Δ_c/Δ_c,identity − 1 = {off:e}"
         );
         assert_eq!(
             num(r, "shells"),
@@ -681,5 +693,73 @@ fn quickstart() {
             // ≈ 100 today for (0.27, 0.73) (issue 3)
             assert!((th - TOP_HAT_TODAY).abs() < TOP_HAT_TODAY_TOL, "{th}");
         }
+    }
+}
+
+/// The domain of the self-consistent realistic halo (issue 19): R_vir/R_ta and c at the
+/// halo's own Δ_c against M for six redshifts. Every point's c_200c is the diemer19 relation's
+/// (checked against an independent NFW conversion in `crates/deltac/tests/halo.rs`); here the
+/// figure's claims: inside R_ta today from 3·10¹³ M_⊙/h up only, at z = 1 from 10¹² up, and
+/// `inside_turnaround` saying R_vir/R_ta ≤ 1 exactly.
+#[test]
+fn fig_realistic_domain() {
+    let (rows, panels) = run_with_panels("fig_realistic_domain");
+    assert_eq!(panels.len(), 2);
+    // the domain figure draws every halo, inside or not: six redshift lines per panel
+    for p in &panels {
+        assert_eq!(p.series.len(), 6, "{}", p.y_label);
+    }
+    assert_eq!(
+        rows.len(),
+        panels[0]
+            .series
+            .iter()
+            .map(|s| s.points.len())
+            .sum::<usize>()
+    );
+    for r in &rows {
+        let inside = num(r, "radius_ratio") <= 1.0;
+        assert_eq!(r["inside_turnaround"] == "yes", inside, "{r:?}");
+        let (z, m) = (num(r, "z_c"), num(r, "mass_msun_h"));
+        if z == 0.0 {
+            assert_eq!(inside, m > 3e13, "z = 0, M = {m:e}");
+        }
+        if z == 1.0 {
+            assert_eq!(inside, m >= 1e12, "z = 1, M = {m:e}");
+        }
+        // the halo's concentration is above its c_200c: Δ_c < 200 here
+        assert!(
+            num(r, "delta_c") < 200.0
+                && num(r, "halo_concentration") > num(r, "concentration_200c")
+        );
+    }
+}
+
+/// Planck 2018 Δ_c(M) of self-consistent realistic halos at z = 0, 1, 3 (issue 19): halos
+/// beyond their turn-around radius are in results.csv but left out of the figure's lines,
+/// and every drawn Δ_c is below the top-hat's at its z ("a factor of a few", sec.
+/// results_realistic).
+#[test]
+fn fig_realistic_planck18() {
+    let (rows, panels) = run_with_panels("fig_realistic_planck18");
+    let inside: Vec<_> = rows
+        .iter()
+        .filter(|r| r["inside_turnaround"] == "yes")
+        .collect();
+    assert!(inside.len() < rows.len(), "some halos lie beyond R_ta");
+    for p in &panels {
+        assert_eq!(
+            p.series.len(),
+            3,
+            "three redshifts, no top-hat line: {}",
+            p.y_label
+        );
+        let drawn: usize = p.series.iter().map(|s| s.points.len()).sum();
+        assert_eq!(drawn, inside.len(), "only halos inside R_ta are drawn");
+    }
+    for r in inside {
+        let ratio = num(r, "delta_c") / num(r, "delta_c_top_hat");
+        assert!(ratio > 0.05 && ratio < 1.0, "Δ_c/Δ_c,top-hat = {ratio}");
+        assert_eq!(r["method"], "energy");
     }
 }

@@ -173,6 +173,58 @@ impl<'de> serde::Deserialize<'de> for CentralRatio {
     }
 }
 
+/// How a halo's NFW concentration is set (`final.concentration`): a number, or a
+/// concentration–mass relation solved self-consistently at the halo's own Δ_c
+/// (`crate::Evaluator::realistic_halo`, module `halo`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Concentration {
+    /// A given c at the halo's own definition (Δ_c ρ_c inside R_vir).
+    Fixed(f64),
+    /// The c that makes the halo's c_200c the relation's (the self-consistent halo).
+    Model(virial::ConcentrationModel),
+}
+
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for Concentration {
+    /// A number, or a relation's name (`"diemer19"`, `"duffy08"`).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = Concentration;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a number, \"diemer19\" or \"duffy08\"")
+            }
+            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Concentration, E> {
+                Ok(Concentration::Fixed(v))
+            }
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Concentration, E> {
+                Ok(Concentration::Fixed(v as f64))
+            }
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Concentration, E> {
+                Ok(Concentration::Fixed(v as f64))
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Concentration, E> {
+                v.parse().map(Concentration::Model).map_err(|_| {
+                    E::custom(format!(
+                        "expected a number, \"diemer19\" or \"duffy08\", got \"{v}\""
+                    ))
+                })
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+#[cfg(feature = "serde")]
+impl serde::Serialize for Concentration {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        match self {
+            Concentration::Fixed(v) => s.serialize_f64(*v),
+            Concentration::Model(m) => s.serialize_str(m.name()),
+        }
+    }
+}
+
 #[cfg(feature = "serde")]
 impl serde::Serialize for CentralRatio {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
@@ -352,6 +404,12 @@ pub enum FinalSpec {
         /// c > 0.
         concentration: f64,
     },
+    /// NFW whose concentration makes its c_200c the relation's c_200c(M_200c, z), solved at
+    /// the halo's own Δ_c (module `halo`); needs a peak, whose mass is the halo's.
+    NfwRelation {
+        /// The concentration–mass relation.
+        model: virial::ConcentrationModel,
+    },
     /// A uniform sphere (𝒰_vir = 𝒰_vir^Λ = 1).
     TopHat,
     /// Einasto with shape α and concentration c.
@@ -478,7 +536,9 @@ impl FinalSpec {
                 alpha,
                 concentration,
             } => (Some(alpha), concentration),
-            FinalSpec::TopHat | FinalSpec::Table(_) => return Ok(()),
+            FinalSpec::TopHat | FinalSpec::Table(_) | FinalSpec::NfwRelation { .. } => {
+                return Ok(());
+            }
         };
         if let Some(alpha) = alpha
             && !(EINASTO_ALPHA_RANGE.0..=EINASTO_ALPHA_RANGE.1).contains(&alpha)
@@ -502,7 +562,7 @@ impl FinalSpec {
     /// The `final.profile` name.
     pub fn kind_name(&self) -> &'static str {
         match self {
-            FinalSpec::Nfw { .. } => "nfw",
+            FinalSpec::Nfw { .. } | FinalSpec::NfwRelation { .. } => "nfw",
             FinalSpec::TopHat => "top-hat",
             FinalSpec::Einasto { .. } => "einasto",
             FinalSpec::Hernquist { .. } => "hernquist",

@@ -26,10 +26,13 @@ use numerics::{Brent, Shortest};
 use peaks::SeedChoice;
 use virial::{ConcentrationModel, MassDefinition, VirialEnergies};
 
-use crate::config::{InitialSpec, MAX_CONCENTRATION, Method, PeakSpec, Smoothing, SpectrumChoice};
+use crate::config::Concentration;
+use crate::config::{
+    FinalSpec, InitialSpec, MAX_CONCENTRATION, Method, PeakSpec, Smoothing, SpectrumChoice,
+};
 use crate::context::CollapseContext;
 use crate::error::{Error, Step};
-use crate::outcome::DeltaC;
+use crate::outcome::{DeltaC, HaloValues};
 use crate::pipeline::{Evaluator, Request};
 
 /// The smallest concentration the self-consistent solve tries: below it an NFW halo is
@@ -43,15 +46,6 @@ pub const MIN_CONCENTRATION: f64 = 0.5;
 /// z = 0–6, against up to 1.6 % at 10⁻⁴ and 10 % at 10⁻³ (README, "Realistic halos"). It is
 /// the middle of the paper's range (10⁻⁴–10⁻⁶), and smaller ratios make the ν solve slower.
 pub const DEFAULT_SMOOTHING_RATIO: f64 = 1e-5;
-
-/// How a realistic halo's NFW concentration is set.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Concentration {
-    /// A given c at the halo's own definition (Δ_c ρ_c inside R_vir).
-    Fixed(f64),
-    /// The c that makes the halo's c_200c the relation's (the self-consistent halo).
-    Model(ConcentrationModel),
-}
 
 /// A realistic halo to solve for.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -168,20 +162,20 @@ pub enum HaloError {
     },
 }
 
-/// One trial concentration of the solve: Δ_c, R_vir/R_ta and the 200c profile.
+/// One trial concentration of the solve: the halo's 200c profile.
 struct Trial {
-    delta_c: f64,
-    radius_ratio: f64,
     mass_200c: f64,
     concentration_200c: f64,
 }
 
 impl Evaluator {
-    /// Solves a realistic halo (module docs): the peak of M with M_f/M at z, B from the
-    /// energy identity, then the NFW concentration, given or self-consistent.
+    /// Solves a realistic halo (module docs): the peak of M with M_f/M at z on the
+    /// Eisenstein & Hu spectrum (exact growth), B from the energy identity, then the NFW
+    /// concentration, given or self-consistent. The same evaluation as a run-file point with
+    /// `method = "energy"`, `profile = "peak"` and `[final] profile = "nfw"`.
     ///
     /// # Errors
-    /// [`Error::Invalid`] naming `mass_msun_h`, `z`, `concentration` or `smoothing_ratio`;
+    /// [`Error::Invalid`] naming `mass_msun_h`, `final.concentration` or the smoothing;
     /// [`Error::Halo`] where no concentration is self-consistent; [`Error::Physics`] for a
     /// failing peak solve, relation or conversion.
     pub fn realistic_halo(
@@ -201,70 +195,66 @@ impl Evaluator {
             k_max_h_mpc: None,
             growth: peaks::GrowthChoice::Exact,
         };
-        let energy = Request {
-            method: Method::Energy,
-            stage: crate::config::Stage::Turnaround,
-            final_profile: None,
-            ..Request::new(InitialSpec::Peak(peak.clone()), crate::FinalSpec::TopHat)
+        let final_profile = match request.concentration {
+            Concentration::Fixed(concentration) => FinalSpec::Nfw { concentration },
+            Concentration::Model(model) => FinalSpec::NfwRelation { model },
         };
-        let out = self.collapse(&context, &energy)?;
-        let binding = out.binding.expect("stage turnaround reports B");
-        let nu = out.peak.expect("a peak reports ν").nu;
-        let solver = self.solver(cosmology, request.seed, &peak)?;
-        let trial = |c: f64| trial(&context, binding, m, c);
-        let c = match request.concentration {
-            Concentration::Fixed(c) => {
-                if !(c > 0.0 && c <= MAX_CONCENTRATION) {
-                    return Err(Error::invalid(
-                        "concentration",
-                        Shortest(c),
-                        &format!("allowed 0 < c ≤ {MAX_CONCENTRATION}"),
-                    ));
-                }
-                c
-            }
-            Concentration::Model(model) => {
-                self_consistent(&context, solver.spectrum(), model, m, &trial)?
-            }
-        };
-        let t = trial(c)?;
-        Ok(RealisticHalo {
-            delta_c: DeltaC {
-                critical: t.delta_c,
-                mean: context.mean(virial::Overdensity::Critical(t.delta_c)),
+        let out = self.collapse(
+            &context,
+            &Request {
+                method: Method::Energy,
+                ..Request::new(InitialSpec::Peak(peak), final_profile)
             },
-            radius_ratio: t.radius_ratio,
-            concentration: c,
-            concentration_200c: t.concentration_200c,
-            mass_200c_msun_h: t.mass_200c,
-            nu,
+        )?;
+        let (Some(delta_c), Some(radius_ratio), Some(halo), Some(peak), Some(binding)) = (
+            out.delta_c,
+            out.radius_ratio,
+            out.halo,
+            out.peak,
+            out.binding,
+        ) else {
+            unreachable!("a peak's NFW halo at stage virial reports all of these")
+        };
+        Ok(RealisticHalo {
+            delta_c,
+            radius_ratio,
+            concentration: halo.concentration,
+            concentration_200c: halo.concentration_200c,
+            mass_200c_msun_h: halo.mass_200c_msun_h,
+            nu: peak.nu,
             binding,
-            inside_turnaround: t.radius_ratio <= 1.0,
+            inside_turnaround: halo.inside_turnaround,
         })
     }
 }
 
-/// Δ_c, R_vir/R_ta and the 200c profile of an NFW halo of concentration c holding mass M
-/// at the halo's own Δ_c, for a peak of total turn-around energy B.
-fn trial(context: &CollapseContext, binding: f64, mass: f64, c: f64) -> Result<Trial, Error> {
-    let at = || {
-        format!(
-            "realistic halo (mass_msun_h = {}, z = {}, c = {})",
-            Shortest(mass),
-            Shortest(context.z_c()),
-            Shortest(c)
-        )
-    };
-    let nfw = profiles::Nfw::new(c).map_err(Step::at(at()))?;
-    let energies = VirialEnergies::of(&nfw);
-    let radius_ratio = context
-        .radius_ratio_for_binding(binding, &energies)
-        .map_err(Step::at(at()))?;
-    let delta_c = context
-        .delta_c(radius_ratio)
-        .map_err(Step::at(at()))?
-        .critical(context.cosmology(), context.z_c());
-    let (mass_200c, concentration_200c) = virial::convert_nfw(
+/// The 200c profile and the domain of a peak's NFW halo (mass M, concentration c at its own
+/// Δ_c, R_vir/R_ta).
+pub(crate) fn halo_values(
+    context: &CollapseContext,
+    mass: f64,
+    concentration: f64,
+    delta_c: f64,
+    radius_ratio: f64,
+) -> Result<HaloValues, Error> {
+    let (mass_200c_msun_h, concentration_200c) = to_200c(context, mass, concentration, delta_c)
+        .map_err(Step::at(at(context, mass, concentration)))?;
+    Ok(HaloValues {
+        concentration,
+        concentration_200c,
+        mass_200c_msun_h,
+        inside_turnaround: radius_ratio <= 1.0,
+    })
+}
+
+/// (M_200c, c_200c) of an NFW halo of mass M and concentration c at Δ_c (critical).
+fn to_200c(
+    context: &CollapseContext,
+    mass: f64,
+    c: f64,
+    delta_c: f64,
+) -> Result<(f64, f64), virial::VirialError> {
+    virial::convert_nfw(
         context.cosmology(),
         context.z_c(),
         mass,
@@ -272,10 +262,34 @@ fn trial(context: &CollapseContext, binding: f64, mass: f64, c: f64) -> Result<T
         MassDefinition::Critical(delta_c),
         MassDefinition::Critical(200.0),
     )
-    .map_err(Step::at(at()))?;
+}
+
+/// The step name of a halo evaluation at (M, z, c).
+fn at(context: &CollapseContext, mass: f64, c: f64) -> String {
+    format!(
+        "realistic halo (initial.mass_msun_h = {}, collapse.z_c = {}, c = {})",
+        Shortest(mass),
+        Shortest(context.z_c()),
+        Shortest(c)
+    )
+}
+
+/// The 200c profile of an NFW halo of concentration c holding mass M at its own Δ_c(c), for
+/// a peak of total turn-around energy B.
+fn trial(context: &CollapseContext, binding: f64, mass: f64, c: f64) -> Result<Trial, Error> {
+    let step = || at(context, mass, c);
+    let nfw = profiles::Nfw::new(c).map_err(Step::at(step()))?;
+    let energies = VirialEnergies::of(&nfw);
+    let radius_ratio = context
+        .radius_ratio_for_binding(binding, &energies)
+        .map_err(Step::at(step()))?;
+    let delta_c = context
+        .delta_c(radius_ratio)
+        .map_err(Step::at(step()))?
+        .critical(context.cosmology(), context.z_c());
+    let (mass_200c, concentration_200c) =
+        to_200c(context, mass, c, delta_c).map_err(Step::at(step()))?;
     Ok(Trial {
-        delta_c,
-        radius_ratio,
         mass_200c,
         concentration_200c,
     })
@@ -283,13 +297,14 @@ fn trial(context: &CollapseContext, binding: f64, mass: f64, c: f64) -> Result<T
 
 /// The c in [`MIN_CONCENTRATION`, `MAX_CONCENTRATION`] at which the halo's c_200c equals the
 /// relation's at its M_200c (module docs), to the last bits of c.
-fn self_consistent(
+pub(crate) fn self_consistent(
     context: &CollapseContext,
     spectrum: &dyn peaks::PowerSpectrum,
     model: ConcentrationModel,
     mass: f64,
-    trial: &dyn Fn(f64) -> Result<Trial, Error>,
+    binding: f64,
 ) -> Result<f64, Error> {
+    let trial = |c: f64| trial(context, binding, mass, c);
     let (cosmology, z) = (context.cosmology(), context.z_c());
     let relation = |m200: f64| {
         virial::concentration(

@@ -30,17 +30,14 @@ mod outcome;
 mod pipeline;
 
 pub use config::{
-    CentralRatio, EINASTO_ALPHA_RANGE, EMBEDDED_SPECTRA, FinalSpec, GROWTH_CHOICES, InitialSpec,
-    MAX_CONCENTRATION, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec, Preset, Smoothing, Solver,
-    SpectrumChoice, Stage, growth_choice,
+    CentralRatio, Concentration, EINASTO_ALPHA_RANGE, EMBEDDED_SPECTRA, FinalSpec, GROWTH_CHOICES,
+    InitialSpec, MAX_CONCENTRATION, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec, Preset, Smoothing,
+    Solver, SpectrumChoice, Stage, growth_choice,
 };
 pub use context::{CollapseContext, Seed, TopHatValues};
 pub use error::{Error, PhysicsError};
-pub use halo::{
-    Concentration, DEFAULT_SMOOTHING_RATIO, HaloError, HaloRequest, MIN_CONCENTRATION,
-    RealisticHalo,
-};
-pub use outcome::{ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics};
+pub use halo::{DEFAULT_SMOOTHING_RATIO, HaloError, HaloRequest, MIN_CONCENTRATION, RealisticHalo};
+pub use outcome::{ContextValues, DeltaC, HaloValues, Outcome, PeakQuantities, ShellDiagnostics};
 pub use pipeline::{Evaluator, Request};
 
 pub use cosmo::{Cosmology, CosmologyParams};

@@ -44,6 +44,20 @@ pub struct PeakQuantities {
     pub lagrangian_radius_mpc_h: f64,
 }
 
+/// The NFW halo of a peak (initial mass M) in the 200c definition, and its domain.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HaloValues {
+    /// The NFW c = R_vir/r_s at the halo's own definition (given, or solved from a relation).
+    pub concentration: f64,
+    /// c_200c of the same NFW profile.
+    pub concentration_200c: f64,
+    /// M_200c of the same NFW profile, M_⊙/h.
+    pub mass_200c_msun_h: f64,
+    /// Whether the halo virializes inside its turn-around radius (R_vir/R_ta ≤ 1); a halo
+    /// that does not is outside the model's domain.
+    pub inside_turnaround: bool,
+}
+
 /// How a shell-code run went.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShellDiagnostics {
@@ -115,4 +129,6 @@ pub struct Outcome {
     /// Δ_c (critical) from the energy identity, where Δ_c itself came from a solver's
     /// energies (`analytic`, `shells`): the exact value the solver is checked against.
     pub delta_c_identity: Option<f64>,
+    /// A peak's NFW halo in 200c (final profile NFW, given or from a relation).
+    pub halo: Option<HaloValues>,
 }

@@ -25,6 +25,7 @@ use crate::config::{
 };
 use crate::context::CollapseContext;
 use crate::error::{Error, PhysicsError, Step};
+use crate::halo;
 use crate::memo::Memo;
 use crate::outcome::{ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics};
 use numerics::Shortest;
@@ -220,6 +221,28 @@ impl Evaluator {
         let Some(final_spec) = &request.final_profile else {
             return Ok(out);
         };
+        let peak_mass = match &request.initial {
+            InitialSpec::Peak(peak) => peak.mass_msun_h,
+            _ => None,
+        };
+        let solved;
+        let final_spec = match (final_spec, &request.initial, peak_mass) {
+            (FinalSpec::NfwRelation { model }, InitialSpec::Peak(peak), Some(mass)) => {
+                let solver = self.solver(context.cosmology(), context.seed().choice(), peak)?;
+                let concentration =
+                    halo::self_consistent(context, solver.spectrum(), *model, mass, binding)?;
+                solved = FinalSpec::Nfw { concentration };
+                &solved
+            }
+            (FinalSpec::NfwRelation { model }, ..) => {
+                return Err(Error::invalid(
+                    "final.concentration",
+                    format!("\"{}\"", model.name()),
+                    "a concentration relation needs a peak (initial.profile = \"peak\"), whose mass is the halo's",
+                ));
+            }
+            (other, ..) => other,
+        };
         let virial_energies = virial_energies(final_spec)?;
         out.virial = Some(virial_energies);
         let at_z = format!("collapse.z_c = {}", Shortest(context.z_c()));
@@ -236,6 +259,15 @@ impl Evaluator {
             critical: dc.critical(context.cosmology(), context.z_c()),
             mean: context.mean(dc),
         });
+        if let (FinalSpec::Nfw { concentration }, Some(mass)) = (final_spec, peak_mass) {
+            out.halo = Some(halo::halo_values(
+                context,
+                mass,
+                *concentration,
+                dc.critical(context.cosmology(), context.z_c()),
+                ratio,
+            )?);
+        }
         if !request.method.binding_from_identity() {
             out.delta_c_identity = context
                 .radius_ratio_for_binding(identity, &virial_energies)
@@ -533,6 +565,7 @@ fn virial_energies(spec: &FinalSpec) -> Result<VirialEnergies, Error> {
             Shortest(*concentration)
         ),
         FinalSpec::TopHat => return Ok(VirialEnergies::TOP_HAT),
+        FinalSpec::NfwRelation { .. } => unreachable!("solved to a concentration before"),
         FinalSpec::Table(t) => return Ok(VirialEnergies::of(t.as_ref())),
     };
     let profile: Box<dyn FinalProfile> = match spec {
@@ -546,7 +579,9 @@ fn virial_energies(spec: &FinalSpec) -> Result<VirialEnergies, Error> {
             alpha,
             concentration,
         } => Box::new(profiles::Einasto::new(*alpha, *concentration).map_err(Step::at(what))?),
-        FinalSpec::TopHat | FinalSpec::Table(_) => unreachable!("returned above"),
+        FinalSpec::TopHat | FinalSpec::Table(_) | FinalSpec::NfwRelation { .. } => {
+            unreachable!("returned above")
+        }
     };
     Ok(VirialEnergies::of(profile.as_ref()))
 }

@@ -141,5 +141,8 @@ fn bad_halo_inputs_are_named() {
         ..HaloRequest::new(1e12, 0.0)
     };
     let e = eval.realistic_halo(&cosmo, &fixed).unwrap_err();
-    assert_eq!(e.to_string(), "concentration = 0: allowed 0 < c ≤ 100");
+    assert_eq!(
+        e.to_string(),
+        "final.concentration = 0: allowed 0 < c ≤ 100 (simulated halos: 3–30)"
+    );
 }
