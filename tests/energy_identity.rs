@@ -159,6 +159,7 @@ fn shell_runs_conserve_the_identity_of_their_own_shells() {
             assert!(run.crossings > 0, "{name}: shells cross");
             let at_turnaround = run.energies.binding(context.zeta());
             let start = start_binding(&run, cosmo.omega_m());
+            assert_eq!(run.start_binding(cosmo.omega_m()), start);
             assert!(
                 (at_turnaround - start).abs() <= 1.01 * run.energy_error * start.abs(),
                 "{name}, N = {count}: B at turn-around {at_turnaround}, at the start {start}, \

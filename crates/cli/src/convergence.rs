@@ -91,6 +91,24 @@ fn sample(rec: &Record, which: &str) -> Result<Sample, String> {
     })
 }
 
+/// Δ_c's error split exactly (issue 19), where the point has the energy identity's Δ_c and
+/// the Δ_c of its shells' starting energy B₀: Δ_c depends on the turn-around state only
+/// through B, so Δ_c − Δ_c(identity) = [Δ_c(B₀) − Δ_c(identity)] + [Δ_c − Δ_c(B₀)], the
+/// mass bins' error (the shells part) plus the time integration's (the step part, from the
+/// run's measured energy drift), and the "extrapolated" value is the identity's.
+fn exact_delta_c_error(rec: &Record) -> Option<shellsim::Estimate> {
+    let (value, exact, start) = (
+        rec.num("delta_c")?,
+        rec.num("delta_c_identity")?,
+        rec.num("delta_c_start")?,
+    );
+    Some(shellsim::Estimate {
+        value,
+        shells_error: start - exact,
+        step_error: value - start,
+    })
+}
+
 /// Writes the estimate columns of `rec` (a shell point) from its companions' records
 /// `fewer_shells` and `larger_step` (see the module documentation); `converged` is `yes`
 /// when Δ_c's estimated error over its extrapolated value is within `tolerance`. Columns
@@ -114,7 +132,7 @@ pub fn add_estimate(
     let point = rec.clone();
     let of =
         |c: &str| Some(estimate.estimate(point.num(c)?, fewer_shells.num(c)?, larger_step.num(c)?));
-    if let Some(d) = of("delta_c") {
+    if let Some(d) = exact_delta_c_error(&point).or_else(|| of("delta_c")) {
         rec.set("delta_c_error", Scalar::Num(d.error()));
         rec.set("delta_c_error_shells", Scalar::Num(d.shells_error));
         rec.set("delta_c_error_safety", Scalar::Num(d.step_error));

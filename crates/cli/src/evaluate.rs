@@ -308,6 +308,7 @@ fn fill(out: &Outcome, mut rec: Record) -> Record {
         rec.set("shells", Scalar::Int(s.shells as u64));
         rec.set("steps", Scalar::Int(s.steps));
         rec.set("energy_error", num(s.energy_error));
+        rec.set("binding_start", num(s.start_binding));
         rec.set("crossings", Scalar::Int(s.crossings));
         rec.set("reflections", Scalar::Int(s.reflections));
         rec.set("shell_start", Scalar::text(s.start_name()));
@@ -330,6 +331,9 @@ fn fill(out: &Outcome, mut rec: Record) -> Record {
     }
     if let Some(d) = out.delta_c_identity {
         rec.set("delta_c_identity", num(d));
+    }
+    if let Some(d) = out.delta_c_start {
+        rec.set("delta_c_start", num(d));
     }
     if let Some(h) = out.halo {
         rec.set("halo_concentration", num(h.concentration));

@@ -285,17 +285,18 @@ fn convergence_keys_are_checked() {
     assert!(msg.contains("needs collapse.stage = \"virial\""), "{msg}");
 }
 
-/// Past shell crossing the energy identity is the exact truth (`delta_c_identity`), so the
-/// estimate's coverage can be measured (issue 19): 16 crossing power laws (β ∈ {1, 3} ×
-/// central ratio ∈ {2, 3, 5, 10} × z_c ∈ {0, 1}, N = 10³, block steps, c = 10⁻³). Measured:
-/// the true error Δ_c − `delta_c_identity` is 0.36–1.35× `delta_c_error` (four of the 16
-/// are above 1×, the +1/N bias that E_N measures landing just above it), and
-/// `delta_c_extrapolated` is nearer the truth than `delta_c` at 14 of the 16 (not at
-/// β = 3, ratio 10, where the step part dominates; docs/performance.md has the 48-case study
-/// with peaks and N = 4·10³). Asserted: true/estimate ≤ 1.5 everywhere, the extrapolation
-/// better at 12 or more.
+/// Past shell crossing the energy identity is the exact truth (`delta_c_identity`), and Δ_c
+/// depends on the turn-around state only through B, so a shell point's error splits exactly
+/// (issue 19): the mass bins' part Δ_c(B₀) − Δ_c(identity), with B₀ the shells' own starting
+/// energy, and the time integration's part Δ_c − Δ_c(B₀). Measured on 16 crossing power laws
+/// (β ∈ {1, 3} × central ratio ∈ {2, 3, 5, 10} × z_c ∈ {0, 1}, N = 10³, block steps,
+/// c = 10⁻³): the shells part is 0.55–2.30/N of Δ_c, positive (the same ×N at N = 4·10³ to
+/// 1 %, docs/performance.md); the step part is 3.0–3.3 times the run's energy error (Δ_c ∝ B³
+/// where ζ = 0, a little more with Λ). Asserted: the parts add up to the true error, the
+/// extrapolated value is the identity's, the shells part within (0.3, 3)/N, the step part
+/// within 3.5× the energy error.
 #[test]
-fn the_estimate_tracks_the_exact_error_past_shell_crossing() {
+fn the_error_of_a_shell_point_splits_exactly_past_shell_crossing() {
     let dir = scratch("conv-identity");
     let text = "[cosmology]\npreset = \"wmap7\"\n[collapse]\nz_c = [0, 1]\nmethod = \"shells\"\n\
         [initial]\nprofile = \"power-law\"\nbeta = [1, 3]\ncentral_ratio = [2, 3, 5, 10]\n\
@@ -303,29 +304,26 @@ fn the_estimate_tracks_the_exact_error_past_shell_crossing() {
         safety = 1e-3\nsteps = \"block\"\n";
     let (rows, _) = run(&dir, "identity", text, &[]);
     assert_eq!(rows.len(), 16);
-    let mut worst: f64 = 0.0;
-    let mut improved = 0;
     for r in &rows {
-        let truth = num(r, "delta_c_identity");
-        let error = num(r, "delta_c") - truth;
-        let ratio = error.abs() / num(r, "delta_c_error");
-        let extrapolated = num(r, "delta_c_extrapolated") - truth;
-        improved += usize::from(extrapolated.abs() < error.abs());
-        assert!(
-            ratio <= 1.5,
-            "β {}, ratio {}, z_c {}: true error {error:e}, estimate {}, extrapolated off by \
-             {extrapolated:e}",
-            r["beta"],
-            r["central_ratio"],
-            r["z_c"],
-            r["delta_c_error"]
+        let at = format!(
+            "β {}, ratio {}, z_c {}",
+            r["beta"], r["central_ratio"], r["z_c"]
         );
-        worst = worst.max(ratio);
+        let (dc, exact) = (num(r, "delta_c"), num(r, "delta_c_identity"));
+        let (shells, step) = (
+            num(r, "delta_c_error_shells"),
+            num(r, "delta_c_error_safety"),
+        );
+        assert!(
+            ((shells + step) - (dc - exact)).abs() <= 1e-12 * dc,
+            "{at}: parts {shells:e} + {step:e} against the true error {:e}",
+            dc - exact
+        );
+        assert_eq!(num(r, "delta_c_extrapolated"), exact, "{at}");
+        let per_n = shells / dc * 1000.0;
+        assert!((0.3..3.0).contains(&per_n), "{at}: shells part {per_n}/N");
+        let drift = step.abs() / dc / num(r, "energy_error");
+        assert!(drift <= 3.5, "{at}: step part {drift} × the energy error");
     }
-    println!("worst true error / estimate: {worst}; extrapolation better at {improved} of 16");
-    assert!(
-        improved >= 12,
-        "the extrapolation is better at {improved} of 16"
-    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -75,6 +75,8 @@ pub struct ShellDiagnostics {
     pub reflections: u64,
     /// The start rule that applied.
     pub start: shellsim::StartKind,
+    /// B₀, the shells' total energy at the start (`shellsim::ShellRun::start_binding`).
+    pub start_binding: f64,
     /// Energy samples (start and end included).
     pub energy_history: Arc<Vec<shellsim::EnergySample>>,
     /// Tracks of the shells asked for in [`shellsim::ShellConfig::record_shells`].
@@ -129,6 +131,9 @@ pub struct Outcome {
     /// Δ_c (critical) from the energy identity, where Δ_c itself came from a solver's
     /// energies (`analytic`, `shells`): the exact value the solver is checked against.
     pub delta_c_identity: Option<f64>,
+    /// Δ_c (critical) of the shells' own starting energy B₀ (shell runs): Δ_c − this is the
+    /// time integration's error, this − `delta_c_identity` the mass bins' error.
+    pub delta_c_start: Option<f64>,
     /// A peak's NFW halo in 200c (final profile NFW, given or from a relation).
     pub halo: Option<HaloValues>,
 }

@@ -268,13 +268,20 @@ impl Evaluator {
                 ratio,
             )?);
         }
-        if !request.method.binding_from_identity() {
-            out.delta_c_identity = context
-                .radius_ratio_for_binding(identity, &virial_energies)
+        let delta_c_of = |b: f64| {
+            context
+                .radius_ratio_for_binding(b, &virial_energies)
                 .and_then(|r| context.delta_c(r))
                 .ok()
-                .map(|d| d.critical(context.cosmology(), context.z_c()));
+                .map(|d| d.critical(context.cosmology(), context.z_c()))
+        };
+        if !request.method.binding_from_identity() {
+            out.delta_c_identity = delta_c_of(identity);
         }
+        out.delta_c_start = out
+            .shells
+            .as_ref()
+            .and_then(|s| delta_c_of(s.start_binding));
         Ok(out)
     }
 
@@ -540,6 +547,7 @@ fn turnaround(
                     crossings: run.crossings,
                     reflections: run.reflections,
                     start: run.start.kind,
+                    start_binding: run.start_binding(cosmology.omega_m()),
                     energy_history: Arc::new(run.energy_history),
                     tracks: Arc::new(run.tracks),
                 }),

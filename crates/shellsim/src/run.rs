@@ -94,6 +94,17 @@ impl ShellRun {
     pub fn energy_within_tolerance(&self) -> bool {
         self.energy_error <= self.energy_tolerance
     }
+
+    /// B₀: the total energy of the shells at the start in the units of
+    /// B = 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ (GM²/R_ta), i.e. the energy identity's discrete sum over this
+    /// run's own mass bins. Each of 𝒰_ta, 𝒦_ta and ζ𝒰_ta^Λ is −(10/3)(𝔛_ta𝔛_0²/Ω_m) times its
+    /// code-unit energy ([`turnaround_energies`]), so B₀ = −(10/3)(𝔛_ta𝔛_0²/Ω_m) E₀; the run
+    /// keeps B to B₀ within its energy error, past every crossing.
+    pub fn start_binding(&self, omega_m: f64) -> f64 {
+        let e0 = self.energy_history[0].energies.total();
+        let (x0, xta) = (self.start.outer_radius, self.start.turnaround_radius);
+        -10.0 / 3.0 * xta * x0 * x0 / omega_m * e0
+    }
 }
 
 /// 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ from the shells at the end (eq:u_ta_sim and the two after it).
