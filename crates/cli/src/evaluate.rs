@@ -342,6 +342,14 @@ fn fill(out: &Outcome, mut rec: Record) -> Record {
         let inside = if h.inside_turnaround { "yes" } else { "no" };
         rec.set("inside_turnaround", Scalar::text(inside));
     }
+    if let Some(w) = out.mass_function {
+        let column = if w.in_calibrated_range {
+            "mass_function_ratio"
+        } else {
+            "mass_function_ratio_extrapolated"
+        };
+        rec.set(column, num(w.ratio));
+    }
     if let Some(r) = out.radius_ratio {
         rec.set("radius_ratio", num(r));
     }

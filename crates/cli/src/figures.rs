@@ -92,9 +92,16 @@ fn x_column(loaded: &Loaded, records: &[Record]) -> String {
         .unwrap_or_else(|| "z_c".to_string())
 }
 
-/// Axis labels joined by commas, a bracketed suffix they all share ("[uniform sphere]")
-/// said once at the end.
+/// Axis labels joined by commas, each once, a bracketed suffix they all share ("[uniform
+/// sphere]") said once at the end.
 fn joined(labels: &[String]) -> String {
+    let mut distinct: Vec<String> = Vec::new();
+    for l in labels {
+        if !distinct.contains(l) {
+            distinct.push(l.clone());
+        }
+    }
+    let labels = &distinct[..];
     let suffix = labels
         .first()
         .and_then(|l| l.rfind(" [").map(|i| l[i..].to_string()))
@@ -400,8 +407,13 @@ mod tests {
             }
             checked += 1;
         }
-        // 14 figures, fig:density_profiles_gen in two run files (top and bottom panels)
-        assert_eq!(checked, 15, "the paper has 14 figures");
+        // the paper's 14 figures, fig:density_profiles_gen in two run files (top and bottom
+        // panels), and the three that go beyond the paper (issue 19's realistic halos)
+        assert_eq!(
+            checked,
+            15 + 3,
+            "the paper has 14 figures, and three go beyond it"
+        );
     }
 
     /// A record of a β sweep with the given y columns (`None`: null).

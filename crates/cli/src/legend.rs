@@ -41,6 +41,9 @@ pub fn axis_label(col: &str) -> String {
         "delta_c_mean" => "Δ_{c} (relative to mean matter)".into(),
         "delta_c_identity" => "Δ_{c} of the energy identity".into(),
         "binding" => "B = 𝒰_{ta} − 𝒦_{ta} + ζ𝒰^{Λ}_{ta}".into(),
+        "mass_function_ratio" | "mass_function_ratio_extrapolated" => {
+            "f_{Δ} / f_{178} (Watson et al. 2013)".into()
+        }
         "halo_concentration" => "NFW c at the halo's own Δ_{c}".into(),
         "concentration_200c" => "c_{200c}".into(),
         "mass_200c_msun_h" => "M_{200c} [M_{⊙}/h]".into(),
@@ -78,6 +81,8 @@ pub(crate) fn short(col: &str) -> &str {
         "u_ta_lambda" => "𝒰^{Λ}_{ta}",
         "u_vir" => "𝒰_{vir}",
         "u_vir_lambda" => "𝒰^{Λ}_{vir}",
+        "mass_function_ratio" => "Δ in Watson et al.'s range",
+        "mass_function_ratio_extrapolated" => "Δ outside it (extrapolated)",
         other => other,
     }
 }

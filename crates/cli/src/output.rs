@@ -97,6 +97,8 @@ pub const OUTPUT_COLUMNS: &[&str] = &[
     "concentration_200c",
     "mass_200c_msun_h",
     "inside_turnaround",
+    "mass_function_ratio",
+    "mass_function_ratio_extrapolated",
     "radius_ratio_top_hat",
     "delta_c_top_hat",
     "delta_c_bryan_norman",

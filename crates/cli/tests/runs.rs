@@ -19,6 +19,7 @@ const TESTED: &[&str] = &[
     "fig_example",
     "fig_ke_u_v_beta",
     "fig_mass_func",
+    "fig_mass_func_realistic",
     "fig_non_dim_energies",
     "fig_nu_theta",
     "fig_physical_cond_at_ta",
@@ -761,5 +762,44 @@ fn fig_realistic_planck18() {
         let ratio = num(r, "delta_c") / num(r, "delta_c_top_hat");
         assert!(ratio > 0.05 && ratio < 1.0, "Δ_c/Δ_c,top-hat = {ratio}");
         assert_eq!(r["method"], "energy");
+    }
+}
+
+/// The mass function with realistic halos' own Δ_c (issue 19, beyond the paper): Watson et
+/// al.'s f_Δ/f_178 at each halo's mass, in the calibrated column only where Δ_c/Ω_m(z) is in
+/// their 100–1600 and in the extrapolated one otherwise, none for halos beyond R_ta. Each
+/// value is inverted through Watson et al.'s eqs. 13–15 for the σ(M, z) it used,
+/// σ^q = p(1 − Δ/178)/ln(Γ/[C(Δ)(Δ/178)^d]): that σ must be positive and fall with M at each
+/// z_c, as the top-hat σ(M) does.
+#[test]
+fn fig_mass_func_realistic() {
+    let (rows, panels) = run_with_panels("fig_mass_func_realistic");
+    assert_eq!(panels.len(), 1);
+    let mut by_z: HashMap<String, Vec<(f64, f64)>> = HashMap::new();
+    for r in &rows {
+        let calibrated = r["mass_function_ratio"].parse::<f64>().ok();
+        let extrapolated = r["mass_function_ratio_extrapolated"].parse::<f64>().ok();
+        if r["inside_turnaround"] == "no" {
+            assert!(calibrated.is_none() && extrapolated.is_none(), "{r:?}");
+            continue;
+        }
+        let delta = num(r, "delta_c_mean");
+        let in_range = (100.0..=1600.0).contains(&delta);
+        assert_eq!(calibrated.is_some(), in_range, "Δ_mean = {delta}");
+        assert_eq!(extrapolated.is_some(), !in_range, "Δ_mean = {delta}");
+        let ratio = calibrated.or(extrapolated).unwrap();
+        let x = delta / 178.0;
+        let omega_m_z = num(r, "delta_c") / delta;
+        let prefactor = (0.023 * (x - 1.0)).exp() * x.powf(-0.456 * omega_m_z - 0.139);
+        let sigma = (0.072 * (1.0 - x) / (ratio / prefactor).ln()).powf(1.0 / 2.130);
+        assert!(sigma > 0.0 && sigma.is_finite(), "σ = {sigma}: {r:?}");
+        by_z.entry(r["z_c"].clone())
+            .or_default()
+            .push((num(r, "mass_msun_h"), sigma));
+    }
+    assert_eq!(by_z.len(), 3, "z = 0, 1, 3");
+    for (z, mut s) in by_z {
+        s.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert!(s.windows(2).all(|w| w[1].1 < w[0].1), "z = {z}: σ(M) {s:?}");
     }
 }

@@ -32,7 +32,7 @@ use crate::config::{
 };
 use crate::context::CollapseContext;
 use crate::error::{Error, Step};
-use crate::outcome::{DeltaC, HaloValues};
+use crate::outcome::{DeltaC, HaloValues, MassFunctionRatio};
 use crate::pipeline::{Evaluator, Request};
 
 /// The smallest concentration the self-consistent solve tries: below it an NFW halo is
@@ -244,6 +244,35 @@ pub(crate) fn halo_values(
         concentration_200c,
         mass_200c_msun_h,
         inside_turnaround: radius_ratio <= 1.0,
+    })
+}
+
+/// Watson et al.'s f_Δ/f_178 at a peak's mass M with its Δ_c (see [`MassFunctionRatio`]).
+pub(crate) fn mass_function_ratio(
+    context: &CollapseContext,
+    spectrum: &dyn peaks::PowerSpectrum,
+    mass: f64,
+    delta_c: virial::Overdensity,
+) -> Result<MassFunctionRatio, Error> {
+    let (cosmology, z) = (context.cosmology(), context.z_c());
+    let step = format!(
+        "mass-function ratio (initial.mass_msun_h = {}, collapse.z_c = {})",
+        Shortest(mass),
+        Shortest(z)
+    );
+    let growth = cosmology
+        .growth(1.0 / (1.0 + z))
+        .and_then(|d| Ok(d / cosmology.growth(1.0)?))
+        .map_err(Step::at(step.clone()))?;
+    let sigma = peaks::sigma_top_hat_mass(spectrum, cosmology, mass)
+        .map_err(Step::at(step.clone()))?
+        * growth;
+    let ratio = virial::watson_rescaling(cosmology, delta_c, sigma, z).map_err(Step::at(step))?;
+    let mean = delta_c.mean(cosmology, z);
+    let (lo, hi) = virial::WATSON_DELTA_RANGE;
+    Ok(MassFunctionRatio {
+        ratio,
+        in_calibrated_range: (lo..=hi).contains(&mean),
     })
 }
 

@@ -37,7 +37,9 @@ pub use config::{
 pub use context::{CollapseContext, Seed, TopHatValues};
 pub use error::{Error, PhysicsError};
 pub use halo::{DEFAULT_SMOOTHING_RATIO, HaloError, HaloRequest, MIN_CONCENTRATION, RealisticHalo};
-pub use outcome::{ContextValues, DeltaC, HaloValues, Outcome, PeakQuantities, ShellDiagnostics};
+pub use outcome::{
+    ContextValues, DeltaC, HaloValues, MassFunctionRatio, Outcome, PeakQuantities, ShellDiagnostics,
+};
 pub use pipeline::{Evaluator, Request};
 
 pub use cosmo::{Cosmology, CosmologyParams};

@@ -58,6 +58,16 @@ pub struct HaloValues {
     pub inside_turnaround: bool,
 }
 
+/// Watson et al.'s (2013) f_Δ/f_178 at a peak's own mass and Δ_c.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MassFunctionRatio {
+    /// Γ = f_Δ/f_178 at M with Δ = Δ_c/Ω_m(z) (`virial::watson_rescaling`), σ(M, z) the
+    /// top-hat rms of the peak's spectrum at M, grown to z_c with the exact growth.
+    pub ratio: f64,
+    /// Whether Δ_c/Ω_m(z) lies in the range Watson et al. fitted ([`virial::WATSON_DELTA_RANGE`]).
+    pub in_calibrated_range: bool,
+}
+
 /// How a shell-code run went.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ShellDiagnostics {
@@ -136,4 +146,7 @@ pub struct Outcome {
     pub delta_c_start: Option<f64>,
     /// A peak's NFW halo in 200c (final profile NFW, given or from a relation).
     pub halo: Option<HaloValues>,
+    /// Watson et al.'s f_Δ/f_178 at a peak's own mass and Δ_c (peaks at stage virial; not
+    /// for an NFW halo beyond its turn-around radius, outside the model's domain).
+    pub mass_function: Option<MassFunctionRatio>,
 }

@@ -275,6 +275,19 @@ impl Evaluator {
                 .ok()
                 .map(|d| d.critical(context.cosmology(), context.z_c()))
         };
+        // a halo beyond its turn-around radius is outside the model: no mass function
+        if let InitialSpec::Peak(peak) = &request.initial
+            && let Some(mass) = peak_mass
+            && out.halo.is_none_or(|h| h.inside_turnaround)
+        {
+            let solver = self.solver(context.cosmology(), context.seed().choice(), peak)?;
+            out.mass_function = Some(halo::mass_function_ratio(
+                context,
+                solver.spectrum(),
+                mass,
+                dc,
+            )?);
+        }
         if !request.method.binding_from_identity() {
             out.delta_c_identity = delta_c_of(identity);
         }

@@ -29,7 +29,7 @@ pub use concentration::{
 };
 pub use error::VirialError;
 pub use mass_definition::{MassDefinition, convert_nfw, nfw_mu};
-pub use mass_function::watson_rescaling;
+pub use mass_function::{WATSON_DELTA_RANGE, watson_rescaling};
 pub use overdensity::{
     Overdensity, delta_c, delta_c_bryan_norman, delta_c_for_x_ta, delta_c_top_hat,
 };

@@ -3,6 +3,10 @@
 use crate::{Overdensity, VirialError};
 use cosmo::Cosmology;
 
+/// The overdensities (relative to the mean matter density) that Watson et al. (2013) fitted
+/// their Δ-dependence over (their sec. 4: 100 ≤ Δ ≤ 1600); outside, Γ is an extrapolation.
+pub const WATSON_DELTA_RANGE: (f64, f64) = (100.0, 1600.0);
+
 /// Γ(Δ, σ, z) = f_Δ/f_178, the ratio of the SO mass function with overdensity Δ to that with
 /// Δ = 178, both relative to the *mean* matter density (Watson et al. 2013, MNRAS 433, 1230,
 /// their eqs. 13–15):
