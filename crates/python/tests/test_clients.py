@@ -90,3 +90,25 @@ def test_hmf_watson_ratio_equals_watson_rescaling(clients):
         mean = deltac.delta_c(cosmo, z, initial, final, reference="mean")
         gamma_m = deltac.watson_rescaling(cosmo, mean, so.sigma, z, reference="mean")
         assert np.max(np.abs(gamma_m / gamma - 1)) < SAME_ARITHMETIC_TOL
+
+
+#: Colossus's NFW conversion (changeMassDefinition) is accurate to about 1e-7 by its own
+#: statement; deltac's is a root solve to the last bits (crates/virial/tests).
+COLOSSUS_CONVERSION_TOL = 1e-6
+
+
+def test_realistic_halo_example_feeds_hmf_and_colossus(clients, repo):
+    """examples/realistic_halo_hmf_colossus.py: the self-consistent halo's (M, c, Δ_c) goes
+    through Colossus's own NFW conversion to the c_200c and M_200c deltac reports, and hmf
+    takes its Δ_c as an SO definition."""
+    import runpy
+    example = runpy.run_path(str(repo / "examples" / "realistic_halo_hmf_colossus.py"))
+    got = example["main"]()
+    assert got["inside_turnaround"]
+    assert abs(got["c200c_colossus"] / got["c200c_deltac"] - 1) < COLOSSUS_CONVERSION_TOL
+    assert abs(got["m200c_colossus"] / got["m200c_deltac"] - 1) < COLOSSUS_CONVERSION_TOL
+    assert 0.0 < got["delta_c"] < 200.0 and got["concentration"] > got["c200c_deltac"]
+    # hmf's Watson ratio at its σ(M) is deltac's Watson rescaling of the same Δ_c
+    gamma = deltac.watson_rescaling(deltac.Cosmology.planck18(), got["delta_c"],
+                                    got["sigma_hmf"], 0.0)
+    assert abs(got["watson_ratio_hmf"] / gamma - 1) < SAME_ARITHMETIC_TOL
