@@ -4,8 +4,9 @@ definition (issue 19).
 A 10¹⁴ M⊙/h BBKS peak collapsing today in Planck 2018 virializes into an NFW halo whose
 concentration is the self-consistent Diemer & Joyce (2019) one at the halo's own Δ_c (a run
 file with ``[final] concentration = "diemer19"``, Δ_c from the energy identity). That Δ_c
-(over ρ_c) then defines the halo in hmf's mass function and in Colossus, and Colossus's own
-NFW conversion takes the halo to 200c, where its c_200c is the relation's. Run from anywhere:
+(over ρ_c) then defines the halo in hmf's mass function, and Colossus's own NFW profile,
+built from deltac's M_200c and c_200c, holds the halo's mass M inside the radius where its
+mean density is Δ_c ρ_c, at the halo's own concentration. Run from anywhere:
 
     python examples/realistic_halo_hmf_colossus.py
 """
@@ -32,7 +33,8 @@ def realistic_halo(mass: float, z: float) -> Dict[str, float]:
 
 def main() -> Dict[str, float]:
     from colossus.cosmology import cosmology
-    from colossus.halo import mass_defs, profile_nfw, mass_so
+    import numpy as np
+    from colossus.halo import profile_nfw
     from hmf import MassFunction
     from hmf.halos import mass_definitions as md
 
@@ -43,11 +45,12 @@ def main() -> Dict[str, float]:
     cosmology.setCosmology("deltac-planck18", {
         "flat": True, "H0": 100 * p.h, "Om0": p.omega_m, "Ob0": p.omega_b,
         "sigma8": p.sigma8, "ns": p.n_s, "relspecies": False, "Tcmb0": 2.726})
-    # Colossus: the halo's own definition is Δ_c over critical; its NFW conversion to 200c.
-    own = f"{dc:.6f}c"
-    m200, r200, c200 = mass_defs.changeMassDefinition(
-        mass, halo["halo_concentration"], z, own, "200c", profile="nfw")
-    radius_kpc = mass_so.M_to_R(mass, z, own)
+    # Colossus: the NFW profile of deltac's (M_200c, c_200c); Colossus's mass definitions
+    # take integer Δ only, so the halo's own radius (mean density Δ_c ρ_c) is found here.
+    col = cosmology.getCurrent()
+    nfw = profile_nfw.NFWProfile(M=halo["mass_200c_msun_h"], c=halo["concentration_200c"], z=z,
+                                 mdef="200c")
+    r_vir = (3.0 * mass / (4.0 * np.pi * dc * col.rho_c(z))) ** (1.0 / 3.0)  # kpc/h, physical
     # hmf: the Watson mass function with the same Δ_c, relative to Δ = 178 over the mean.
     common = dict(z=z, hmf_model="Watson", transfer_model="EH", sigma_8=p.sigma8, n=p.n_s,
                   cosmo_params={"Om0": p.omega_m, "H0": 100 * p.h, "Ob0": p.omega_b},
@@ -58,11 +61,10 @@ def main() -> Dict[str, float]:
         "delta_c": dc,
         "inside_turnaround": halo["inside_turnaround"] == "yes",
         "concentration": halo["halo_concentration"],
-        "c200c_deltac": halo["concentration_200c"],
-        "c200c_colossus": c200,
-        "m200c_deltac": halo["mass_200c_msun_h"],
-        "m200c_colossus": m200,
-        "r_vir_kpc_h": radius_kpc,
+        "concentration_colossus": float(r_vir / nfw.par["rs"]),
+        "c200c": halo["concentration_200c"],
+        "mass_colossus": float(nfw.enclosedMass(r_vir)),
+        "r_vir_kpc_h": float(r_vir),
         "watson_ratio_hmf": float(so.fsigma[1] / ref.fsigma[1]),
         "sigma_hmf": float(so.sigma[1]),
         "mass_hmf": float(so.m[1]),

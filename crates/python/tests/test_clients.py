@@ -92,22 +92,23 @@ def test_hmf_watson_ratio_equals_watson_rescaling(clients):
         assert np.max(np.abs(gamma_m / gamma - 1)) < SAME_ARITHMETIC_TOL
 
 
-#: Colossus's NFW conversion (changeMassDefinition) is accurate to about 1e-7 by its own
-#: statement; deltac's is a root solve to the last bits (crates/virial/tests).
-COLOSSUS_CONVERSION_TOL = 1e-6
+#: Colossus's NFW profile evaluates M(<r) and r_s in closed form from (M_200c, c_200c); the
+#: two codes' ρ_c(z) and the radius arithmetic agree to rounding (deltac's conversion is a
+#: root solve to the last bits, crates/virial/tests).
+COLOSSUS_CONVERSION_TOL = 1e-9
 
 
 def test_realistic_halo_example_feeds_hmf_and_colossus(clients, repo):
-    """examples/realistic_halo_hmf_colossus.py: the self-consistent halo's (M, c, Δ_c) goes
-    through Colossus's own NFW conversion to the c_200c and M_200c deltac reports, and hmf
-    takes its Δ_c as an SO definition."""
+    """examples/realistic_halo_hmf_colossus.py: Colossus's own NFW profile of deltac's
+    (M_200c, c_200c) holds the halo's mass M inside its own radius (mean density Δ_c ρ_c) at
+    the halo's concentration, and hmf takes its Δ_c as an SO definition."""
     import runpy
     example = runpy.run_path(str(repo / "examples" / "realistic_halo_hmf_colossus.py"))
     got = example["main"]()
     assert got["inside_turnaround"]
-    assert abs(got["c200c_colossus"] / got["c200c_deltac"] - 1) < COLOSSUS_CONVERSION_TOL
-    assert abs(got["m200c_colossus"] / got["m200c_deltac"] - 1) < COLOSSUS_CONVERSION_TOL
-    assert 0.0 < got["delta_c"] < 200.0 and got["concentration"] > got["c200c_deltac"]
+    assert abs(got["mass_colossus"] / 1e14 - 1) < COLOSSUS_CONVERSION_TOL
+    assert abs(got["concentration_colossus"] / got["concentration"] - 1) < COLOSSUS_CONVERSION_TOL
+    assert 0.0 < got["delta_c"] < 200.0 and got["concentration"] > got["c200c"]
     # hmf's Watson ratio at its σ(M) is deltac's Watson rescaling of the same Δ_c
     gamma = deltac.watson_rescaling(deltac.Cosmology.planck18(), got["delta_c"],
                                     got["sigma_hmf"], 0.0)
