@@ -2,8 +2,8 @@
 //! self-consistent realistic halos (`Evaluator::realistic_halo`, diemer19, M_f/M = 10⁻⁵) over
 //! flat ΛCDM cosmologies in Ω_m ∈ [0.2, 0.4], σ8 ∈ [0.7, 0.9], n_s ∈ [0.92, 1.0],
 //! h ∈ [0.6, 0.8] (Ω_b = 0.16 Ω_m), M = 10⁹–10¹⁵ M_⊙/h and z = 0–6, with the fit's variables:
-//! the peak height ν = δ_c/σ(M, z) (top-hat σ of the Eisenstein & Hu spectrum, exact growth)
-//! and Ω_m(z). The cosmologies are the points of a Halton sequence (bases 2, 3, 5, 7); the
+//! the peak height ν = δ_c/σ(M, z) (top-hat σ of the Eisenstein & Hu spectrum, exact growth),
+//! Ω_m(z) and the slope −dlnσ/dlnM at M (a central difference over M·(1 ± 1 %)). The cosmologies are the points of a Halton sequence (bases 2, 3, 5, 7); the
 //! first `TRAINING` train the fit, the rest are held out.
 //!
 //!     cargo run --release -p deltac --example realistic_grid > data/realistic_delta_c_grid.csv
@@ -53,7 +53,7 @@ fn main() {
         out,
         "# Δ_c of self-consistent realistic halos (diemer19, M_f/M = 1e-5, energy identity); \
          made by crates/deltac/examples/realistic_grid.rs\n\
-         set,omega_m,sigma8,n_s,h,log10_mass,z,nu,omega_m_z,delta_c,inside_turnaround"
+         set,omega_m,sigma8,n_s,h,log10_mass,z,nu,omega_m_z,slope,delta_c,inside_turnaround"
     )
     .unwrap();
     // the cosmologies over the machine's cores, each its own evaluator, printed in order
@@ -66,8 +66,10 @@ fn main() {
                 scope.spawn(move || mine.into_iter().map(|k| (k, rows(k))).collect::<Vec<_>>())
             })
             .collect();
-        let mut done: Vec<(usize, String)> =
-            workers.into_iter().flat_map(|w| w.join().unwrap()).collect();
+        let mut done: Vec<(usize, String)> = workers
+            .into_iter()
+            .flat_map(|w| w.join().unwrap())
+            .collect();
         done.sort_by_key(|(k, _)| *k);
         done.into_iter().map(|(_, rows)| rows).collect()
     });
@@ -93,12 +95,12 @@ fn rows(k: usize) -> String {
                 let Ok(halo) = eval.realistic_halo(&cosmo, &HaloRequest::new(mass, z)) else {
                     continue; // no self-consistent concentration
                 };
-                let sigma =
-                    peaks::sigma_top_hat_mass(&spectrum, &cosmo, mass).unwrap() * growth;
+                let sigma = peaks::sigma_top_hat_mass(&spectrum, &cosmo, mass).unwrap() * growth;
                 let nu = virial::DELTA_COLLAPSE / sigma;
+                let slope = deltac::sigma_slope(&spectrum, &cosmo, mass).unwrap();
                 writeln!(
                     out,
-                    "{set},{},{},{},{},{lm},{z},{nu},{},{},{}",
+                    "{set},{},{},{},{},{lm},{z},{nu},{},{slope},{},{}",
                     p.omega_m,
                     p.sigma8,
                     p.n_s,

@@ -24,6 +24,7 @@
 mod config;
 mod context;
 mod error;
+mod fit;
 mod halo;
 mod memo;
 mod outcome;
@@ -36,6 +37,10 @@ pub use config::{
 };
 pub use context::{CollapseContext, Seed, TopHatValues};
 pub use error::{Error, PhysicsError};
+pub use fit::{
+    FIT_COEFFICIENTS, FIT_DEGREE, FIT_RANGES, FIT_TERMS, FitRanges, FittedDeltaC, fit_terms,
+    fitted_delta_c, peak_height, realistic_delta_c_fit, sigma_slope,
+};
 pub use halo::{DEFAULT_SMOOTHING_RATIO, HaloError, HaloRequest, MIN_CONCENTRATION, RealisticHalo};
 pub use outcome::{
     ContextValues, DeltaC, HaloValues, MassFunctionRatio, Outcome, PeakQuantities, ShellDiagnostics,
