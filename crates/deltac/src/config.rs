@@ -140,36 +140,53 @@ pub enum CentralRatio {
     Max,
 }
 
+/// A number, or one of the names `expected` lists: `number` maps a number, `name` a string
+/// (`None` where it is not one of them).
+#[cfg(feature = "serde")]
+fn number_or_name<'de, D: serde::Deserializer<'de>, T>(
+    d: D,
+    expected: &'static str,
+    number: fn(f64) -> T,
+    name: fn(&str) -> Option<T>,
+) -> Result<T, D::Error> {
+    struct V<T> {
+        expected: &'static str,
+        number: fn(f64) -> T,
+        name: fn(&str) -> Option<T>,
+    }
+    impl<T> serde::de::Visitor<'_> for V<T> {
+        type Value = T;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str(self.expected)
+        }
+        fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<T, E> {
+            Ok((self.number)(v))
+        }
+        fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<T, E> {
+            Ok((self.number)(v as f64))
+        }
+        fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<T, E> {
+            Ok((self.number)(v as f64))
+        }
+        fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<T, E> {
+            (self.name)(v)
+                .ok_or_else(|| E::custom(format!("expected {}, got \"{v}\"", self.expected)))
+        }
+    }
+    d.deserialize_any(V {
+        expected,
+        number,
+        name,
+    })
+}
+
 #[cfg(feature = "serde")]
 impl<'de> serde::Deserialize<'de> for CentralRatio {
     /// A number, or the string `"max"`.
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl serde::de::Visitor<'_> for V {
-            type Value = CentralRatio;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a number or \"max\"")
-            }
-            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<CentralRatio, E> {
-                Ok(CentralRatio::Value(v))
-            }
-            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<CentralRatio, E> {
-                Ok(CentralRatio::Value(v as f64))
-            }
-            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<CentralRatio, E> {
-                Ok(CentralRatio::Value(v as f64))
-            }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<CentralRatio, E> {
-                if v == "max" {
-                    Ok(CentralRatio::Max)
-                } else {
-                    Err(E::custom(format!(
-                        "expected a number or \"max\", got \"{v}\""
-                    )))
-                }
-            }
-        }
-        d.deserialize_any(V)
+        number_or_name(d, "a number or \"max\"", CentralRatio::Value, |v| {
+            (v == "max").then_some(CentralRatio::Max)
+        })
     }
 }
 
@@ -188,30 +205,12 @@ pub enum Concentration {
 impl<'de> serde::Deserialize<'de> for Concentration {
     /// A number, or a relation's name (`"diemer19"`, `"duffy08"`).
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl serde::de::Visitor<'_> for V {
-            type Value = Concentration;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a number, \"diemer19\" or \"duffy08\"")
-            }
-            fn visit_f64<E: serde::de::Error>(self, v: f64) -> Result<Concentration, E> {
-                Ok(Concentration::Fixed(v))
-            }
-            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<Concentration, E> {
-                Ok(Concentration::Fixed(v as f64))
-            }
-            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<Concentration, E> {
-                Ok(Concentration::Fixed(v as f64))
-            }
-            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<Concentration, E> {
-                v.parse().map(Concentration::Model).map_err(|_| {
-                    E::custom(format!(
-                        "expected a number, \"diemer19\" or \"duffy08\", got \"{v}\""
-                    ))
-                })
-            }
-        }
-        d.deserialize_any(V)
+        number_or_name(
+            d,
+            "a number, \"diemer19\" or \"duffy08\"",
+            Concentration::Fixed,
+            |v| v.parse().ok().map(Concentration::Model),
+        )
     }
 }
 
