@@ -429,6 +429,15 @@ pub fn resolve(
     } else {
         None
     };
+    if let Some(FinalSpec::NfwRelation { model }) = &final_
+        && !matches!(initial, InitialSpec::Peak(_))
+    {
+        return Err(cx.invalid(
+            "final.concentration",
+            format!("\"{}\"", model.name()),
+            deltac::RELATION_NEEDS_PEAK,
+        ));
+    }
 
     let shells = if method.may_run_shells(stage) {
         Some(resolve_shells(&cx, run, ov)?)
@@ -928,6 +937,8 @@ mod tests {
         let cases = [
             (format!("[collapse]\nmethod = \"shells\"\n{}", power_law("1e308", nfw)), format!("initial.central_ratio = 1e308: {shell_cap}")),
             (format!("[collapse]\nmethod = \"shells\"\n{}", power_law("1000", nfw)), format!("initial.central_ratio = 1000: {shell_cap}")),
+            (power_law("2", "profile = \"nfw\"\nconcentration = \"diemer19\""), format!("final.concentration = \"diemer19\": {}", deltac::RELATION_NEEDS_PEAK)),
+            (power_law("2", "profile = \"einasto\"\nalpha = 0.2\nconcentration = \"duffy08\""), "final.concentration = \"duffy08\": a concentration relation applies to profile = \"nfw\" only: give a number".to_string()),
             (power_law("0.5", nfw), "initial.central_ratio = 0.5: allowed δ̄_i(0)/δ̄_i(R_i) ≥ 1, or \"max\"".to_string()),
             (power_law("2", "profile = \"nfw\"\nconcentration = 1000"), "final.concentration = 1000: allowed 0 < c ≤ 100 (simulated halos: 3–30)".to_string()),
             (power_law("2", "profile = \"hernquist\"\nconcentration = 0"), "final.concentration = 0: allowed 0 < c ≤ 100 (simulated halos: 3–30)".to_string()),

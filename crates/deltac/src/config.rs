@@ -190,6 +190,10 @@ impl<'de> serde::Deserialize<'de> for CentralRatio {
     }
 }
 
+/// Why `final.concentration = "diemer19"` (a relation) is refused without a peak.
+pub const RELATION_NEEDS_PEAK: &str =
+    "a concentration relation needs a peak (initial.profile = \"peak\"), whose mass is the halo's";
+
 /// How a halo's NFW concentration is set (`final.concentration`): a number, or a
 /// concentration–mass relation solved self-consistently at the halo's own Δ_c
 /// (`crate::Evaluator::realistic_halo`, module `halo`).

@@ -32,8 +32,8 @@ mod pipeline;
 
 pub use config::{
     CentralRatio, Concentration, EINASTO_ALPHA_RANGE, EMBEDDED_SPECTRA, FinalSpec, GROWTH_CHOICES,
-    InitialSpec, MAX_CONCENTRATION, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec, Preset, Smoothing,
-    Solver, SpectrumChoice, Stage, growth_choice,
+    InitialSpec, MAX_CONCENTRATION, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec, Preset,
+    RELATION_NEEDS_PEAK, Smoothing, Solver, SpectrumChoice, Stage, growth_choice,
 };
 pub use context::{CollapseContext, Seed, TopHatValues};
 pub use error::{Error, PhysicsError};

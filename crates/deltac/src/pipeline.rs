@@ -20,8 +20,8 @@ use shellsim::ShellConfig;
 use virial::VirialEnergies;
 
 use crate::config::{
-    CentralRatio, FinalSpec, InitialSpec, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec, Smoothing,
-    Solver, SpectrumChoice, Stage, shell_central_ratio_error,
+    CentralRatio, FinalSpec, InitialSpec, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec,
+    RELATION_NEEDS_PEAK, Smoothing, Solver, SpectrumChoice, Stage, shell_central_ratio_error,
 };
 use crate::context::CollapseContext;
 use crate::error::{Error, PhysicsError, Step};
@@ -238,7 +238,7 @@ impl Evaluator {
                 return Err(Error::invalid(
                     "final.concentration",
                     format!("\"{}\"", model.name()),
-                    "a concentration relation needs a peak (initial.profile = \"peak\"), whose mass is the halo's",
+                    RELATION_NEEDS_PEAK,
                 ));
             }
             (other, ..) => other,
