@@ -93,10 +93,10 @@ pub fn evaluate(
     index: usize,
     p: &Point,
     inputs: Record,
-) -> Result<(Outcome, Record), CliError> {
+) -> Result<(Outcome, Record, f64), CliError> {
     let started = Instant::now();
     let out = outcome(eval, ctx, index, p)?;
-    let (out, mut rec) = match (p.convergence, &p.shells, &out.shells) {
+    let (out, rec) = match (p.convergence, &p.shells, &out.shells) {
         (Some(c), Some(config), Some(_)) if c.mode == ConvergenceMode::Refine => {
             refined(eval, ctx, index, p, config, c, inputs)?
         }
@@ -105,8 +105,7 @@ pub fn evaluate(
             (out, rec)
         }
     };
-    rec.set("seconds", Scalar::Num(started.elapsed().as_secs_f64()));
-    Ok((out, rec))
+    Ok((out, rec, started.elapsed().as_secs_f64()))
 }
 
 /// [`record`] without the warning, with `shell_safety` (the c_dyn of `config`) where the

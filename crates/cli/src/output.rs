@@ -121,12 +121,7 @@ pub const OUTPUT_COLUMNS: &[&str] = &[
     "u_ta_lambda_error",
     "converged",
     "refine_stop",
-    "seconds",
 ];
-
-/// Output columns that differ between two evaluations of the same point (the wall time):
-/// left out of every comparison of results.
-pub const TIMING_COLUMNS: &[&str] = &["seconds"];
 
 /// One cell.
 #[derive(Debug, Clone, PartialEq)]

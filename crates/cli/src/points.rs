@@ -106,6 +106,10 @@ pub struct StoredPoint {
     /// The curves a figure of the run draws for this point (see `traces`).
     #[serde(default, skip_serializing_if = "Traces::is_empty")]
     pub traces: Traces,
+    /// Wall time of the point's evaluation in seconds: kept here, never in the results, whose
+    /// bytes depend on the physics only (issue 21).
+    #[serde(default)]
+    pub seconds: f64,
 }
 
 /// What reading a point file found.

@@ -854,7 +854,8 @@ pub(crate) fn evaluate_point(
         s.record_shells = traces::recorded_shells(record_shells, s.count);
         s.energy_interval = traces::EXAMPLE_SAMPLE_INTERVAL;
     }
-    let (out, record) = evaluate::evaluate(eval, ctx, index, &point, planned.inputs.clone())?;
+    let (out, record, seconds) =
+        evaluate::evaluate(eval, ctx, index, &point, planned.inputs.clone())?;
     evaluate::warn_energy(ctx, index, &out);
     let traces = match kind {
         Some(kind) => traces::traces(eval, ctx, index, &point, &out, kind)?,
@@ -864,6 +865,7 @@ pub(crate) fn evaluate_point(
         key: planned.key.clone(),
         record,
         traces,
+        seconds,
     })
 }
 
@@ -875,11 +877,13 @@ fn evaluate_companion(
     index: usize,
     planned: &Planned,
 ) -> Result<StoredPoint, CliError> {
-    let (_, record) = evaluate::evaluate(eval, ctx, index, &planned.point, planned.inputs.clone())?;
+    let (_, record, seconds) =
+        evaluate::evaluate(eval, ctx, index, &planned.point, planned.inputs.clone())?;
     Ok(StoredPoint {
         key: planned.key.clone(),
         record,
         traces: traces::Traces::new(),
+        seconds,
     })
 }
 

@@ -103,7 +103,6 @@ fn estimates_bracket_the_analytic_truth_without_crossings() {
         );
         assert_eq!(r["convergence"], "estimate");
         assert!(num(r, "radius_ratio_error") > 0.0 && num(r, "u_ta_error") > 0.0);
-        assert!(num(r, "seconds") > 0.0, "{what}");
     }
 }
 

@@ -47,14 +47,14 @@ fn command(file: &Path, out: &Path) -> Command {
     c
 }
 
-/// The results set with the output directory's name taken out (results.json records it),
-/// without the wall-time column.
+/// The results set, whole, with the output directory's name taken out (results.json records
+/// it).
 fn results(out: &Path) -> Vec<Vec<u8>> {
     let dir = out.to_str().unwrap();
     ["results.csv", "results.json", "small.svg"]
         .iter()
         .map(|f| {
-            let text = String::from_utf8(common::without_seconds(&out.join(f))).unwrap();
+            let text = String::from_utf8(common::read_bytes(&out.join(f))).unwrap();
             text.replace(dir, "OUT").into_bytes()
         })
         .collect()

@@ -1,12 +1,12 @@
 //! `deltac reproduce --paper-resolution` sharded like any sweep: `--shard K/N` runs the
 //! shell-code run files' points, `--collect` merges them and draws everything, with the same
-//! bytes as one whole run (the wall-time column `seconds` aside).
+//! bytes as one whole run.
 
 mod common;
 
 use std::path::Path;
 
-use common::{deltac, scratch, without_seconds};
+use common::{deltac, read_bytes, scratch};
 
 /// Two shell-code run files and a cheap analytic one, at a resolution cheap enough for a test
 /// (the cap and floor apply on top of the paper's 10⁴ shells and 10⁻⁴).
@@ -55,8 +55,8 @@ fn sharded_paper_resolution_collects_to_the_whole_runs_bytes() {
     ok(&args(sharded, &["--shard", "1/2"]));
     ok(&args(sharded, &["--collect"]));
     for name in ["fig_example", "fig_results_realistic", "fig_y_v_z"] {
-        // the same bytes but the wall times
-        let read = |root: &str| without_seconds(Path::new(&format!("{root}/{name}/results.csv")));
+        // the same bytes
+        let read = |root: &str| read_bytes(Path::new(&format!("{root}/{name}/results.csv")));
         assert_eq!(read(whole), read(sharded), "{name}: sharded ≠ whole");
         assert!(dir.join(format!("sharded/{name}.png")).is_file());
     }

@@ -1,11 +1,11 @@
 //! Resuming and sharding: a killed run resumes to identical results; shards collected equal one
-//! whole run byte for byte; the thread count does not change a byte (the wall-time column
-//! `seconds` aside). The shell points carry convergence estimates (the default), so their
+//! whole run byte for byte; the thread count does not change a byte (results hold no wall
+//! time). The shell points carry convergence estimates (the default), so their
 //! companion points are resumed and sharded too.
 
 mod common;
 
-use common::{deltac, runs_dir, scratch, without_seconds};
+use common::{deltac, read_bytes, runs_dir, scratch};
 use std::path::Path;
 
 /// A small run with analytic, energy-identity and shell points (so every path is resumed and
@@ -43,8 +43,8 @@ fn deleted_points_are_recomputed_to_identical_results() {
     let out = dir.join("out");
     let o = out.to_str().unwrap();
     ok(&["run", &file, "--out", o, "--quiet"]);
-    let csv = without_seconds(&out.join("results.csv"));
-    let json = without_seconds(&out.join("results.json"));
+    let csv = read_bytes(&out.join("results.csv"));
+    let json = read_bytes(&out.join("results.json"));
     let mut points: Vec<_> = std::fs::read_dir(out.join("points"))
         .unwrap()
         .map(|e| e.unwrap().path())
@@ -65,8 +65,8 @@ fn deleted_points_are_recomputed_to_identical_results() {
         11,
         "only the 11 deleted points (every third of 32, companions included) rerun: {msg}"
     );
-    assert_eq!(without_seconds(&out.join("results.csv")), csv);
-    assert_eq!(without_seconds(&out.join("results.json")), json);
+    assert_eq!(read_bytes(&out.join("results.csv")), csv);
+    assert_eq!(read_bytes(&out.join("results.json")), json);
 }
 
 #[test]
@@ -111,14 +111,16 @@ fn shards_collected_equal_the_whole_run() {
     }
     ok(&["collect", s]);
     assert_eq!(
-        without_seconds(&sharded.join("results.csv")),
-        without_seconds(&whole.join("results.csv"))
+        read_bytes(&sharded.join("results.csv")),
+        read_bytes(&whole.join("results.csv"))
     );
-    // the seconds are not all the same column of equal text: it is the only difference
-    assert_ne!(
-        read(&sharded.join("results.csv")),
-        read(&whole.join("results.csv"))
-    );
+    // whole files: results.json too, but for the output directory its run section names
+    let json = |d: &Path| {
+        String::from_utf8(read(&d.join("results.json")))
+            .unwrap()
+            .replace(d.to_str().unwrap(), "OUT")
+    };
+    assert_eq!(json(&sharded), json(&whole));
 }
 
 #[test]

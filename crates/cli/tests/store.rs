@@ -331,7 +331,7 @@ fn forged_and_foreign_point_files_are_recomputed() {
     let file = write(&dir, "small.toml", SMALL);
     let out = dir.join("out");
     ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
-    let csv = common::without_seconds(&out.join("results.csv"));
+    let csv = common::read_bytes(&out.join("results.csv"));
     let files = point_files(&out);
     let key = |p: &Path| p.file_stem().unwrap().to_str().unwrap().to_string();
     let text = |p: &Path| std::fs::read_to_string(p).unwrap();
@@ -352,7 +352,7 @@ fn forged_and_foreign_point_files_are_recomputed() {
         msg.contains("output `delta_c` = \"banana\" has the wrong type"),
         "{msg}"
     );
-    assert_eq!(common::without_seconds(&out.join("results.csv")), csv);
+    assert_eq!(common::read_bytes(&out.join("results.csv")), csv);
 }
 
 #[test]

@@ -45,17 +45,13 @@ def same_bits(a, b) -> bool:
     return type(a) is type(b) and a == b
 
 
-#: Columns that differ between two evaluations of the same point: the wall time (README).
-TIMING = ("seconds",)
-
-
 def assert_same_points(got, want) -> None:
     """Two lists of results.json points: the same keys (results.json writes them sorted,
-    the package in the output contract's order), values bit for bit (the wall time aside)."""
+    the package in the output contract's order), values bit for bit."""
     assert len(got) == len(want)
     for i, (g, w) in enumerate(zip(got, want)):
         assert sorted(g) == sorted(w), f"point {i}: columns differ"
-        bad = [(k, g[k], w[k]) for k in w if k not in TIMING and not same_bits(g[k], w[k])]
+        bad = [(k, g[k], w[k]) for k in w if not same_bits(g[k], w[k])]
         assert not bad, f"point {i}: {bad}"
 
 
@@ -77,10 +73,6 @@ def toml_text(table) -> str:
     return "\n".join(lines)
 
 
-def csv_without_timing(path: pathlib.Path) -> list:
-    """The rows of a results.csv without the wall-time column."""
-    import csv
-    with open(path, newline="", encoding="utf-8") as f:
-        rows = list(csv.reader(f))
-    keep = [i for i, c in enumerate(rows[0]) if c not in TIMING]
-    return [[r[i] for i in keep] for r in rows]
+def csv_bytes(path: pathlib.Path) -> bytes:
+    """A results.csv, whole: its bytes depend on the physics only (no wall time)."""
+    return path.read_bytes()

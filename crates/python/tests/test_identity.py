@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import deltac
-from conftest import assert_same_points, csv_without_timing, run_cli, toml_text
+from conftest import assert_same_points, csv_bytes, run_cli, toml_text
 
 #: Reduced shell resolution of the CLI's end-to-end tests (crates/cli/tests/common).
 SHELLS = {"count": 300, "safety": 3e-3}
@@ -65,10 +65,8 @@ def test_run_with_out_writes_the_cli_run_directory(mixed, tmp_path):
     assert_same_points(got, points)
     for name in ("resolved.toml", "results.json", "results.csv"):
         assert (tmp_path / "py" / name).is_file(), name
-    # The CSV is the CLI's cell for cell (its run section names no directory), the wall
-    # time aside.
-    cli_csv = csv_without_timing(f.parent / "cli" / "results.csv")
-    assert csv_without_timing(tmp_path / "py" / "results.csv") == cli_csv
+    # The CSV is the CLI's byte for byte (its run section names no directory).
+    assert csv_bytes(tmp_path / "py" / "results.csv") == csv_bytes(f.parent / "cli" / "results.csv")
 
 
 def _objects(p):

@@ -105,39 +105,10 @@ pub fn run_and_read(name: &str) -> Vec<HashMap<String, String>> {
     read_csv(&out.join("results.csv"))
 }
 
-/// The bytes of a results file (`results.csv`, `results.json`; any other file as it is)
-/// without the wall-time column `seconds`, the one part of results that differs between two
-/// evaluations of the same points (README, "Outputs").
-pub fn without_seconds(path: &Path) -> Vec<u8> {
-    let bytes = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("csv") => {
-            let mut r = csv::Reader::from_reader(bytes.as_slice());
-            let header = r.headers().expect("header").clone();
-            let keep: Vec<usize> = (0..header.len())
-                .filter(|&i| &header[i] != "seconds")
-                .collect();
-            let mut w = csv::Writer::from_writer(Vec::new());
-            w.write_record(keep.iter().map(|&i| &header[i])).unwrap();
-            for rec in r.records() {
-                let rec = rec.expect("row");
-                w.write_record(keep.iter().map(|&i| &rec[i])).unwrap();
-            }
-            w.into_inner().unwrap()
-        }
-        Some("json") => {
-            let mut v: serde_json::Value = serde_json::from_slice(&bytes).expect("json");
-            if let Some(points) = v.get_mut("points").and_then(|p| p.as_array_mut()) {
-                for p in points {
-                    if let Some(o) = p.as_object_mut() {
-                        o.remove("seconds");
-                    }
-                }
-            }
-            serde_json::to_vec_pretty(&v).unwrap()
-        }
-        _ => bytes,
-    }
+/// The whole bytes of a results file: they depend on the physics only (no wall time, issue
+/// 21), so two evaluations of the same points give the same bytes.
+pub fn read_bytes(path: &Path) -> Vec<u8> {
+    std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
 }
 
 /// The number of points and companion points a `deltac run` says it evaluated, from its

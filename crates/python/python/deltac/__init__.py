@@ -449,8 +449,7 @@ class Collapse:
     ``r_star``, ``smoothing_radius_mpc_h``, ``lagrangian_radius_mpc_h`` and the shell code's
     ``shells``, ``steps``, ``energy_error``, ``crossings``, ``reflections``, ``shell_start``,
     ``energy_ok``, with the convergence estimate of a shell point (``delta_c_error``,
-    ``delta_c_extrapolated``, ``converged``, …, see the README) and its wall time
-    ``seconds``; the inputs (``omega_m``, ``z_c``, ``beta``, …) too. ``as_dict()`` gives them
+    ``delta_c_extrapolated``, ``converged``, …, see the README); the inputs (``omega_m``, ``z_c``, ``beta``, …) too. ``as_dict()`` gives them
     all in results.json's order."""
 
     __slots__ = ("_record",)
