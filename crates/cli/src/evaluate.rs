@@ -24,12 +24,12 @@ pub struct Context {
 pub fn cli_error(ctx: &Context, index: usize, e: Error) -> CliError {
     match e {
         Error::Invalid {
-            name,
+            field,
             value,
             allowed,
         } => CliError::Invalid {
             file: ctx.file.clone(),
-            key: name,
+            key: field.run_file_key(),
             value,
             allowed,
         },
@@ -57,6 +57,7 @@ pub fn request(p: &Point) -> Request {
         method: p.method,
         stage: p.stage,
         shells: p.shells.clone().unwrap_or_default(),
+        cancel: None,
     }
 }
 

@@ -332,7 +332,7 @@ pub fn inputs(p: &Point) -> Record {
             kmax = opt(pk.k_max_h_mpc);
             growth = name(&pk.growth);
         }
-        InitialSpec::Table(_) => {}
+        InitialSpec::Table(_) | InitialSpec::Custom(_) => {}
     }
     for (k, v) in [
         ("beta", beta),
@@ -362,7 +362,7 @@ pub fn inputs(p: &Point) -> Record {
                 conc = Scalar::num(*concentration);
             }
             FinalSpec::NfwRelation { model } => conc = Scalar::text(model.name()),
-            FinalSpec::TopHat | FinalSpec::Table(_) => {}
+            FinalSpec::TopHat | FinalSpec::Table(_) | FinalSpec::Custom(_) => {}
         }
     }
     for (k, v) in [

@@ -269,12 +269,12 @@ impl Ctx<'_> {
     fn library(&self, e: deltac::Error) -> CliError {
         match e {
             deltac::Error::Invalid {
-                name,
+                field,
                 value,
                 allowed,
             } => CliError::Invalid {
                 file: self.file.to_path_buf(),
-                key: name,
+                key: field.run_file_key(),
                 value,
                 allowed,
             },
@@ -339,32 +339,16 @@ pub fn resolve(
     };
     let c = &run.cosmology;
     let preset = one(&c.preset).unwrap_or(Preset::Wmap7);
-    let p = preset.params();
-    let base = [p.omega_m, p.omega_lambda, p.h, p.omega_b, p.sigma8, p.n_s];
-    let omega_m = one(&c.omega_m).unwrap_or(base[0]);
-    // Ω_b keeps the preset's baryon fraction when only Ω_m is changed.
-    let cosmology = CosmologyParams {
-        omega_m,
-        omega_lambda: one(&c.omega_lambda).unwrap_or(base[1]),
-        h: one(&c.h).unwrap_or(base[2]),
-        omega_b: one(&c.omega_b).unwrap_or(base[3] / base[0] * omega_m),
-        sigma8: one(&c.sigma8).unwrap_or(base[4]),
-        n_s: one(&c.n_s).unwrap_or(base[5]),
-    };
-    // The ranges are the background's own (`CosmologyParams::check`), named by run-file key.
-    if let Err(cosmo::CosmoError::InvalidParameter {
-        name,
-        value,
-        allowed,
-    }) = cosmology.check()
-    {
-        let allowed = if name == "omega_b" {
-            format!("allowed {allowed} = {}", Shortest(omega_m))
-        } else {
-            format!("allowed {allowed}")
-        };
-        return Err(cx.invalid(&format!("cosmology.{name}"), Shortest(value), &allowed));
-    }
+    let cosmology = preset
+        .with(&deltac::CosmologyOverrides {
+            omega_m: one(&c.omega_m),
+            omega_lambda: one(&c.omega_lambda),
+            h: one(&c.h),
+            omega_b: one(&c.omega_b),
+            sigma8: one(&c.sigma8),
+            n_s: one(&c.n_s),
+        })
+        .map_err(|e| cx.library(e))?;
 
     let k = &run.collapse;
     let z_c = one(&k.z_c).unwrap_or(0.0);
@@ -470,10 +454,9 @@ fn resolve_peak(
     files: &mut Files,
 ) -> Result<PeakSpec, CliError> {
     let i = &run.initial;
+    // The numbers' ranges are the library's (`PeakSpec::validate`, called by `resolve`).
     let mass = one(&i.mass_msun_h);
-    if let Some(m) = mass {
-        cx.check("initial.mass_msun_h", m, m > 0.0, "allowed M > 0 (M_⊙/h)")?;
-    } else if stage > Stage::Spectrum {
+    if mass.is_none() && stage > Stage::Spectrum {
         return Err(cx.invalid(
             "initial.mass_msun_h",
             "(missing)",
@@ -481,12 +464,7 @@ fn resolve_peak(
         ));
     }
     let smoothing = match (one(&i.smoothing_mass_msun_h), one(&i.smoothing_mass_ratio)) {
-        (Some(m), None) => Smoothing::Mass(cx.check(
-            "initial.smoothing_mass_msun_h",
-            m,
-            m > 0.0,
-            "allowed M_f > 0 (M_⊙/h)",
-        )?),
+        (Some(m), None) => Smoothing::Mass(m),
         (None, Some(r)) => {
             if mass.is_none() {
                 return Err(cx.invalid(
@@ -495,12 +473,7 @@ fn resolve_peak(
                     "needs initial.mass_msun_h",
                 ));
             }
-            Smoothing::Ratio(cx.check(
-                "initial.smoothing_mass_ratio",
-                r,
-                r > 0.0 && r < 1.0,
-                "allowed 0 < M_f/M < 1",
-            )?)
+            Smoothing::Ratio(r)
         }
         (Some(m), Some(_)) => {
             return Err(cx.invalid(
@@ -533,14 +506,6 @@ fn resolve_peak(
         }
     };
     let k_max_h_mpc = one(&i.k_max_h_mpc);
-    if let Some(k) = k_max_h_mpc {
-        cx.check(
-            "initial.k_max_h_mpc",
-            k,
-            k > 0.0,
-            "allowed k_max > 0 (h/Mpc)",
-        )?;
-    }
     let growth_name = one(&i.growth).unwrap_or_else(|| defaults::GROWTH.to_string());
     let Some(growth) = deltac::growth_choice(&growth_name) else {
         return Err(cx.invalid(

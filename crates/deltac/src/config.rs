@@ -7,7 +7,7 @@ use std::sync::Arc;
 use cosmo::{Cosmology, CosmologyParams};
 use numerics::Shortest;
 
-use crate::error::Error;
+use crate::error::{Error, Field};
 
 /// A named starting cosmology (`cosmology.preset`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
@@ -37,6 +37,61 @@ impl Preset {
     pub fn params(self) -> CosmologyParams {
         self.cosmology().params()
     }
+
+    /// The preset's parameters with `overrides` in place, checked against the background's
+    /// own ranges (`CosmologyParams::check`). Ω_b keeps the preset's baryon fraction Ω_b/Ω_m
+    /// when only Ω_m is changed.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming the first parameter out of range ([`Field::Cosmology`]).
+    pub fn with(self, overrides: &CosmologyOverrides) -> Result<CosmologyParams, Error> {
+        let p = self.params();
+        let omega_m = overrides.omega_m.unwrap_or(p.omega_m);
+        let params = CosmologyParams {
+            omega_m,
+            omega_lambda: overrides.omega_lambda.unwrap_or(p.omega_lambda),
+            h: overrides.h.unwrap_or(p.h),
+            omega_b: overrides.omega_b.unwrap_or(p.omega_b / p.omega_m * omega_m),
+            sigma8: overrides.sigma8.unwrap_or(p.sigma8),
+            n_s: overrides.n_s.unwrap_or(p.n_s),
+        };
+        match params.check() {
+            Err(cosmo::CosmoError::InvalidParameter {
+                name,
+                value,
+                allowed,
+            }) => {
+                let allowed = if name == "omega_b" {
+                    format!("allowed {allowed} = {}", Shortest(omega_m))
+                } else {
+                    format!("allowed {allowed}")
+                };
+                Err(Error::invalid(
+                    Field::Cosmology(name),
+                    Shortest(value),
+                    &allowed,
+                ))
+            }
+            _ => Ok(params),
+        }
+    }
+}
+
+/// The parameters a cosmology changes from its [`Preset`] (`None`: the preset's).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CosmologyOverrides {
+    /// Ω_m.
+    pub omega_m: Option<f64>,
+    /// Ω_Λ.
+    pub omega_lambda: Option<f64>,
+    /// h = H₀/(100 km/s/Mpc).
+    pub h: Option<f64>,
+    /// Ω_b.
+    pub omega_b: Option<f64>,
+    /// σ8.
+    pub sigma8: Option<f64>,
+    /// n_s.
+    pub n_s: Option<f64>,
 }
 
 /// Which collapse solver a point uses (`collapse.method`).
@@ -335,25 +390,50 @@ impl PeakSpec {
     /// (1 s at 10⁻⁸, 5 s at 10⁻¹⁰, 25 s at 10⁻¹², 70 s at 10⁻¹³ for 10¹⁵ M_⊙/h).
     pub const MIN_SMOOTHING_RATIO: f64 = 1e-10;
 
-    /// Checks the smoothing scale where it is known: 10⁻¹⁰ ≤ M_f/M (the upper end, M_f < M,
-    /// is checked by the ν solve).
+    /// Checks each number against its range: M > 0, M_f > 0 or 0 < M_f/M < 1, k_max > 0,
+    /// all finite, then the smoothing scale where it is known: 10⁻¹⁰ ≤ M_f/M (M_f < M is
+    /// checked by the ν solve).
     ///
     /// # Errors
-    /// [`Error::Invalid`] naming `initial.smoothing_mass_ratio` or
-    /// `initial.smoothing_mass_msun_h`, as given, and its value.
+    /// [`Error::Invalid`] naming the field ([`Field::Mass`], [`Field::SmoothingMass`] or
+    /// [`Field::SmoothingRatio`] as given, [`Field::KMax`]) and its value.
     pub fn validate(&self) -> Result<(), Error> {
+        let positive = |field, v: f64, ok: bool, allowed| {
+            if v.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(Error::invalid(field, Shortest(v), allowed))
+            }
+        };
+        if let Some(m) = self.mass_msun_h {
+            positive(Field::Mass, m, m > 0.0, "allowed M > 0 (M_⊙/h)")?;
+        }
+        match self.smoothing {
+            Smoothing::Mass(m) => {
+                positive(Field::SmoothingMass, m, m > 0.0, "allowed M_f > 0 (M_⊙/h)")?;
+            }
+            Smoothing::Ratio(r) => positive(
+                Field::SmoothingRatio,
+                r,
+                r > 0.0 && r < 1.0,
+                "allowed 0 < M_f/M < 1",
+            )?,
+        }
+        if let Some(k) = self.k_max_h_mpc {
+            positive(Field::KMax, k, k > 0.0, "allowed k_max > 0 (h/Mpc)")?;
+        }
         let Some(ratio) = self.smoothing_ratio() else {
             return Ok(());
         };
         if ratio >= Self::MIN_SMOOTHING_RATIO || ratio.is_nan() {
             return Ok(());
         }
-        let (name, value) = match self.smoothing {
-            Smoothing::Mass(m) => ("initial.smoothing_mass_msun_h", m),
-            Smoothing::Ratio(r) => ("initial.smoothing_mass_ratio", r),
+        let (field, value) = match self.smoothing {
+            Smoothing::Mass(m) => (Field::SmoothingMass, m),
+            Smoothing::Ratio(r) => (Field::SmoothingRatio, r),
         };
         Err(Error::invalid(
-            name,
+            field,
             Shortest(value),
             "allowed M_f/M ≥ 1e-10 (the paper's peaks: 1e-4 to 1e-6; below, the ν solve takes \
              minutes and the profile's central ratio exceeds the shell code's 100)",
@@ -385,6 +465,9 @@ pub enum InitialSpec {
     Peak(PeakSpec),
     /// A table (x, shape).
     Table(Arc<profiles::TabulatedInitial>),
+    /// Any profile written in Rust (or handed over by a front end): shared, and remembered
+    /// by the evaluator by its allocation.
+    Custom(Arc<dyn profiles::InitialProfile>),
 }
 
 impl InitialSpec {
@@ -395,6 +478,7 @@ impl InitialSpec {
             InitialSpec::TopHat => "top-hat",
             InitialSpec::Peak(_) => "peak",
             InitialSpec::Table(_) => "table",
+            InitialSpec::Custom(_) => "custom",
         }
     }
 }
@@ -429,6 +513,8 @@ pub enum FinalSpec {
     },
     /// A table (w, density).
     Table(Arc<profiles::TabulatedFinal>),
+    /// Any virialized profile written in Rust (or handed over by a front end).
+    Custom(Arc<dyn profiles::FinalProfile>),
 }
 
 /// Largest concentration c of an NFW, Einasto or Hernquist halo (`final.concentration`).
@@ -465,11 +551,11 @@ impl InitialSpec {
                 central_ratio,
             } => (beta, central_ratio),
             InitialSpec::Peak(peak) => return peak.validate(),
-            InitialSpec::TopHat | InitialSpec::Table(_) => return Ok(()),
+            InitialSpec::TopHat | InitialSpec::Table(_) | InitialSpec::Custom(_) => return Ok(()),
         };
         if !(beta.is_finite() && *beta > 0.0) {
             return Err(Error::invalid(
-                "initial.beta",
+                Field::Beta,
                 Shortest(*beta),
                 "allowed β > 0",
             ));
@@ -479,14 +565,14 @@ impl InitialSpec {
         };
         if !(v.is_finite() && v >= 1.0) {
             return Err(Error::invalid(
-                "initial.central_ratio",
+                Field::CentralRatio,
                 Shortest(v),
                 "allowed δ̄_i(0)/δ̄_i(R_i) ≥ 1, or \"max\"",
             ));
         }
         if v > MAX_SHELL_CENTRAL_RATIO && method.may_run_shells(stage) {
             return Err(shell_central_ratio_error(
-                "initial.central_ratio",
+                Field::CentralRatio,
                 Shortest(v).to_string(),
                 v,
                 false,
@@ -497,10 +583,10 @@ impl InitialSpec {
 }
 
 /// The error for a profile of central ratio `ratio` above [`MAX_SHELL_CENTRAL_RATIO`],
-/// blamed on the input `name` = `value` that made it (`derived`: the input is not the
+/// blamed on the input `field` = `value` that made it (`derived`: the input is not the
 /// central ratio itself, so the message gives the ratio it led to).
 pub(crate) fn shell_central_ratio_error(
-    name: &str,
+    field: Field,
     value: String,
     ratio: f64,
     derived: bool,
@@ -514,7 +600,7 @@ pub(crate) fn shell_central_ratio_error(
         String::new()
     };
     Error::Invalid {
-        name: name.to_string(),
+        field,
         value,
         allowed: format!(
             "{gives}the shell code runs central ratios ≤ 100 (above, the core collapses \
@@ -539,7 +625,10 @@ impl FinalSpec {
                 alpha,
                 concentration,
             } => (Some(alpha), concentration),
-            FinalSpec::TopHat | FinalSpec::Table(_) | FinalSpec::NfwRelation { .. } => {
+            FinalSpec::TopHat
+            | FinalSpec::Table(_)
+            | FinalSpec::Custom(_)
+            | FinalSpec::NfwRelation { .. } => {
                 return Ok(());
             }
         };
@@ -547,14 +636,14 @@ impl FinalSpec {
             && !(EINASTO_ALPHA_RANGE.0..=EINASTO_ALPHA_RANGE.1).contains(&alpha)
         {
             return Err(Error::invalid(
-                "final.alpha",
+                Field::Alpha,
                 Shortest(alpha),
                 "allowed 0.05 ≤ α ≤ 1 (simulated halos: 0.12–0.3)",
             ));
         }
         if !(concentration > 0.0 && concentration <= MAX_CONCENTRATION) {
             return Err(Error::invalid(
-                "final.concentration",
+                Field::Concentration,
                 Shortest(concentration),
                 "allowed 0 < c ≤ 100 (simulated halos: 3–30)",
             ));
@@ -570,6 +659,7 @@ impl FinalSpec {
             FinalSpec::Einasto { .. } => "einasto",
             FinalSpec::Hernquist { .. } => "hernquist",
             FinalSpec::Table(_) => "table",
+            FinalSpec::Custom(_) => "custom",
         }
     }
 }

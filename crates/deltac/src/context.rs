@@ -6,7 +6,7 @@ use cosmo::Cosmology;
 use peaks::SeedChoice;
 use virial::{Overdensity, VirialEnergies};
 
-use crate::error::{Error, Step};
+use crate::error::{Error, Field, Step};
 
 /// The seed δ̄_i(R_i)/a_i of the outer shell together with the collapse redshift it belongs
 /// to: it can only be made by [`CollapseContext::new`], so a seed of one z_c can never be
@@ -68,7 +68,7 @@ impl CollapseContext {
     pub fn new(cosmology: Cosmology, z_c: f64, choice: SeedChoice) -> Result<Self, Error> {
         if !(z_c.is_finite() && z_c >= 0.0) {
             return Err(Error::invalid(
-                "collapse.z_c",
+                Field::CollapseRedshift,
                 numerics::Shortest(z_c),
                 "allowed z_c ≥ 0",
             ));

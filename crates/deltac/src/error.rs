@@ -1,7 +1,79 @@
 //! One error type for the pipeline: an input out of range, or a physics step that failed,
-//! each naming the inputs (in run-file terms, `initial.beta = -1`) that made it so.
+//! each naming the inputs that made it so. An input is a [`Field`], which each front end
+//! names in its caller's words: the CLI by its run-file key (`initial.beta`), the Python
+//! package by its argument (`beta`).
 
-use std::fmt::Display;
+use std::fmt::{self, Display};
+
+/// An input of an evaluation, whatever front end it came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Field {
+    /// A cosmological parameter, by its `cosmo` name (`omega_m`, `omega_lambda`, `h`,
+    /// `omega_b`, `sigma8`, `n_s`).
+    Cosmology(&'static str),
+    /// The collapse redshift z_c.
+    CollapseRedshift,
+    /// The stage asked for.
+    Stage,
+    /// A power law's slope β.
+    Beta,
+    /// A power law's central ratio δ̄_i(0)/δ̄_i(R_i).
+    CentralRatio,
+    /// A tabulated initial profile.
+    InitialTable,
+    /// A peak's (or halo's) mass M, M_⊙/h.
+    Mass,
+    /// A peak's smoothing mass M_f, M_⊙/h.
+    SmoothingMass,
+    /// A peak's smoothing mass ratio M_f/M.
+    SmoothingRatio,
+    /// The upper end of the k integrals, h/Mpc.
+    KMax,
+    /// A halo's concentration c (a number or a relation).
+    Concentration,
+    /// An Einasto halo's shape α.
+    Alpha,
+    /// A setting of the shell code, by its `shellsim` name (`count`, `safety_dyn`, …).
+    Shells(&'static str),
+}
+
+impl Field {
+    /// The run-file key of the field (`initial.beta`, `cosmology.omega_m`).
+    pub fn run_file_key(self) -> String {
+        let key = match self {
+            Field::Cosmology(name) => return format!("cosmology.{name}"),
+            Field::Shells(name) => return format!("shells.{}", shell_key(name)),
+            Field::CollapseRedshift => "collapse.z_c",
+            Field::Stage => "collapse.stage",
+            Field::Beta => "initial.beta",
+            Field::CentralRatio => "initial.central_ratio",
+            Field::InitialTable => "initial.file",
+            Field::Mass => "initial.mass_msun_h",
+            Field::SmoothingMass => "initial.smoothing_mass_msun_h",
+            Field::SmoothingRatio => "initial.smoothing_mass_ratio",
+            Field::KMax => "initial.k_max_h_mpc",
+            Field::Concentration => "final.concentration",
+            Field::Alpha => "final.alpha",
+        };
+        key.to_string()
+    }
+}
+
+/// The run-file key of a `shellsim::ShellConfig` field (`safety_dyn` is written `safety`).
+fn shell_key(name: &str) -> &str {
+    match name {
+        "safety_dyn" => "safety",
+        other => other,
+    }
+}
+
+impl Display for Field {
+    /// The run-file key.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.run_file_key())
+    }
+}
 
 /// An error of the physics crates, as it came.
 #[derive(Debug, thiserror::Error)]
@@ -31,12 +103,13 @@ pub enum PhysicsError {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// An input outside its allowed range: `name = value: allowed …`.
-    #[error("{name} = {value}: {allowed}")]
+    /// An input outside its allowed range: `field = value: allowed …` (the field by its
+    /// run-file key).
+    #[error("{field} = {value}: {allowed}")]
     Invalid {
-        /// The input, as a dotted run-file key (`initial.beta`).
-        name: String,
-        /// Its value as given.
+        /// The input.
+        field: Field,
+        /// Its value as given, numbers in their shortest round-trip form.
         value: String,
         /// What is allowed, in words (`allowed β > 0`).
         allowed: String,
@@ -53,13 +126,17 @@ pub enum Error {
     /// concentration.
     #[error(transparent)]
     Halo(#[from] crate::halo::HaloError),
+    /// The caller's cancel flag ([`crate::Request::cancel`]) was set while a shell
+    /// simulation ran.
+    #[error("cancelled")]
+    Cancelled,
 }
 
 impl Error {
     /// An [`Error::Invalid`].
-    pub fn invalid(name: &str, value: impl Display, allowed: &str) -> Error {
+    pub fn invalid(field: Field, value: impl Display, allowed: &str) -> Error {
         Error::Invalid {
-            name: name.to_string(),
+            field,
             value: value.to_string(),
             allowed: allowed.to_string(),
         }

@@ -31,7 +31,7 @@ use crate::config::{
     FinalSpec, InitialSpec, MAX_CONCENTRATION, Method, PeakSpec, Smoothing, SpectrumChoice,
 };
 use crate::context::CollapseContext;
-use crate::error::{Error, Step};
+use crate::error::{Error, Field, Step};
 use crate::outcome::{DeltaC, HaloValues, MassFunctionRatio};
 use crate::pipeline::{Evaluator, Request};
 
@@ -185,7 +185,7 @@ impl Evaluator {
     ) -> Result<RealisticHalo, Error> {
         let m = request.mass_msun_h;
         if !(m.is_finite() && m > 0.0) {
-            return Err(Error::invalid("mass_msun_h", Shortest(m), "allowed M > 0"));
+            return Err(Error::invalid(Field::Mass, Shortest(m), "allowed M > 0"));
         }
         let context = self.context(cosmology, request.z, request.seed)?;
         let peak = PeakSpec {

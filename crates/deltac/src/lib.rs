@@ -31,12 +31,12 @@ mod outcome;
 mod pipeline;
 
 pub use config::{
-    CentralRatio, Concentration, EINASTO_ALPHA_RANGE, EMBEDDED_SPECTRA, FinalSpec, GROWTH_CHOICES,
-    InitialSpec, MAX_CONCENTRATION, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec, Preset,
-    RELATION_NEEDS_PEAK, Smoothing, Solver, SpectrumChoice, Stage, growth_choice,
+    CentralRatio, Concentration, CosmologyOverrides, EINASTO_ALPHA_RANGE, EMBEDDED_SPECTRA,
+    FinalSpec, GROWTH_CHOICES, InitialSpec, MAX_CONCENTRATION, MAX_SHELL_CENTRAL_RATIO, Method,
+    PeakSpec, Preset, RELATION_NEEDS_PEAK, Smoothing, Solver, SpectrumChoice, Stage, growth_choice,
 };
 pub use context::{CollapseContext, Seed, TopHatValues};
-pub use error::{Error, PhysicsError};
+pub use error::{Error, Field, PhysicsError};
 pub use fit::{
     FIT_COEFFICIENTS, FIT_DEGREE, FIT_RANGES, FIT_TERMS, FitRanges, FittedDeltaC, fit_terms,
     fitted_delta_c, peak_height, realistic_delta_c_fit, sigma_slope,
@@ -50,5 +50,5 @@ pub use pipeline::{Evaluator, Request};
 pub use cosmo::{Cosmology, CosmologyParams};
 pub use numerics::Shortest;
 pub use peaks::{GrowthChoice, SeedChoice};
-pub use shellsim::{ShellConfig, StepScheme};
+pub use shellsim::{ShellConfig, ShellError, StepScheme};
 pub use virial::{ConcentrationModel, MassDefinition};

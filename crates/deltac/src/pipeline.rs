@@ -11,6 +11,7 @@
 use std::any::Any;
 use std::hash::{Hash, Hasher};
 use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 
 use collapse::{AnalyticCollapse, TurnaroundEnergies};
 use cosmo::Cosmology;
@@ -24,7 +25,7 @@ use crate::config::{
     RELATION_NEEDS_PEAK, Smoothing, Solver, SpectrumChoice, Stage, shell_central_ratio_error,
 };
 use crate::context::CollapseContext;
-use crate::error::{Error, PhysicsError, Step};
+use crate::error::{Error, Field, PhysicsError, Step};
 use crate::halo;
 use crate::memo::Memo;
 use crate::outcome::{ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics};
@@ -44,6 +45,9 @@ pub struct Request {
     pub stage: Stage,
     /// The shell code's settings.
     pub shells: ShellConfig,
+    /// A flag another thread may set to stop a shell simulation of this request at its next
+    /// step ([`Error::Cancelled`]); nothing else is interrupted.
+    pub cancel: Option<Arc<AtomicBool>>,
 }
 
 impl Request {
@@ -56,6 +60,7 @@ impl Request {
             method: Method::Auto,
             stage: Stage::Virial,
             shells: ShellConfig::default(),
+            cancel: None,
         }
     }
 }
@@ -86,9 +91,34 @@ pub struct Evaluator {
 }
 
 impl Evaluator {
-    /// A new evaluator with nothing remembered.
+    /// A new evaluator with nothing remembered and no bound on what it remembers (a run's
+    /// points are bounded by the run).
     pub fn new() -> Evaluator {
         Evaluator::default()
+    }
+
+    /// A new evaluator that remembers at most `bound` values of each kind (contexts, peak
+    /// solvers, initial profiles, turn-around energies, m₄): past it, a kind starts afresh.
+    /// A context is a few hundred bytes and turn-around energies of a shell run carry its
+    /// energy history, so 10⁴ keeps a session's memory to tens of MB while loops of calls at
+    /// one z_c still share everything.
+    pub fn bounded(bound: usize) -> Evaluator {
+        Evaluator {
+            contexts: Memo::bounded(bound),
+            solvers: Memo::bounded(bound),
+            initials: Memo::bounded(bound),
+            turnarounds: Memo::bounded(bound),
+            quartic_moments: Memo::bounded(bound),
+        }
+    }
+
+    /// Forgets everything remembered (the numbers of later evaluations do not change).
+    pub fn clear(&self) {
+        self.contexts.clear();
+        self.solvers.clear();
+        self.initials.clear();
+        self.turnarounds.clear();
+        self.quartic_moments.clear();
     }
 
     /// The collapse context of (cosmology, z_c, seed choice), computed once.
@@ -122,7 +152,14 @@ impl Evaluator {
         if request.stage == Stage::Spectrum {
             return match &request.initial {
                 InitialSpec::Peak(peak) => self.spectrum_stage(cosmology, z_c, seed, peak),
-                _ => Ok(Outcome::default()),
+                other => Err(Error::invalid(
+                    Field::Stage,
+                    "\"spectrum\"",
+                    &format!(
+                        "needs a peak profile (the spectral moments are a peak's), not \"{}\"",
+                        other.kind_name()
+                    ),
+                )),
             };
         }
         let context = self.context(cosmology, z_c, seed)?;
@@ -174,7 +211,7 @@ impl Evaluator {
             }) = request.shells.validate()
             {
                 return Err(Error::invalid(
-                    &format!("shells.{name}"),
+                    Field::Shells(name),
                     Shortest(value),
                     &format!("allowed {allowed}"),
                 ));
@@ -191,7 +228,7 @@ impl Evaluator {
                     shells: (solver == Solver::Shells).then(|| format!("{:?}", request.shells)),
                 };
                 Some(self.turnarounds.get_or_try(key, || {
-                    turnaround(context, initial.profile.as_ref(), solver, &request.shells)
+                    turnaround(context, initial.profile.as_ref(), solver, request)
                 })?)
             }
             None => None,
@@ -236,7 +273,7 @@ impl Evaluator {
             }
             (FinalSpec::NfwRelation { model }, ..) => {
                 return Err(Error::invalid(
-                    "final.concentration",
+                    Field::Concentration,
                     format!("\"{}\"", model.name()),
                     RELATION_NEEDS_PEAK,
                 ));
@@ -326,7 +363,7 @@ impl Evaluator {
         let solver = self.solver(cosmology, seed, peak)?;
         let Some(mf) = peak.smoothing_mass() else {
             return Err(Error::invalid(
-                "initial.smoothing_mass_msun_h",
+                Field::SmoothingMass,
                 "(missing)",
                 "a smoothing mass (or a halo mass with initial.smoothing_mass_ratio)",
             ));
@@ -404,10 +441,11 @@ impl Evaluator {
             }
             InitialSpec::TopHat => plain(Arc::new(profiles::TopHat)),
             InitialSpec::Table(table) => plain(table.clone()),
+            InitialSpec::Custom(profile) => plain(profile.clone()),
             InitialSpec::Peak(peak) => {
                 let (Some(m), Some(mf)) = (peak.mass_msun_h, peak.smoothing_mass()) else {
                     return Err(Error::invalid(
-                        "initial.mass_msun_h",
+                        Field::Mass,
                         "(missing)",
                         "a peak profile needs the halo mass",
                     ));
@@ -443,19 +481,24 @@ impl Evaluator {
 /// blamed on the input that set it: the power law's central ratio, the peak's smoothing scale
 /// (a smaller M_f/M gives a more peaked profile) or the table.
 fn central_ratio_too_high(spec: &InitialSpec, central: f64) -> Error {
-    let (name, value, derived) = match spec {
+    let (field, value, derived) = match spec {
         InitialSpec::Peak(peak) => match peak.smoothing {
-            Smoothing::Mass(m) => ("initial.smoothing_mass_msun_h", Shortest(m), true),
-            Smoothing::Ratio(r) => ("initial.smoothing_mass_ratio", Shortest(r), true),
+            Smoothing::Mass(m) => (Field::SmoothingMass, Shortest(m), true),
+            Smoothing::Ratio(r) => (Field::SmoothingRatio, Shortest(r), true),
         },
-        InitialSpec::Table(_) => {
-            return shell_central_ratio_error("initial.file", "(the table)".into(), central, true);
+        InitialSpec::Table(_) | InitialSpec::Custom(_) => {
+            return shell_central_ratio_error(
+                Field::InitialTable,
+                "(the table)".into(),
+                central,
+                true,
+            );
         }
         InitialSpec::PowerLaw { .. } | InitialSpec::TopHat => {
-            ("initial.central_ratio", Shortest(central), false)
+            (Field::CentralRatio, Shortest(central), false)
         }
     };
-    shell_central_ratio_error(name, value.to_string(), central, derived)
+    shell_central_ratio_error(field, value.to_string(), central, derived)
 }
 
 /// The linear power spectrum of a peak (normalised to the cosmology's σ8, cut at k_max).
@@ -511,8 +554,9 @@ fn turnaround(
     context: &CollapseContext,
     profile: &dyn InitialProfile,
     solver: Solver,
-    shells: &ShellConfig,
+    request: &Request,
 ) -> Result<Turnaround, Error> {
+    let shells = &request.shells;
     let cosmology = context.cosmology();
     let seed = context.seed().value();
     let central = profile.central_ratio();
@@ -538,8 +582,12 @@ fn turnaround(
             })
         }
         Solver::Shells => {
-            let run = shellsim::simulate(cosmology, profile, seed, shells).map_err(|e| {
-                Error::Physics {
+            let never = AtomicBool::new(false);
+            let cancel = request.cancel.as_deref().unwrap_or(&never);
+            let run = shellsim::simulate_cancellable(cosmology, profile, seed, shells, cancel)
+                .map_err(|e| match e {
+                shellsim::ShellError::Cancelled => Error::Cancelled,
+                e => Error::Physics {
                     step: format!(
                         "shell simulation (shells.count = {}, shells.safety = {}, shells.inner_radius = {}, central ratio {})",
                         shells.count,
@@ -548,7 +596,7 @@ fn turnaround(
                         Shortest(central)
                     ),
                     source: PhysicsError::Shells(e),
-                }
+                },
             })?;
             Ok(Turnaround {
                 energies: run.energies,
@@ -588,6 +636,7 @@ fn virial_energies(spec: &FinalSpec) -> Result<VirialEnergies, Error> {
         FinalSpec::TopHat => return Ok(VirialEnergies::TOP_HAT),
         FinalSpec::NfwRelation { .. } => unreachable!("solved to a concentration before"),
         FinalSpec::Table(t) => return Ok(VirialEnergies::of(t.as_ref())),
+        FinalSpec::Custom(p) => return Ok(VirialEnergies::of(p.as_ref())),
     };
     let profile: Box<dyn FinalProfile> = match spec {
         FinalSpec::Nfw { concentration } => {
@@ -600,7 +649,10 @@ fn virial_energies(spec: &FinalSpec) -> Result<VirialEnergies, Error> {
             alpha,
             concentration,
         } => Box::new(profiles::Einasto::new(*alpha, *concentration).map_err(Step::at(what))?),
-        FinalSpec::TopHat | FinalSpec::Table(_) | FinalSpec::NfwRelation { .. } => {
+        FinalSpec::TopHat
+        | FinalSpec::Table(_)
+        | FinalSpec::Custom(_)
+        | FinalSpec::NfwRelation { .. } => {
             unreachable!("returned above")
         }
     };
@@ -635,17 +687,25 @@ impl ContextKey {
     }
 }
 
-/// A shared table, identified by its allocation (the key holds it, so the address cannot
-/// be reused by another table while the key lives).
+/// A shared table or profile, identified by its allocation (the key holds it, so the
+/// address cannot be reused by another value while the key lives).
 #[derive(Debug, Clone)]
-struct ByAddress(Arc<dyn Any + Send + Sync>);
+enum ByAddress {
+    /// A table of a concrete type.
+    Table(Arc<dyn Any + Send + Sync>),
+    /// A custom initial profile.
+    Initial(Arc<dyn InitialProfile>),
+}
 
 impl ByAddress {
     fn of<T: Any + Send + Sync>(table: &Arc<T>) -> ByAddress {
-        ByAddress(table.clone())
+        ByAddress::Table(table.clone())
     }
     fn address(&self) -> *const () {
-        Arc::as_ptr(&self.0).cast()
+        match self {
+            ByAddress::Table(t) => Arc::as_ptr(t).cast(),
+            ByAddress::Initial(p) => Arc::as_ptr(p).cast(),
+        }
     }
 }
 
@@ -724,6 +784,7 @@ impl InitialKey {
             },
             InitialSpec::TopHat => InitialSpecKey::TopHat,
             InitialSpec::Table(t) => InitialSpecKey::Table(ByAddress::of(t)),
+            InitialSpec::Custom(p) => InitialSpecKey::Table(ByAddress::Initial(p.clone())),
             InitialSpec::Peak(p) => InitialSpecKey::Peak {
                 mass: p.mass_msun_h.map(f64::to_bits),
                 smoothing: match p.smoothing {

@@ -5,21 +5,23 @@ use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
 use deltac_cli::output::{Record, Scalar};
 
-use crate::errors::{Failure, type_name};
+use pyo3::exceptions::{PyTypeError, PyValueError};
+
+use crate::errors::type_name;
 
 /// The TOML text of a run-file table given as a dict of sections (keys whose value is `None`
 /// are left out, as if not written).
-pub(crate) fn run_file(config: &Bound<'_, PyDict>) -> Result<String, Failure> {
+pub(crate) fn run_file(config: &Bound<'_, PyDict>) -> PyResult<String> {
     let table = table(config, "")?;
     toml::to_string(&toml::Value::Table(table))
-        .map_err(|e| Failure::Value(format!("run file: {e}")))
+        .map_err(|e| PyValueError::new_err(format!("run file: {e}")))
 }
 
-fn table(dict: &Bound<'_, PyDict>, path: &str) -> Result<toml::Table, Failure> {
+fn table(dict: &Bound<'_, PyDict>, path: &str) -> PyResult<toml::Table> {
     let mut t = toml::Table::new();
     for (k, v) in dict.iter() {
         let key: String = k.extract().map_err(|_| {
-            Failure::Type(format!(
+            PyTypeError::new_err(format!(
                 "{path}: keys must be strings, got {}",
                 type_name(&k)
             ))
@@ -38,7 +40,7 @@ fn table(dict: &Bound<'_, PyDict>, path: &str) -> Result<toml::Table, Failure> {
 }
 
 /// One value: bool, int, float (NumPy scalars included), str, list/tuple/array, dict.
-fn value(v: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Failure> {
+fn value(v: &Bound<'_, PyAny>, path: &str) -> PyResult<toml::Value> {
     if v.is_instance_of::<PyBool>() {
         return Ok(toml::Value::Boolean(v.is_truthy().unwrap_or(false)));
     }
@@ -46,7 +48,7 @@ fn value(v: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Failure> {
         return v
             .extract::<i64>()
             .map(toml::Value::Integer)
-            .map_err(|_| Failure::Value(format!("{path} = {v}: allowed a 64-bit integer")));
+            .map_err(|_| PyValueError::new_err(format!("{path} = {v}: allowed a 64-bit integer")));
     }
     if v.is_instance_of::<PyFloat>() {
         return Ok(toml::Value::Float(v.extract::<f64>().unwrap_or(f64::NAN)));
@@ -60,9 +62,9 @@ fn value(v: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Failure> {
     if v.is_instance_of::<PyList>() || v.is_instance_of::<PyTuple>() {
         return v
             .try_iter()
-            .map_err(|_| Failure::Type(format!("{path}: not iterable")))?
+            .map_err(|_| PyTypeError::new_err(format!("{path}: not iterable")))?
             .map(|item| {
-                item.map_err(|_| Failure::Type(format!("{path}: not iterable")))
+                item.map_err(|_| PyTypeError::new_err(format!("{path}: not iterable")))
                     .and_then(|i| value(&i, path))
             })
             .collect::<Result<Vec<_>, _>>()
@@ -74,7 +76,7 @@ fn value(v: &Bound<'_, PyAny>, path: &str) -> Result<toml::Value, Failure> {
             return value(&plain, path);
         }
     }
-    Err(Failure::Type(format!(
+    Err(PyTypeError::new_err(format!(
         "{path}: expected a number, a string, a list or a table, got {}",
         type_name(v)
     )))

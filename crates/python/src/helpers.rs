@@ -1,81 +1,78 @@
-//! The helpers that are not columns of a run-file point: the linear growth factor and
-//! Watson et al.'s mass-function rescaling, element-wise over arrays on all cores.
+//! Reading single arguments: a number, a string; each a `TypeError` naming the argument when
+//! it is of another type (decided by type, never by a message's text).
 
+use pyo3::exceptions::PyTypeError;
 use pyo3::prelude::*;
-use rayon::prelude::*;
+use pyo3::types::{PyBool, PyFloat, PyInt, PyString};
 
-use cosmo::{Cosmology, CosmologyParams};
-use deltac::Shortest;
-use virial::Overdensity;
+use crate::errors::type_name;
 
-use crate::errors::{Failure, Messages};
-
-/// (Ω_m, Ω_Λ, h, Ω_b, σ8, n_s) of a resolved `deltac.Cosmology`.
-type Params = (f64, f64, f64, f64, f64, f64);
-
-fn cosmology(p: Params) -> Result<Cosmology, Failure> {
-    let (omega_m, omega_lambda, h, omega_b, sigma8, n_s) = p;
-    Cosmology::new(CosmologyParams {
-        omega_m,
-        omega_lambda,
-        h,
-        omega_b,
-        sigma8,
-        n_s,
-    })
-    .map_err(|e| Failure::Value(format!("cosmology: {}", e.to_string().replace('\n', " "))))
+/// The argument `name` as one number: a Python or NumPy number or a 0-d array (a bool, a
+/// string or an array of more elements is a `TypeError`).
+pub(crate) fn number(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<f64> {
+    let wrong = || {
+        PyTypeError::new_err(format!(
+            "{name}: expected a number, got {} {}",
+            type_name(obj),
+            obj.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
+    };
+    if obj.is_instance_of::<PyBool>() || obj.is_instance_of::<PyString>() || obj.is_none() {
+        return Err(wrong());
+    }
+    if obj.is_instance_of::<PyFloat>() || obj.is_instance_of::<PyInt>() {
+        return obj.extract::<f64>().map_err(|_| wrong());
+    }
+    let values = crate::params::Values::from_py(name, obj).map_err(|_| wrong())?;
+    if values.is_scalar() {
+        Ok(values.values[0])
+    } else {
+        Err(PyTypeError::new_err(format!(
+            "{name}: expected a number, got an array of shape {:?}",
+            values.shape
+        )))
+    }
 }
 
-/// Element-wise `f` over `xs` on rayon's pool with the GIL released; the first error wins.
-fn map_all<F>(py: Python<'_>, xs: Vec<f64>, f: F) -> PyResult<Vec<f64>>
-where
-    F: Fn(usize, f64) -> Result<f64, Failure> + Send + Sync + 'static,
-{
-    crate::worker::run(py, Messages::Python, move |_cancel| {
-        xs.par_iter().enumerate().map(|(i, &x)| f(i, x)).collect()
-    })
-}
-
-/// D(z), the exact linear growth factor normalised D → a as a → 0 (cosmo's Heath integral).
-#[pyfunction]
-pub(crate) fn growth(py: Python<'_>, params: Params, z: Vec<f64>) -> PyResult<Vec<f64>> {
-    let c = cosmology(params).map_err(|e| e.to_py(Messages::Python))?;
-    map_all(py, z, move |_, z| {
-        if !(z.is_finite() && z > -1.0) {
-            return Err(Failure::Value(format!(
-                "z = {}: allowed −1 < z < ∞",
-                Shortest(z)
-            )));
-        }
-        c.growth(1.0 / (1.0 + z))
-            .map_err(|e| Failure::Value(format!("growth (z = {}): {e}", Shortest(z))))
+/// The argument `name` as a string.
+pub(crate) fn text(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<String> {
+    obj.cast::<PyString>().map(|s| s.to_string()).map_err(|_| {
+        PyTypeError::new_err(format!(
+            "{name}: expected a string, got {} {}",
+            type_name(obj),
+            obj.repr().map(|r| r.to_string()).unwrap_or_default()
+        ))
     })
 }
 
-/// Γ = f_Δ/f_178 of Watson et al. (2013) for Δ against `reference` (`critical` or `mean`).
-#[pyfunction]
-pub(crate) fn watson_rescaling(
-    py: Python<'_>,
-    params: Params,
-    delta: Vec<f64>,
-    sigma: Vec<f64>,
-    z: Vec<f64>,
-    mean: bool,
-) -> PyResult<Vec<f64>> {
-    let c = cosmology(params).map_err(|e| e.to_py(Messages::Python))?;
-    map_all(py, z, move |i, z| {
-        if !(z.is_finite() && z > -1.0) {
-            return Err(Failure::Value(format!(
-                "z = {}: allowed −1 < z < ∞",
-                Shortest(z)
-            )));
-        }
-        let d = if mean {
-            Overdensity::Mean(delta[i])
-        } else {
-            Overdensity::Critical(delta[i])
-        };
-        virial::watson_rescaling(&c, d, sigma[i], z)
-            .map_err(|e| Failure::Value(e.to_string().replace('\n', " ")))
-    })
+/// The argument `name` as a string from `allowed`, or a `ValueError` listing them.
+pub(crate) fn choice<'a>(
+    name: &str,
+    obj: &Bound<'_, PyAny>,
+    allowed: &[&'a str],
+) -> PyResult<&'a str> {
+    let given = text(name, obj)?;
+    allowed
+        .iter()
+        .find(|a| **a == given)
+        .copied()
+        .ok_or_else(|| {
+            let list: Vec<String> = allowed.iter().map(|a| format!("\"{a}\"")).collect();
+            pyo3::exceptions::PyValueError::new_err(format!(
+                "{name} = \"{given}\": one of {}",
+                list.join(", ")
+            ))
+        })
+}
+
+/// A 1-D column of floats for a table, or a `TypeError` naming it.
+pub(crate) fn column(name: &str, obj: &Bound<'_, PyAny>) -> PyResult<Vec<f64>> {
+    let v = crate::params::Values::from_py(name, obj)?;
+    if v.shape.len() != 1 {
+        return Err(PyTypeError::new_err(format!(
+            "{name}: expected a 1-D array of numbers, got shape {:?}",
+            v.shape
+        )));
+    }
+    Ok(v.values.to_vec())
 }

@@ -7,6 +7,9 @@ use thiserror::Error;
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
 pub enum ShellError {
+    /// The caller's cancel flag was set ([`crate::simulate_cancellable`]).
+    #[error("cancelled")]
+    Cancelled,
     /// A configuration value is outside its allowed range.
     #[error("invalid shell-code setting `{name}` = {value}: allowed {allowed}")]
     InvalidConfig {

@@ -47,7 +47,9 @@ pub use cost::{CostEstimate, CostProfile, SPHERE_EXPONENT, expected_cost};
 pub use error::ShellError;
 pub use initial::{StartKind, StartState};
 pub use profiles::TurnaroundEnergies;
-pub use run::{EnergySample, FinalShells, ShellRun, ShellTrack, TrackPoint, simulate};
+pub use run::{
+    EnergySample, FinalShells, ShellRun, ShellTrack, TrackPoint, simulate, simulate_cancellable,
+};
 pub use stepper::ShellIntegrator;
 pub use sweep::{SweepPoint, simulate_many};
 pub use system::CodeEnergies;

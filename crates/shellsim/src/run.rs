@@ -1,5 +1,7 @@
 //! One simulation from the initial profile to the outer turn-around: [`simulate`].
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use cosmo::Cosmology;
 use profiles::InitialProfile;
 use profiles::TurnaroundEnergies;
@@ -151,6 +153,22 @@ pub fn simulate(
     seed: f64,
     config: &ShellConfig,
 ) -> Result<ShellRun, ShellError> {
+    simulate_cancellable(cosmo, profile, seed, config, &AtomicBool::new(false))
+}
+
+/// [`simulate`], stopped with [`ShellError::Cancelled`] at the first step after `cancel` is
+/// set (another thread's Ctrl-C): the step loop reads the flag once per step, a relaxed
+/// load that costs nothing beside the step.
+///
+/// # Errors
+/// As [`simulate`], and [`ShellError::Cancelled`].
+pub fn simulate_cancellable(
+    cosmo: &Cosmology,
+    profile: &dyn InitialProfile,
+    seed: f64,
+    config: &ShellConfig,
+    cancel: &AtomicBool,
+) -> Result<ShellRun, ShellError> {
     config.validate()?;
     if !seed.is_finite() {
         return Err(ShellError::InvalidConfig {
@@ -168,7 +186,9 @@ pub fn simulate(
         integrator,
         config,
         recorder: &mut recorder,
-    });
+        cancel,
+    })
+    .ok_or(ShellError::Cancelled)?;
     let sums = softened_sums(&outcome.radius, &outcome.velocity, config.softening);
     let energies = turnaround_energies(sums, n, om, &start);
     let finite = [
@@ -216,47 +236,56 @@ pub(crate) trait Kernel {
 }
 
 /// The integration loop of [`simulate`]: global or block steps to the outer turn-around,
-/// with the energy samples and shell tracks.
+/// with the energy samples and shell tracks; `None` once `cancel` is set.
 struct Integration<'a> {
     integrator: ShellIntegrator,
     config: &'a ShellConfig,
     recorder: &'a mut Recorder,
+    cancel: &'a AtomicBool,
 }
 
 impl Kernel for Integration<'_> {
-    type Output = Outcome;
+    type Output = Option<Outcome>;
 
     #[inline(always)]
-    fn run(self) -> Outcome {
+    fn run(self) -> Option<Outcome> {
         let Integration {
             integrator,
             config,
             recorder,
+            cancel,
         } = self;
+        let cancelled = || cancel.load(Ordering::Relaxed);
         match config.steps {
             StepScheme::Global => {
                 let mut sys = integrator.into_system();
                 recorder.sample(&sys.view());
                 while !sys.finished() {
+                    if cancelled() {
+                        return None;
+                    }
                     sys.step();
                     if sys.steps.is_multiple_of(config.energy_interval) && !sys.finished() {
                         recorder.sample(&sys.view());
                     }
                 }
                 recorder.sample(&sys.view());
-                sys.outcome()
+                Some(sys.outcome())
             }
             StepScheme::Block => {
                 let mut run = BlockRun::new(integrator.into_system());
                 recorder.sample(&run.view());
                 while !run.finished() {
+                    if cancelled() {
+                        return None;
+                    }
                     run = run.advance();
                     if run.units().is_multiple_of(config.energy_interval) && !run.finished() {
                         recorder.sample(&run.view());
                     }
                 }
                 recorder.sample(&run.view());
-                run.outcome()
+                Some(run.outcome())
             }
         }
     }
