@@ -2,8 +2,8 @@
 //! conversion, and the model's domain against the scan with the shell code.
 
 use deltac::{
-    Concentration, ConcentrationModel, Cosmology, CosmologyParams, Error, Evaluator, HaloError,
-    HaloRequest, MassDefinition,
+    Concentration, ConcentrationModel, Cosmology, CosmologyParams, Error, Evaluator, Field,
+    HaloError, HaloRequest, MassDefinition,
 };
 
 /// NFW μ(x) = ln(1 + x) − x/(1 + x), written here again on purpose (an independent path).
@@ -135,7 +135,11 @@ fn bad_halo_inputs_are_named() {
     let e = eval
         .realistic_halo(&cosmo, &HaloRequest::new(-1.0, 0.0))
         .unwrap_err();
-    assert_eq!(e.to_string(), "mass_msun_h = -1: allowed M > 0");
+    assert!(
+        matches!(&e, Error::Invalid { field: Field::Mass, value, .. } if value == "-1"),
+        "{e}"
+    );
+    assert_eq!(e.to_string(), "initial.mass_msun_h = -1: allowed M > 0");
     let fixed = HaloRequest {
         concentration: Concentration::Fixed(0.0),
         ..HaloRequest::new(1e12, 0.0)

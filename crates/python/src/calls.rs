@@ -50,7 +50,7 @@ fn threads_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<usize> {
     match obj {
         Some(t) if !t.is_none() => {
             let n = crate::helpers::number("threads", t)?;
-            if n.fract() == 0.0 && n >= 1.0 && n <= 4096.0 {
+            if n.fract() == 0.0 && (1.0..=4096.0).contains(&n) {
                 Ok(n as usize)
             } else {
                 Err(PyValueError::new_err(format!(
@@ -72,7 +72,7 @@ fn mean_reference(obj: &Bound<'_, PyAny>) -> PyResult<bool> {
 /// The library's error at element `flat` of a result of `shape`.
 fn at(shape: &[usize], flat: usize) -> impl Fn(Error) -> Failure + '_ {
     move |error| Failure::Library {
-        error,
+        error: Box::new(error),
         index: index_text(shape, flat),
     }
 }

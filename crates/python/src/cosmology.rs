@@ -152,10 +152,13 @@ impl PyCosmology {
         )
     }
 
-    /// The cosmology of an astropy ``FLRW`` cosmology (``astropy.cosmology.Planck18``): Ω_m,
-    /// Ω_Λ, H₀ and Ω_b from it, with ``sigma8`` and ``n_s``, which astropy does not carry
-    /// (defaults: Planck 2018's 0.8102 and 0.9665). Radiation and neutrinos are left out:
-    /// Ω_Λ is astropy's ``Ode0`` and Ω_m its ``Om0`` (matter including massive neutrinos).
+    /// The cosmology of an astropy ``FLRW`` cosmology (``astropy.cosmology.Planck18``), with
+    /// ``sigma8`` and ``n_s``, which astropy does not carry (defaults: Planck 2018's 0.8102
+    /// and 0.9665). H₀, Ω_b and the curvature ``Ok0`` are astropy's. deltac has no radiation
+    /// and no neutrino species: Ω_m = ``Om0`` + ``Onu0`` (astropy's ``Om0`` leaves neutrinos
+    /// out; massive ones are matter at the redshifts of halo collapse, and Planck's Ω_m
+    /// counts them), and Ω_Λ = 1 − Ω_m − Ω_k, so a flat astropy cosmology stays flat (its
+    /// photons' 5·10⁻⁵ go to Λ). Planck18 becomes the ``planck18`` preset to 10⁻⁴.
     #[classmethod]
     #[pyo3(signature = (cosmo, sigma8=None, n_s=None))]
     fn from_astropy(
@@ -180,11 +183,16 @@ impl PyCosmology {
             Ok(v) if !v.is_none() => number("Ob0", &v)?,
             _ => 0.0,
         };
+        let neutrinos = match cosmo.getattr("Onu0") {
+            Ok(v) if !v.is_none() => number("Onu0", &v)?,
+            _ => 0.0,
+        };
+        let omega_m = get("Om0")? + neutrinos;
         PyCosmology::build(
             Preset::Planck18,
             &CosmologyOverrides {
-                omega_m: Some(get("Om0")?),
-                omega_lambda: Some(get("Ode0")?),
+                omega_m: Some(omega_m),
+                omega_lambda: Some(1.0 - omega_m - get("Ok0")?),
                 h: Some(h0 / 100.0),
                 omega_b: Some(omega_b),
                 sigma8: Some(given("sigma8", sigma8, planck.sigma8)?),

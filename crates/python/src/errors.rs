@@ -47,8 +47,8 @@ pub(crate) enum Failure {
     /// The library's error at one element; `index` writes the element (`[3]`, empty for
     /// a scalar call) after the argument's name.
     Library {
-        /// The error.
-        error: Error,
+        /// The error (boxed: it is large, and failures are rare).
+        error: Box<Error>,
         /// The element's index, as text.
         index: String,
     },
@@ -66,7 +66,7 @@ impl Failure {
     /// The exception.
     pub(crate) fn into_py(self) -> PyErr {
         match self {
-            Failure::Library { error, index } => library_error(error, &index),
+            Failure::Library { error, index } => library_error(*error, &index),
             Failure::Value(m) => PyValueError::new_err(m),
             Failure::Raised(e) => e,
             Failure::Cancelled => cancelled(),

@@ -192,6 +192,12 @@ macro_rules! result_class {
                 }
             )*
 
+            /// The names of the columns, in order.
+            #[classattr]
+            fn columns() -> Vec<&'static str> {
+                Self::NAMES.to_vec()
+            }
+
             /// The stage the values come from (``"virial"``, ``"turnaround"``, ``"profile"``).
             #[getter]
             fn stage(&self) -> &str {

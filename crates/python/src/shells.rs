@@ -20,18 +20,13 @@ use crate::helpers::{choice, number};
 /// or ``"block"`` (hierarchical block steps, faster for concentrated profiles). All
 /// dimensionless. Immutable, compared by value, picklable.
 #[pyclass(frozen, eq, module = "deltac", name = "Shells")]
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct PyShells {
     pub(crate) config: ShellConfig,
 }
 
-impl Default for PyShells {
-    fn default() -> Self {
-        PyShells {
-            config: ShellConfig::default(),
-        }
-    }
-}
+/// The pickle recipe of keyword-made values: `deltac._rebuild(cls, kwargs)`.
+type Recipe<'py> = (Bound<'py, PyAny>, (Bound<'py, PyType>, Bound<'py, PyDict>));
 
 impl PyShells {
     /// Settings from a dict of the same keywords (the package's former `shells=` form).
@@ -160,9 +155,7 @@ impl PyShells {
         )
     }
 
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyType>, Bound<'py, PyDict>))> {
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Recipe<'py>> {
         let c = &slf.get().config;
         let py = slf.py();
         let kw = PyDict::new(py);

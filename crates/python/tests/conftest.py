@@ -1,11 +1,14 @@
 """Shared fixtures: the `deltac` binary the Python results are compared against, the
 repository root, and bit-for-bit comparison of results.json points."""
 
+import importlib
+import importlib.util
 import json
 import math
 import os
 import pathlib
 import subprocess
+import sys
 
 import pytest
 
@@ -76,3 +79,23 @@ def toml_text(table) -> str:
 def csv_bytes(path: pathlib.Path) -> bytes:
     """A results.csv, whole: its bytes depend on the physics only (no wall time)."""
     return path.read_bytes()
+
+
+def require(*modules: str, packages=None):
+    """The modules, installed with pip into this interpreter if missing (`packages`: the pip
+    names, default the modules'); the test is skipped, with the reason, when the registry
+    cannot be reached or the install fails."""
+    missing = [m for m in modules if importlib.util.find_spec(m) is None]
+    if missing:
+        names = packages or missing
+        try:
+            done = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", *names],
+                                  capture_output=True, text=True, timeout=900,
+                                  stdin=subprocess.DEVNULL)
+        except subprocess.TimeoutExpired:
+            pytest.skip(f"pip install {' '.join(names)} timed out: registry unreachable?")
+        if done.returncode != 0:
+            last = (done.stderr.strip().splitlines() or ["no message"])[-1]
+            pytest.skip(f"pip install {' '.join(names)} failed (registry unreachable?): {last}")
+        importlib.invalidate_caches()
+    return [importlib.import_module(m) for m in modules]

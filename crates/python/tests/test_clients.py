@@ -4,16 +4,13 @@ mass-function ratio f_Δ/f_178m must equal deltac.watson_rescaling.
 
 Skipped, with the reason, when the registry cannot be reached or the install fails."""
 
-import importlib
-import importlib.util
-import subprocess
-import sys
 import warnings
 
 import numpy as np
 import pytest
 
 import deltac
+from conftest import require
 
 #: At z = 0, Ω_m(z) = Ω_m in both codes (astropy's radiation enters only at z > 0), so the
 #: Watson formula and the Δ_c → Δ_m conversion are the same arithmetic: observed 4e-16.
@@ -26,20 +23,9 @@ STRING_ROUND_TRIP_TOL = 1e-12
 @pytest.fixture(scope="module")
 def clients():
     """hmf and colossus, installed with pip into this interpreter if missing."""
-    missing = [m for m in ("hmf", "colossus") if importlib.util.find_spec(m) is None]
-    if missing:
-        try:
-            done = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", *missing],
-                                  capture_output=True, text=True, timeout=900,
-                                  stdin=subprocess.DEVNULL)
-        except subprocess.TimeoutExpired:
-            pytest.skip(f"pip install {' '.join(missing)} timed out: registry unreachable?")
-        if done.returncode != 0:
-            last = (done.stderr.strip().splitlines() or ["no message"])[-1]
-            pytest.skip(f"pip install {' '.join(missing)} failed (registry unreachable?): {last}")
-        importlib.invalidate_caches()
+    hmf, colossus = require("hmf", "colossus")
     warnings.simplefilter("ignore")
-    return importlib.import_module("hmf"), importlib.import_module("colossus")
+    return hmf, colossus
 
 
 def _colossus_wmap7():
@@ -113,3 +99,39 @@ def test_realistic_halo_example_feeds_hmf_and_colossus(clients, repo):
     gamma = deltac.watson_rescaling(deltac.Cosmology.planck18(), got["delta_c"],
                                     got["sigma_hmf"], 0.0)
     assert abs(got["watson_ratio_hmf"] / gamma - 1) < SAME_ARITHMETIC_TOL
+
+
+def test_from_astropy_takes_astropy_s_background(clients):
+    """astropy (an hmf dependency) carries Ω_m, Ω_k, H0 and Ω_b; σ8 and n_s are given. A
+    flat astropy cosmology stays flat (deltac has no radiation: Ω_Λ = 1 − Ω_m − Ω_k)."""
+    from astropy.cosmology import FlatLambdaCDM, Planck18
+    flat = FlatLambdaCDM(H0=70.0, Om0=0.27, Ob0=0.046, Tcmb0=0.0)
+    cosmo = deltac.Cosmology.from_astropy(flat, sigma8=0.81, n_s=0.97)
+    assert cosmo == deltac.Cosmology.wmap7()
+    p18 = deltac.Cosmology.from_astropy(Planck18)
+    # Ω_m counts the neutrinos, as Planck's; Ω_Λ takes the photons (5e-5): the preset's
+    # (0.3111, 0.6889) to the 1e-4 of astropy's own rounding of Planck's table.
+    assert p18.omega_m == Planck18.Om0 + Planck18.Onu0 and p18.omega_k == 0.0
+    preset = deltac.Cosmology.planck18()
+    assert abs(p18.omega_m - preset.omega_m) < 1e-4
+    assert abs(p18.omega_lambda - preset.omega_lambda) < 1e-4
+    assert deltac.bryan_norman(p18, 0.0) > 0  # flat: the fit applies
+    assert p18.h == Planck18.H0.value / 100 and (p18.sigma8, p18.n_s) == (0.8102, 0.9665)
+    with pytest.raises(TypeError):
+        deltac.Cosmology.from_astropy(flat, sigma8="high")
+
+
+def test_dask_example_maps_shell_runs_over_a_local_cluster(repo):
+    """examples/dask_shell_grid.py: the grid's Collapse results come back from dask's worker
+    processes equal, bit for bit, to the same runs made here."""
+    require("dask", "distributed", packages=["dask[distributed]"])
+    import runpy
+    example = runpy.run_path(str(repo / "examples" / "dask_shell_grid.py"))
+    table = example["main"](workers=2)
+    assert sorted(table) == sorted(example["GRID"])
+    for (beta, ratio), result in table.items():
+        assert result == example["one_run"](beta, ratio)
+        assert result.method == "shells" and result.steps > 0
+        # 400 shells: the shells' Δ_c is the identity's to the run's resolution (0.3–0.7/N
+        # from the mass bins, README "Δ_c from the conserved energy"), well inside 5 %.
+        assert abs(result.delta_c / result.delta_c_identity - 1) < 0.05

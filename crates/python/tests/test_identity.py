@@ -1,6 +1,9 @@
 """Python results equal `deltac run` results bit for bit (issue 10): a mixed run file with
-analytic points, energy-identity points, shell-code points (reduced resolution: 300 shells, safety 3e-3, as the CLI's
-own end-to-end tests) and a peak, through every entry point of the package."""
+analytic points, energy-identity points, shell-code points (reduced resolution: 300 shells,
+safety 3e-3, as the CLI's own end-to-end tests) and a peak, through every entry point of the
+package. `deltac.run` goes through the CLI's run-file layer; `delta_c`, `collapse` and the
+vectorised calls build the library's types directly, so their agreement is that of two
+front ends on one library."""
 
 import json
 
@@ -8,10 +11,11 @@ import numpy as np
 import pytest
 
 import deltac
-from conftest import assert_same_points, csv_bytes, run_cli, toml_text
+from conftest import assert_same_points, csv_bytes, run_cli, same_bits, toml_text
 
 #: Reduced shell resolution of the CLI's end-to-end tests (crates/cli/tests/common).
-SHELLS = {"count": 300, "safety": 3e-3}
+SHELL_KEYS = {"count": 300, "safety": 3e-3}
+SHELLS = deltac.Shells(**SHELL_KEYS)
 
 MIXED = {
     "cosmology": {"preset": "wmap7"},
@@ -27,7 +31,7 @@ MIXED = {
         "power_spectrum": "eisenstein-hu",
     },
     "final": {"profile": ["nfw", "einasto"], "concentration": 5.0, "alpha": 0.18},
-    "shells": dict(SHELLS),
+    "shells": dict(SHELL_KEYS),
 }
 
 
@@ -84,19 +88,60 @@ def _objects(p):
     return cosmo, initial, final
 
 
+#: Collapse columns whose results.json column says yes/no.
+YES_NO = ("energy_ok", "inside_turnaround")
+
+
+def assert_collapse_is_the_point(got, p):
+    """A Collapse's columns are the results.json point's, bit for bit: every column it has is
+    one of the point's, and every output of the point it knows is there."""
+    assert set(got) <= set(p), set(got) - set(p)
+    for name in deltac.Collapse.columns:
+        if p.get(name) is not None:
+            assert name in got, name
+    for k, v in got.items():
+        want = p[k]
+        if k in YES_NO:
+            assert v == (want == "yes"), k
+        else:
+            assert same_bits(v, want), (k, v, want)
+
+
 def test_collapse_and_delta_c_are_bit_identical(mixed):
     _, points = mixed
     for p in points:
         cosmo, initial, final = _objects(p)
         method = p["method_requested"]
-        got = deltac.collapse(cosmo, p["z_c"], initial, final, method=method,
-                              shells=SHELLS).as_dict()
-        assert_same_points([got], [p])
+        result = deltac.collapse(cosmo, p["z_c"], initial, final, method=method, shells=SHELLS)
+        assert result.stage == "virial"
+        assert_collapse_is_the_point(result.as_dict(), p)
         dc = deltac.delta_c(cosmo, p["z_c"], initial, final, method=method, shells=SHELLS)
         assert dc.hex() == p["delta_c"].hex()
         mean = deltac.delta_c(cosmo, p["z_c"], initial, final, method=method, shells=SHELLS,
                               reference="mean")
         assert mean.hex() == p["delta_c_mean"].hex()
+
+
+def test_a_vectorised_call_is_each_scalar_call(mixed):
+    """The analytic points over (z_c, β, C, c) as one broadcast call: every element is the
+    CLI's point, bit for bit (the shared contexts and mappings change no number)."""
+    _, points = mixed
+    pl = [p for p in points if p["initial_profile"] == "power-law" and p["final_profile"] == "nfw"
+          and p["method_requested"] == "auto"]
+    z = np.array(sorted({p["z_c"] for p in pl}))[:, None, None]
+    beta = np.array([1.0, 3.0])[:, None]
+    ratio = np.array([1.2, 2.5])
+    got = deltac.collapse(deltac.Cosmology.wmap7(), z, deltac.PowerLaw(beta, ratio),
+                          deltac.NFW(5.0))
+    assert got.shape == [2, 2, 2]
+    assert len(pl) == 8
+    for p in pl:
+        i = int(np.flatnonzero(z[:, 0, 0] == p["z_c"])[0])
+        j = int(np.flatnonzero(beta[:, 0] == p["beta"])[0])
+        k = int(np.flatnonzero(ratio == p["central_ratio"])[0])
+        assert float(got.delta_c[i, j, k]).hex() == p["delta_c"].hex()
+        assert float(got.binding[i, j, k]).hex() == p["binding"].hex()
+        assert got.method[i, j, k] == p["method"]
 
 
 def test_array_z_c_broadcasts_and_matches_scalars(mixed):
@@ -142,9 +187,7 @@ def test_in_memory_tables_equal_the_cli_reading_csv_files(cli, tmp_path):
         "final": {"profile": "table", "file": "final.csv"},
     }))
     want = run_cli(cli, f, tmp_path / "cli")
+    profile, halo = deltac.TableProfile(x, shape), deltac.TableHalo(w, density)
     for p in want:
-        assert p.pop("initial_file") == "initial.csv" and p.pop("final_file") == "final.csv"
-        got = deltac.collapse(deltac.Cosmology(), p["z_c"], deltac.TableProfile(x, shape),
-                              deltac.TableHalo(w, density), method="analytic").as_dict()
-        assert got.pop("initial_file") is None and got.pop("final_file") is None
-        assert_same_points([got], [p])
+        got = deltac.collapse(deltac.Cosmology(), p["z_c"], profile, halo, method="analytic")
+        assert_collapse_is_the_point(got.as_dict(), p)

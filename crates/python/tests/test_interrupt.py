@@ -1,5 +1,7 @@
 """Ctrl-C stops a long computation: KeyboardInterrupt is raised while the shell code runs
-(the work runs on a worker thread with the GIL released; the caller polls for signals)."""
+(the work runs on a worker thread with the GIL released; the caller polls for signals), and
+the shell simulations themselves stop (they check the call's cancel flag at every step), so
+no core keeps burning after the exception."""
 
 import os
 import signal
@@ -9,9 +11,13 @@ import textwrap
 
 import pytest
 
-#: Far longer than the interrupt needs (it is raised within one 50 ms poll), far shorter than
+#: Far longer than the interrupt needs (it is raised within one 20 ms poll), far shorter than
 #: the computation (a sweep of shell runs at the paper's resolution: minutes per point).
 WAIT_S = 120
+#: CPU seconds the process may use during the second after the interrupt: the poll and the
+#: interpreter's own work are milliseconds, while a shell simulation still running would use
+#: the whole second on each of its threads.
+IDLE_CPU_S = 0.3
 
 
 def _threads(pid):
@@ -31,15 +37,17 @@ def _wait_for_more_threads(p, than):
 @pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="needs Linux's /proc")
 def test_sigint_raises_keyboard_interrupt_during_shell_runs():
     script = textwrap.dedent("""
-        import os, sys, deltac
+        import os, sys, time, deltac
         cosmo = deltac.Cosmology.wmap7()
         print("start", len(os.listdir("/proc/self/task")), flush=True)
         try:
             deltac.delta_c(cosmo, [0.0, 1.0, 2.0, 3.0], deltac.PowerLaw(1.0, 3.0),
                            deltac.NFW(5.0), method="shells",
-                           shells={"count": 10000, "safety": 1e-4})
+                           shells=deltac.Shells(count=10000, safety=1e-4))
         except KeyboardInterrupt:
-            print("interrupted", flush=True)
+            start = time.process_time()
+            time.sleep(1.0)
+            print("interrupted", time.process_time() - start, flush=True)
             sys.exit(3)
         print("finished", flush=True)
     """)
@@ -58,3 +66,5 @@ def test_sigint_raises_keyboard_interrupt_during_shell_runs():
         raise AssertionError("Ctrl-C did not stop the computation")
     assert "interrupted" in out, (out, err)
     assert p.returncode == 3
+    cpu = float(out.split("interrupted")[1].split()[0])
+    assert cpu < IDLE_CPU_S, f"the shell runs went on after Ctrl-C: {cpu} s of CPU in 1 s"

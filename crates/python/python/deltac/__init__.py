@@ -21,7 +21,7 @@ every numeric argument broadcasts as NumPy does, and numbers are bit-identical t
 array([24.76772365, 21.77084606])
 >>> halo = deltac.realistic(deltac.Cosmology.planck18(), 1e15, 0.0)  # a 10¹⁵ M_⊙/h halo today
 >>> bool(halo.inside_turnaround), round(halo.delta_c, 2), round(halo.concentration_200c, 2)
-(True, 43.1, ...)
+(True, 43.1, 3.77)
 
 Calls that may take long (arrays, peaks, the shell code) release the GIL, run on
 ``threads=`` threads (default: every core, or ``RAYON_NUM_THREADS``) and stop on Ctrl-C
