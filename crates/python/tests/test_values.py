@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import deltac
+from conftest import require
 
 W = deltac.Cosmology.wmap7()
 
@@ -132,11 +133,10 @@ def test_collapse_columns_are_typed_and_convert():
     assert s.shell_start in ("bounce", "early")
     # the identity's Δ_c beside the shells': their difference is the run's own error
     assert abs(s.delta_c / s.delta_c_identity - 1) < 0.05
-    pd = pytest.importorskip("pandas")
+    pd, xr = require("pandas", "xarray")
     frame = c.to_pandas()
     assert isinstance(frame, pd.DataFrame) and len(frame) == 2
     assert frame["delta_c"].tolist() == c.delta_c.tolist()
-    xr = pytest.importorskip("xarray")
     ds = c.to_xarray()
     assert isinstance(ds, xr.Dataset) and ds["delta_c"].shape == (2,)
 
