@@ -8,18 +8,28 @@
 //! [`Evaluator`] takes a [`Request`] to an [`Outcome`] and shares every intermediate between
 //! requests.
 //!
+//! Stage by stage: a context at (cosmology, z_c, seed), then Δ_c for (initial, final); the
+//! result has every quantity of the stage.
+//!
 //! ```
-//! use deltac::{Evaluator, FinalSpec, InitialSpec, CentralRatio, Request};
+//! use deltac::{CentralRatio, Cosmology, Evaluator, FinalSpec, InitialSpec, Method, SeedChoice};
 //! let eval = Evaluator::new();
-//! let request = Request::new(
-//!     InitialSpec::PowerLaw { beta: 1.0, central_ratio: CentralRatio::Max },
-//!     FinalSpec::Nfw { concentration: 5.0 },
-//! );
-//! let cosmology = cosmo::Cosmology::wmap7();
-//! let out = eval.evaluate(&cosmology, 0.0, peaks::SeedChoice::Exact, &request).unwrap();
-//! let delta_c = out.delta_c.unwrap();
-//! assert!(delta_c.critical > 0.0 && delta_c.mean > delta_c.critical);
+//! // 18π² for top-hats in Einstein–de Sitter (eq:delta_c).
+//! let eds = eval.context(&Cosmology::eds(), 0.0, SeedChoice::Exact)?;
+//! let top_hat = eval.virialize(&eds, &InitialSpec::TopHat, &FinalSpec::TopHat, Method::Auto)?;
+//! assert!((top_hat.delta_c.critical / (18.0 * std::f64::consts::PI.powi(2)) - 1.0).abs() < 1e-12);
+//! // A power law at the no-crossing limit into an NFW halo, in the paper's ΛCDM.
+//! let context = eval.context(&Cosmology::wmap7(), 0.0, SeedChoice::Exact)?;
+//! let peak = InitialSpec::PowerLaw { beta: 1.0, central_ratio: CentralRatio::Max };
+//! let halo = FinalSpec::Nfw { concentration: 5.0 };
+//! let v = eval.virialize(&context, &peak, &halo, Method::Auto)?;
+//! assert!(v.delta_c.critical < top_hat.delta_c.critical && v.radius_ratio < 1.0);
+//! # Ok::<(), deltac::Error>(())
 //! ```
+//!
+//! [`Evaluator::evaluate`] takes a [`Request`] (method, stage, shell settings, a cancel flag)
+//! to an [`Outcome`] with whatever the stage reached; [`InitialSpec::Custom`] and
+//! [`FinalSpec::Custom`] take any profile written in Rust.
 
 mod config;
 mod context;
@@ -43,7 +53,8 @@ pub use fit::{
 };
 pub use halo::{DEFAULT_SMOOTHING_RATIO, HaloError, HaloRequest, MIN_CONCENTRATION, RealisticHalo};
 pub use outcome::{
-    ContextValues, DeltaC, HaloValues, MassFunctionRatio, Outcome, PeakQuantities, ShellDiagnostics,
+    ContextValues, DeltaC, HaloValues, MassFunctionRatio, Outcome, PeakQuantities,
+    ShellDiagnostics, Virialized,
 };
 pub use pipeline::{Evaluator, Request};
 

@@ -150,3 +150,35 @@ pub struct Outcome {
     /// for an NFW halo beyond its turn-around radius, outside the model's domain).
     pub mass_function: Option<MassFunctionRatio>,
 }
+
+/// A collapse taken to virialization ([`crate::Evaluator::virialize`]): every quantity of the
+/// stage, none of them optional.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Virialized {
+    /// The solver of the turn-around energies ([`Solver::Energy`]: the identity alone).
+    pub solver: Solver,
+    /// B = 𝒰_ta − 𝒦_ta + ζ𝒰_ta^Λ, the total turn-around energy Δ_c uses.
+    pub binding: f64,
+    /// 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ where a solver split B (`None` for [`Solver::Energy`]).
+    pub turnaround: Option<TurnaroundEnergies>,
+    /// 𝒰_vir, 𝒰_vir^Λ.
+    pub virial: VirialEnergies,
+    /// R_vir/R_ta (eq:cubic_gen).
+    pub radius_ratio: f64,
+    /// Δ_c (eq:delta_c_gen) over both reference densities.
+    pub delta_c: DeltaC,
+}
+
+impl Outcome {
+    /// The virialization stage of an outcome that reached it (`None` before stage virial).
+    pub fn virialized(&self) -> Option<Virialized> {
+        Some(Virialized {
+            solver: self.solver?,
+            binding: self.binding?,
+            turnaround: self.turnaround,
+            virial: self.virial?,
+            radius_ratio: self.radius_ratio?,
+            delta_c: self.delta_c?,
+        })
+    }
+}

@@ -28,7 +28,9 @@ use crate::context::CollapseContext;
 use crate::error::{Error, Field, PhysicsError, Step};
 use crate::halo;
 use crate::memo::Memo;
-use crate::outcome::{ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics};
+use crate::outcome::{
+    ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics, Virialized,
+};
 use numerics::Shortest;
 
 /// What to evaluate at one collapse context: the profiles, the solver, how far to go and
@@ -225,7 +227,7 @@ impl Evaluator {
                 let key = TurnaroundKey {
                     initial: initial_key.clone(),
                     solver,
-                    shells: (solver == Solver::Shells).then(|| format!("{:?}", request.shells)),
+                    shells: (solver == Solver::Shells).then(|| shell_key(&request.shells)),
                 };
                 Some(self.turnarounds.get_or_try(key, || {
                     turnaround(context, initial.profile.as_ref(), solver, request)
@@ -333,6 +335,30 @@ impl Evaluator {
             .as_ref()
             .and_then(|s| delta_c_of(s.start_binding));
         Ok(out)
+    }
+
+    /// Δ_c of `initial` virializing into `final_profile` at `context` by `method`: the stage
+    /// entry point of a caller that holds its contexts ([`Self::context`]), with every
+    /// quantity of the stage present. The paper's shell settings apply where the shell code
+    /// runs ([`Self::collapse`] takes others).
+    ///
+    /// # Errors
+    /// As [`Self::collapse`].
+    pub fn virialize(
+        &self,
+        context: &CollapseContext,
+        initial: &InitialSpec,
+        final_profile: &FinalSpec,
+        method: Method,
+    ) -> Result<Virialized, Error> {
+        let request = Request {
+            method,
+            ..Request::new(initial.clone(), final_profile.clone())
+        };
+        let out = self.collapse(context, &request)?;
+        Ok(out
+            .virialized()
+            .unwrap_or_else(|| unreachable!("stage virial with a final profile reports it")))
     }
 
     /// The initial profile δ̄_i(x)/δ̄_i(R_i) of `spec` at `context` (for `central_ratio =
@@ -807,7 +833,53 @@ impl InitialKey {
 struct TurnaroundKey {
     initial: InitialKey,
     solver: Solver,
-    /// The shell settings, spelled out (`Debug` writes every float in its shortest
-    /// round-trip form, so equal text means equal settings).
-    shells: Option<String>,
+    /// The shell settings, by bits ([`shell_key`]).
+    shells: Option<Vec<u64>>,
+}
+
+/// Every shell setting as bits. The destructuring names every field, so a field added to
+/// `ShellConfig` does not compile here until the key holds it.
+fn shell_key(c: &ShellConfig) -> Vec<u64> {
+    let ShellConfig {
+        count,
+        safety_dyn,
+        safety_v,
+        safety_a,
+        epsilon,
+        inner_radius,
+        steps,
+        energy_tolerance,
+        energy_interval,
+        start,
+        stop_time,
+        record_shells,
+        softening,
+        crossing_steps,
+    } = c;
+    let (start_kind, start_value) = match *start {
+        shellsim::StartRule::Auto { early_scale_factor } => (0, early_scale_factor.to_bits()),
+        shellsim::StartRule::Paper => (1, 0),
+        shellsim::StartRule::ScaleFactor(a) => (2, a.to_bits()),
+        shellsim::StartRule::Time(t) => (3, t.to_bits()),
+    };
+    let mut key = vec![
+        *count as u64,
+        safety_dyn.to_bits(),
+        safety_v.to_bits(),
+        safety_a.to_bits(),
+        epsilon.to_bits(),
+        inner_radius.to_bits(),
+        u64::from(*steps == shellsim::StepScheme::Block),
+        energy_tolerance.to_bits(),
+        *energy_interval,
+        start_kind,
+        start_value,
+        stop_time.map_or(u64::MAX, f64::to_bits),
+        u64::from(stop_time.is_some()),
+        softening.to_bits(),
+        crossing_steps.to_bits(),
+        record_shells.len() as u64,
+    ];
+    key.extend(record_shells.iter().map(|&i| i as u64));
+    key
 }
