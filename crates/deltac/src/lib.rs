@@ -61,5 +61,5 @@ pub use pipeline::{Evaluator, Request};
 pub use cosmo::{Cosmology, CosmologyParams};
 pub use numerics::Shortest;
 pub use peaks::{GrowthChoice, SeedChoice};
-pub use shellsim::{ShellConfig, ShellError, StepScheme};
+pub use shellsim::{CostEstimate, ShellConfig, ShellError, StepScheme};
 pub use virial::{ConcentrationModel, MassDefinition};

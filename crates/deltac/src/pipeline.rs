@@ -361,6 +361,37 @@ impl Evaluator {
             .unwrap_or_else(|| unreachable!("stage virial with a final profile reports it")))
     }
 
+    /// The expected cost of the shell run `request` makes at `context`
+    /// (`shellsim::expected_cost`: steps, crossings and CPU seconds of one core of the
+    /// development machine, for the order of magnitude), `None` where it runs none. The
+    /// initial profile is resolved (for a peak: the ν solve) and remembered.
+    ///
+    /// # Errors
+    /// As [`Self::collapse`] at stage `profile`.
+    pub fn shell_cost(
+        &self,
+        context: &CollapseContext,
+        request: &Request,
+    ) -> Result<Option<shellsim::CostEstimate>, Error> {
+        request.initial.validate(request.method, request.stage)?;
+        let profile = self.profile(context, &request.initial)?;
+        let crosses = !context.no_crossing(profile.central_ratio());
+        if request.method.turnaround_solver(request.stage, crosses) != Some(Solver::Shells) {
+            return Ok(None);
+        }
+        let cost_profile = shellsim::CostProfile::of(profile.as_ref(), context.max_central_ratio());
+        let start = if crosses {
+            shellsim::StartKind::Bounce
+        } else {
+            shellsim::StartKind::Early
+        };
+        Ok(Some(shellsim::expected_cost(
+            &request.shells,
+            &cost_profile,
+            start,
+        )))
+    }
+
     /// The initial profile δ̄_i(x)/δ̄_i(R_i) of `spec` at `context` (for `central_ratio =
     /// "max"` the limit at z_c; for a peak the solved profile), shared with [`Self::collapse`].
     ///

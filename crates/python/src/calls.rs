@@ -127,6 +127,30 @@ struct CollapseCall {
     shape: Vec<usize>,
     /// Where each element reads z_c, then the initial and final parameters.
     readers: Vec<Reader>,
+    /// The cap on the shell runs' estimated CPU seconds.
+    max_cost: f64,
+}
+
+/// The default cap on a call's estimated shell-code CPU time, as the CLI's `--max-cost`.
+const DEFAULT_MAX_COST: f64 = 3600.0;
+
+/// The `max_cost` argument: CPU seconds > 0, default [`DEFAULT_MAX_COST`].
+fn max_cost_arg(obj: Option<&Bound<'_, PyAny>>) -> PyResult<f64> {
+    match obj {
+        Some(m) if !m.is_none() => {
+            let v = crate::helpers::number("max_cost", m)?;
+            if v > 0.0 {
+                Ok(v)
+            } else {
+                Err(PyValueError::new_err(format!(
+                    "max_cost = {}: allowed CPU seconds > 0 (default {DEFAULT_MAX_COST}; \
+                     float(\"inf\") for no cap)",
+                    deltac::Shortest(v)
+                )))
+            }
+        }
+        _ => Ok(DEFAULT_MAX_COST),
+    }
 }
 
 impl CollapseCall {
@@ -140,6 +164,7 @@ impl CollapseCall {
         seed: &Bound<'_, PyAny>,
         shells: Option<&Bound<'_, PyAny>>,
         stage: Stage,
+        max_cost: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<CollapseCall> {
         let cosmology = cosmology_arg(cosmology)?;
         let z = Values::from_py("z_c", z_c)?;
@@ -230,6 +255,7 @@ impl CollapseCall {
             final_,
             shape,
             readers,
+            max_cost: max_cost_arg(max_cost)?,
         })
     }
 
@@ -278,12 +304,40 @@ impl CollapseCall {
         )
     }
 
-    /// Every element's z_c and outcome through `keep`.
+    /// The shell runs the call makes and their estimated CPU seconds
+    /// (`deltac::Evaluator::shell_cost`).
+    fn cost(&self, cancel: &Cancel) -> Result<(usize, f64), Failure> {
+        if !self.method.may_run_shells(self.stage) {
+            return Ok((0, 0.0));
+        }
+        let eval = worker::evaluator();
+        let costs = each(self.len(), cancel, |i| {
+            let (z, request) = self.element(i, cancel);
+            eval.context(&self.cosmology, z, self.seed)
+                .and_then(|c| eval.shell_cost(&c, &request))
+                .map_err(at(&self.shape, i))
+        })?;
+        let runs = costs.iter().flatten().count();
+        Ok((runs, costs.iter().flatten().map(|c| c.seconds).sum()))
+    }
+
+    /// Every element's z_c and outcome through `keep`, once the shell runs' estimated cost
+    /// is within the cap.
     fn evaluate<T: Send>(
         &self,
         cancel: &Cancel,
         keep: impl Fn(f64, Outcome) -> T + Sync,
     ) -> Result<Vec<T>, Failure> {
+        let (runs, seconds) = self.cost(cancel)?;
+        if seconds > self.max_cost {
+            return Err(Failure::Value(format!(
+                "estimated cost = {seconds:.0} CPU seconds ({runs} shell run(s)): above \
+                 max_cost = {}; raise it (max_cost={:.0}), or use fewer shells or larger \
+                 safety factors (Shells(count=…, safety=…))",
+                deltac::Shortest(self.max_cost),
+                (seconds * 1.2).ceil()
+            )));
+        }
         let eval = worker::evaluator();
         each(self.len(), cancel, |i| {
             let (z, request) = self.element(i, cancel);
@@ -310,11 +364,14 @@ impl CollapseCall {
 /// ``"shells"`` from the shell code of App. C (``shells``: a :class:`Shells`). ``seed``:
 /// ``"exact"`` or the paper's fit ``"fit"`` (eq:fitting_di_ai).
 ///
+/// Shell runs are estimated first (``estimate_cost``) and a call above ``max_cost`` CPU
+/// seconds (default 3600, as the CLI's ``--max-cost``) is refused before any runs.
+///
 /// Raises ValueError naming the argument and element (``z_c[2] = -1: allowed z_c ≥ 0``),
 /// :class:`CollapseError` (a ValueError) for a collapse without an answer, TypeError for an
 /// argument of the wrong type, KeyboardInterrupt on Ctrl-C (shell runs stop within a step).
 #[pyfunction]
-#[pyo3(signature = (cosmology, z_c, initial, r#final, *, method=None, seed=None, reference=None, shells=None, threads=None))]
+#[pyo3(signature = (cosmology, z_c, initial, r#final, *, method=None, seed=None, reference=None, shells=None, threads=None, max_cost=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn delta_c<'py>(
     py: Python<'py>,
@@ -327,6 +384,7 @@ pub(crate) fn delta_c<'py>(
     reference: Option<&Bound<'py, PyAny>>,
     shells: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
+    max_cost: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Py<PyAny>> {
     let default = |v: Option<&Bound<'py, PyAny>>, d: &str| or_text(py, v, d);
     let call = CollapseCall::new(
@@ -338,6 +396,7 @@ pub(crate) fn delta_c<'py>(
         &default(seed, "exact"),
         shells,
         Stage::Virial,
+        max_cost,
     )?;
     let mean = mean_reference(&default(reference, "critical"))?;
     let threads = threads_arg(threads)?;
@@ -357,7 +416,7 @@ pub(crate) fn delta_c<'py>(
 /// the no-crossing limit, a peak's ν), ``"turnaround"`` (also 𝒰_ta, 𝒦_ta, B; ``final`` may
 /// be None) or ``"virial"`` (default: also R_vir/R_ta and Δ_c).
 #[pyfunction]
-#[pyo3(signature = (cosmology, z_c, initial, r#final=None, *, method=None, seed=None, stage=None, shells=None, threads=None))]
+#[pyo3(signature = (cosmology, z_c, initial, r#final=None, *, method=None, seed=None, stage=None, shells=None, threads=None, max_cost=None))]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn collapse<'py>(
     py: Python<'py>,
@@ -370,6 +429,7 @@ pub(crate) fn collapse<'py>(
     stage: Option<&Bound<'py, PyAny>>,
     shells: Option<&Bound<'py, PyAny>>,
     threads: Option<&Bound<'py, PyAny>>,
+    max_cost: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Collapse> {
     let default = |v: Option<&Bound<'py, PyAny>>, d: &str| or_text(py, v, d);
     let stage_name = choice(
@@ -392,6 +452,7 @@ pub(crate) fn collapse<'py>(
         &default(seed, "exact"),
         shells,
         stage,
+        max_cost,
     )?;
     let threads = threads_arg(threads)?;
     let shape = call.shape.clone();
@@ -401,6 +462,48 @@ pub(crate) fn collapse<'py>(
     Ok(Collapse {
         table: crate::results::Table::new(Collapse::NAMES, shape, stage_name, rows),
     })
+}
+
+/// The estimated CPU seconds (one core of the development machine; for the order of
+/// magnitude) of the shell runs that :func:`collapse` with these arguments would make, and
+/// how many: ``(seconds, runs)``. Nothing is simulated (a peak's profile is solved).
+#[pyfunction]
+#[pyo3(signature = (cosmology, z_c, initial, *, method=None, seed=None, stage=None, shells=None))]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn estimate_cost<'py>(
+    py: Python<'py>,
+    cosmology: &Bound<'py, PyAny>,
+    z_c: &Bound<'py, PyAny>,
+    initial: &Bound<'py, PyAny>,
+    method: Option<&Bound<'py, PyAny>>,
+    seed: Option<&Bound<'py, PyAny>>,
+    stage: Option<&Bound<'py, PyAny>>,
+    shells: Option<&Bound<'py, PyAny>>,
+) -> PyResult<(f64, usize)> {
+    let default = |v: Option<&Bound<'py, PyAny>>, d: &str| or_text(py, v, d);
+    let stage = match choice(
+        "stage",
+        &default(stage, "virial"),
+        &["turnaround", "virial"],
+    )? {
+        "turnaround" => Stage::Turnaround,
+        _ => Stage::Virial,
+    };
+    let call = CollapseCall::new(
+        cosmology,
+        z_c,
+        initial,
+        Some(&crate::profiles::top_hat_halo(py)?),
+        &default(method, "shells"),
+        &default(seed, "exact"),
+        shells,
+        stage,
+        None,
+    )?;
+    let (runs, seconds) = worker::run(py, true, worker::default_threads(), move |cancel| {
+        call.cost(cancel)
+    })?;
+    Ok((seconds, runs))
 }
 
 /// A realistic halo of mass ``mass`` (M_⊙/h, inside R_vir) collapsing at ``z``: the BBKS peak

@@ -50,6 +50,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(calls::delta_c, m)?,
         wrap_pyfunction!(calls::collapse, m)?,
         wrap_pyfunction!(calls::realistic, m)?,
+        wrap_pyfunction!(calls::estimate_cost, m)?,
         wrap_pyfunction!(calls::top_hat_delta_c, m)?,
         wrap_pyfunction!(calls::bryan_norman, m)?,
         wrap_pyfunction!(calls::no_crossing_limit, m)?,

@@ -871,3 +871,8 @@ pub(crate) enum ConcentrationOrValues {
     /// Numbers.
     Values(Values),
 }
+
+/// A `TopHatHalo()` (the final profile of a call that needs one but does not use it).
+pub(crate) fn top_hat_halo(py: Python<'_>) -> PyResult<Bound<'_, PyAny>> {
+    Ok(Bound::new(py, TopHatHalo::new())?.into_any())
+}

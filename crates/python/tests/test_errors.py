@@ -84,6 +84,10 @@ VALUE_ERRORS = [
     (shells(steps="leapfrog"), 'steps = "leapfrog": one of "global", "block"'),
     # the shell code's bound on the central ratio depends on the method: checked by the call
     (dc(initial=deltac.PowerLaw(1.0, [3.0, 150.0]), method="shells"), "central_ratio[1] = 150: the shell code runs central ratios ≤ 100"),
+    # a call whose shell runs are estimated above the cap is refused before any runs
+    (dc(initial=deltac.PowerLaw(1.0, 3.0), method="shells", shells=deltac.Shells(count=10**6)),
+     "estimated cost = "),
+    (dc(max_cost=0.0), "max_cost = 0: allowed CPU seconds > 0"),
     # helpers
     (lambda: deltac.growth(W, -1.0), "z = -1: allowed −1 < z < ∞"),
     # a huge value is echoed in its shortest form, not in 301 digits

@@ -154,3 +154,23 @@ def test_threads_do_not_change_a_number():
     two = deltac.delta_c(W, z, deltac.PowerLaw(1.0, 1.2), deltac.NFW(5.0), threads=2)
     assert [v.hex() for v in one.tolist()] == [v.hex() for v in two.tolist()]
     assert deltac.default_threads() >= 1
+
+
+def test_shell_runs_are_estimated_and_capped_before_they_run():
+    """The estimate counts the shell runs a call makes (one per element that crosses; none
+    where the identity or the mapping answers) and grows with the shell count; a cap below
+    it refuses the call, a cap above it lets the same call run."""
+    crossing = deltac.PowerLaw(1.0, [2.0, 3.0, 4.0])
+    seconds, runs = deltac.estimate_cost(W, 0.0, crossing, shells=deltac.Shells(count=200))
+    assert runs == 3 and seconds > 0
+    more, _ = deltac.estimate_cost(W, 0.0, crossing, shells=deltac.Shells(count=2000))
+    assert more > seconds
+    assert deltac.estimate_cost(W, 0.0, crossing, method="energy") == (0.0, 0)
+    one = deltac.PowerLaw(1.0, 2.0)
+    small = deltac.Shells(count=100, safety=3e-3)
+    cost, _ = deltac.estimate_cost(W, 0.0, one, shells=small)
+    with pytest.raises(ValueError, match="estimated cost"):
+        deltac.delta_c(W, 0.0, one, deltac.NFW(5.0), method="shells", shells=small,
+                       max_cost=cost / 2)
+    assert deltac.delta_c(W, 0.0, one, deltac.NFW(5.0), method="shells", shells=small,
+                          max_cost=cost * 2) > 0
