@@ -4,9 +4,9 @@
 //!
 //! With `convergence = "estimate"` every point that may run the shell code has two companion
 //! points, both at ⌊N/2⌋ shells, one at the point's safety factors and one at twice every
-//! safety factor (`shellsim::companion_configs`), each its own keyed point file (so resumable
+//! safety factor (`deltac::convergence::companion_configs`), each its own keyed point file (so resumable
 //! and shared with any point of the same settings). When the results are assembled, the
-//! point's record gets a Richardson estimate from the three (`shellsim::ConvergenceEstimate`:
+//! point's record gets a Richardson estimate from the three (`ConvergenceEstimate`:
 //! first order in 1/N from the point and the first companion, second in the safety factor
 //! from the two companions): for Δ_c its signed error from each resolution, its total
 //! absolute error and the
@@ -14,26 +14,16 @@
 //! and `converged` against `tolerance`. After shell crossing 𝒰_ta and 𝒦_ta each carry a
 //! chaotic part no Richardson step captures; their difference, which fixes Δ_c, converges at
 //! those orders, so a crossing run is judged by its Δ_c estimate. With `"refine"` the point
-//! itself doubles its dominant resolution (`shellsim::refine_with` through the library's
+//! itself doubles its dominant resolution (`deltac::convergence::refine_with` through the library's
 //! evaluator) until the tolerance or a cap, and says which in `refine_stop`.
 
-use shellsim::{ConvergenceEstimate, Orders, RefineOptions, RefineStop, Sample};
+use deltac::convergence::{ConvergenceEstimate, Orders, Sample};
 
 use crate::output::{Record, Scalar};
 use crate::resolve::{Convergence, Point};
 
 pub use crate::resolve::convergence_defaults as defaults;
 pub use crate::schema::ConvergenceMode;
-
-/// The settings of `shellsim::refine_with` for a point's policy.
-pub fn refine_options(c: &Convergence) -> RefineOptions {
-    RefineOptions {
-        tolerance: c.tolerance,
-        max_shells: c.max_shells,
-        min_safety: c.min_safety,
-        orders: Orders::default(),
-    }
-}
 
 /// Whether `point`'s shell runs get companion points (`convergence = "estimate"`).
 pub fn has_companions(point: &Point) -> bool {
@@ -50,7 +40,7 @@ pub fn companions(point: &Point) -> Option<[Point; 2]> {
     if !has_companions(point) {
         return None;
     }
-    let configs = shellsim::companion_configs(point.shells.as_ref()?).ok()?;
+    let configs = deltac::convergence::companion_configs(point.shells.as_ref()?).ok()?;
     Some(configs.map(|config| Point {
         shells: Some(config),
         convergence: point.convergence.map(|c| Convergence {
@@ -59,15 +49,6 @@ pub fn companions(point: &Point) -> Option<[Point; 2]> {
         }),
         ..point.clone()
     }))
-}
-
-/// `refine_stop`'s name of why a refinement stopped.
-pub fn stop_name(stop: RefineStop) -> &'static str {
-    match stop {
-        RefineStop::Converged => "tolerance",
-        RefineStop::ShellCap => "max_shells",
-        RefineStop::SafetyCap => "min_safety",
-    }
 }
 
 /// A shell record's sample for the estimate: its energies and resolution (`shells`,
@@ -81,7 +62,7 @@ fn sample(rec: &Record, which: &str) -> Result<Sample, String> {
         return Err(format!("the {which} did not run the shell code"));
     }
     Ok(Sample {
-        energies: shellsim::TurnaroundEnergies {
+        energies: deltac::TurnaroundEnergies {
             potential: get("u_ta")?,
             kinetic: get("k_ta")?,
             lambda_potential: get("u_ta_lambda")?,
@@ -91,22 +72,14 @@ fn sample(rec: &Record, which: &str) -> Result<Sample, String> {
     })
 }
 
-/// Δ_c's error split exactly (issue 19), where the point has the energy identity's Δ_c and
-/// the Δ_c of its shells' starting energy B₀: Δ_c depends on the turn-around state only
-/// through B, so Δ_c − Δ_c(identity) = [Δ_c(B₀) − Δ_c(identity)] + [Δ_c − Δ_c(B₀)], the
-/// mass bins' error (the shells part) plus the time integration's (the step part, from the
-/// run's measured energy drift), and the "extrapolated" value is the identity's.
-fn exact_delta_c_error(rec: &Record) -> Option<shellsim::Estimate> {
-    let (value, exact, start) = (
+/// Δ_c's error split exactly (`deltac::convergence::exact_delta_c_error`), where the point
+/// has the energy identity's Δ_c and the Δ_c of its shells' starting energy B₀.
+fn exact_delta_c_error(rec: &Record) -> Option<deltac::convergence::Estimate> {
+    Some(deltac::convergence::exact_delta_c_error(
         rec.num("delta_c")?,
         rec.num("delta_c_identity")?,
         rec.num("delta_c_start")?,
-    );
-    Some(shellsim::Estimate {
-        value,
-        shells_error: start - exact,
-        step_error: value - start,
-    })
+    ))
 }
 
 /// Writes the estimate columns of `rec` (a shell point) from its companions' records

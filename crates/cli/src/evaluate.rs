@@ -126,17 +126,17 @@ fn shell_record(
 
 /// Why a refinement failed: the shell code's combination, or a point's evaluation.
 enum RefineError {
-    Shells(shellsim::ShellError),
+    Shells(deltac::ShellError),
     Cli(CliError),
 }
 
-impl From<shellsim::ShellError> for RefineError {
-    fn from(e: shellsim::ShellError) -> Self {
+impl From<deltac::ShellError> for RefineError {
+    fn from(e: deltac::ShellError) -> Self {
         RefineError::Shells(e)
     }
 }
 
-/// `shells.convergence = "refine"` on a shell point: `shellsim::refine_with` over the
+/// `shells.convergence = "refine"` on a shell point: `deltac::convergence::refine_with` over the
 /// library's evaluator (so every run is remembered and shared), Δ_c as the pipeline gives it
 /// the target. Returns the outcome of the last run and its record, with the estimate from its
 /// two companions and `refine_stop`.
@@ -164,12 +164,12 @@ fn refined(
             message: format!("a shell run gave no {what}"),
         })
     };
-    let refinement = shellsim::refine_with(
+    let refinement = deltac::convergence::refine_with(
         config,
-        &convergence::refine_options(&c),
+        &c.refine_options(),
         |configs| configs.par_iter().map(|c| at(c)).collect(),
         |o: &Outcome| {
-            o.turnaround.unwrap_or(shellsim::TurnaroundEnergies {
+            o.turnaround.unwrap_or(deltac::TurnaroundEnergies {
                 potential: f64::NAN,
                 kinetic: f64::NAN,
                 lambda_potential: f64::NAN,
@@ -187,7 +187,7 @@ fn refined(
         },
     })?;
     let [shells, step] =
-        shellsim::companion_configs(&refinement.config).map_err(|e| CliError::Physics {
+        deltac::convergence::companion_configs(&refinement.config).map_err(|e| CliError::Physics {
             file: ctx.file.clone(),
             index,
             what: "shells.convergence = \"refine\"".to_string(),
@@ -218,7 +218,7 @@ fn refined(
     })?;
     rec.set(
         "refine_stop",
-        Scalar::text(convergence::stop_name(refinement.stop)),
+        Scalar::text(deltac::convergence::stop_name(refinement.stop)),
     );
     Ok((refinement.run, rec))
 }

@@ -30,28 +30,12 @@ pub mod defaults {
     pub const GROWTH: &str = "carroll-press-turner";
 }
 
-/// Defaults of the `[shells]` convergence keys.
-pub mod convergence_defaults {
-    /// `shells.tolerance`: 10⁻³ relative in Δ_c (issue 13).
-    pub const TOLERANCE: f64 = 1e-3;
-    /// `shells.max_shells`: 10⁵ shells.
-    pub const MAX_SHELLS: u64 = 100_000;
-    /// `shells.min_safety`: 10⁻⁵.
-    pub const MIN_SAFETY: f64 = 1e-5;
-}
+/// The `[shells]` convergence keys' defaults (the library's).
+pub use deltac::convergence::defaults as convergence_defaults;
 
-/// The convergence policy of a point's shell runs.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Convergence {
-    /// `estimate`, `refine` or `off`.
-    pub mode: ConvergenceMode,
-    /// Relative error of Δ_c to reach.
-    pub tolerance: f64,
-    /// `refine`'s cap on N_shells (after `--shells-count`).
-    pub max_shells: usize,
-    /// `refine`'s floor on the safety factor (after `--shells-safety`).
-    pub min_safety: f64,
-}
+/// The convergence policy of a point's shell runs (the library's; `refine`'s caps after
+/// `--shells-count` and `--shells-safety`).
+pub use deltac::ConvergencePolicy as Convergence;
 
 /// A parsed run file and where it came from.
 #[derive(Debug, Clone)]
@@ -612,7 +596,7 @@ fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellConfig,
     // a safety factor not given apart is `shells.safety`, as written.
     match config.validate() {
         Ok(()) => Ok(config),
-        Err(shellsim::ShellError::InvalidConfig {
+        Err(deltac::ShellError::InvalidConfig {
             name,
             value,
             allowed,

@@ -15,7 +15,7 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use deltac::Evaluator;
-use shellsim::CostProfile;
+use deltac::convergence::CostProfile;
 
 use crate::atomic::{clean_temporaries, create_new, write_atomic};
 use crate::error::CliError;

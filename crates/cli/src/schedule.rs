@@ -1,6 +1,6 @@
 //! What a run will cost and in which order its points run (issues 12 and 13).
 //!
-//! Each shell run's cost is `shellsim::expected_cost` (fits of steps ∝ 1/c and crossings ∝ N²
+//! Each shell run's cost is `deltac::convergence::expected_cost` (fits of steps ∝ 1/c and crossings ∝ N²
 //! for the config's step scheme, in the profile's central ratio and, for block steps, its
 //! crossing fraction; CPU seconds of the 2-core development machine). A run whose
 //! shell runs add up to more than its cap (`--max-cost`, default [`DEFAULT_MAX_COST`]) is
@@ -13,7 +13,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use deltac::ShellConfig;
-use shellsim::{CostEstimate, CostProfile, StartKind};
+use deltac::convergence::{CostEstimate, CostProfile, StartKind};
 
 use crate::error::CliError;
 
@@ -31,7 +31,7 @@ pub fn shell_cost(config: &ShellConfig, profile: &CostProfile, crosses: bool) ->
     } else {
         StartKind::Early
     };
-    shellsim::expected_cost(config, profile, start)
+    deltac::convergence::expected_cost(config, profile, start)
 }
 
 /// A duration in words: seconds, minutes or hours.

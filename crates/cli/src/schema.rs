@@ -363,30 +363,9 @@ pub struct ShellsSection {
     pub min_safety: Option<f64>,
 }
 
-/// What a run does about the convergence of its shell points (`shells.convergence`).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum ConvergenceMode {
-    /// Companion runs at ⌊N/2⌋ shells, at the point's and at 2× its safety factors, and a
-    /// Richardson estimate of each shell point's error (the default).
-    #[default]
-    Estimate,
-    /// As `estimate`, doubling the dominant resolution until the tolerance or a cap.
-    Refine,
-    /// No companion runs, no estimate.
-    Off,
-}
-
-impl ConvergenceMode {
-    /// The name as a run file spells it.
-    pub fn name(self) -> &'static str {
-        match self {
-            ConvergenceMode::Estimate => "estimate",
-            ConvergenceMode::Refine => "refine",
-            ConvergenceMode::Off => "off",
-        }
-    }
-}
+/// What a run does about the convergence of its shell points (`shells.convergence`): the
+/// library's policy.
+pub use deltac::ConvergenceMode;
 
 /// `[output]`: where results go and which figure a run draws (never swept).
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]

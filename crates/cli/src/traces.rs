@@ -178,7 +178,7 @@ pub fn traces(
                     xs.iter().map(|&x| (x, profile.local_shape(x))).collect(),
                 );
             } else {
-                let analytic = collapse::AnalyticCollapse::new(
+                let analytic = deltac::AnalyticCollapse::new(
                     &cosmology,
                     profile.as_ref(),
                     context.seed().value(),
@@ -196,9 +196,9 @@ pub fn traces(
 /// The mapping y(x) and the turn-around state (𝓋²_ta of eq:v_def, ϱ_ta and 𝓜_ta against y)
 /// on the figure grid, from the analytic mapping.
 fn turnaround_traces(
-    analytic: &collapse::AnalyticCollapse,
+    analytic: &deltac::AnalyticCollapse,
     t: &mut Traces,
-) -> Result<(), collapse::CollapseError> {
+) -> Result<(), deltac::CollapseError> {
     let inner = (0..TA_INNER_SAMPLES)
         .map(|i| TA_X_MIN * (0.1 / TA_X_MIN).powf(i as f64 / TA_INNER_SAMPLES as f64));
     let outer = (0..=SAMPLES).map(|i| 0.1 + 0.9 * i as f64 / SAMPLES as f64);

@@ -33,6 +33,7 @@
 
 mod config;
 mod context;
+pub mod convergence;
 mod error;
 mod fit;
 mod halo;
@@ -56,10 +57,17 @@ pub use outcome::{
     ContextValues, DeltaC, HaloValues, MassFunctionRatio, Outcome, PeakQuantities,
     ShellDiagnostics, Virialized,
 };
+pub use convergence::{ConvergenceMode, ConvergencePolicy};
 pub use pipeline::{Evaluator, Request};
 
 pub use cosmo::{Cosmology, CosmologyParams};
 pub use numerics::Shortest;
 pub use peaks::{GrowthChoice, SeedChoice};
-pub use shellsim::{CostEstimate, ShellConfig, ShellError, StepScheme};
+pub use shellsim::{CostEstimate, ShellConfig, ShellError, StartRule, StepScheme};
+
+/// 𝒰_ta, 𝒦_ta, 𝒰_ta^Λ: the energies at turn-around in units of the top-hat's.
+pub use collapse::TurnaroundEnergies;
+/// The analytic x → y mapping of a profile whose shells do not cross (sec. mapping_gen), for
+/// callers that draw it.
+pub use collapse::{AnalyticCollapse, CollapseError};
 pub use virial::{ConcentrationModel, MassDefinition};
