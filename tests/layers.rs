@@ -25,19 +25,34 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("crates/cosmo", &["numerics"]),
     ("crates/profiles", &["numerics"]),
     ("crates/collapse", &["cosmo", "profiles", "numerics"]),
-    ("crates/virial", &["cosmo", "profiles", "collapse", "numerics", "peaks"]),
+    (
+        "crates/virial",
+        &["cosmo", "profiles", "collapse", "numerics", "peaks"],
+    ),
     ("crates/peaks", &["cosmo", "profiles", "numerics"]),
     ("crates/shellsim", &["cosmo", "profiles", "numerics"]),
     (
         "crates/deltac",
-        &["numerics", "cosmo", "profiles", "peaks", "collapse", "shellsim", "virial"],
+        &[
+            "numerics", "cosmo", "profiles", "peaks", "collapse", "shellsim", "virial",
+        ],
     ),
     // The CLI reaches the analytic mapping and the shell code only through `deltac`.
-    ("crates/cli", &["deltac", "cosmo", "profiles", "peaks", "virial"]),
+    (
+        "crates/cli",
+        &["deltac", "cosmo", "profiles", "peaks", "virial"],
+    ),
 ];
 
 const WORKSPACE: &[&str] = &[
-    "numerics", "cosmo", "profiles", "collapse", "virial", "peaks", "shellsim", "deltac",
+    "numerics",
+    "cosmo",
+    "profiles",
+    "collapse",
+    "virial",
+    "peaks",
+    "shellsim",
+    "deltac",
     "deltac-cli",
 ];
 

@@ -56,10 +56,15 @@ fn temporary(path: &Path) -> PathBuf {
 /// Write `bytes` to a fresh temporary beside `path` (creating the directory); returns its name.
 fn stage(path: &Path, bytes: &[u8]) -> Result<PathBuf, CliError> {
     if let Some(dir) = path.parent() {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::output(dir, e))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::io(dir, "creating the directory", &e))?;
     }
     let tmp = temporary(path);
-    std::fs::write(&tmp, bytes).map_err(|e| CliError::output(&tmp, e))?;
+    std::fs::write(&tmp, bytes).map_err(|e| {
+        // a full disk must not leave a partial temporary behind
+        let _ = std::fs::remove_file(&tmp);
+        CliError::io(path, "writing", &e)
+    })?;
     Ok(tmp)
 }
 
@@ -68,7 +73,7 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     let tmp = stage(path, bytes)?;
     std::fs::rename(&tmp, path).map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
-        CliError::output(path, e)
+        CliError::io(path, "moving the written temporary into place", &e)
     })
 }
 
@@ -81,7 +86,7 @@ pub fn create_new(path: &Path, bytes: &[u8]) -> Result<bool, CliError> {
     match linked {
         Ok(()) => Ok(true),
         Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => Ok(false),
-        Err(e) => Err(CliError::output(path, e)),
+        Err(e) => Err(CliError::io(path, "creating", &e)),
     }
 }
 

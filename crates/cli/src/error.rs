@@ -86,4 +86,10 @@ impl CliError {
             message: e.to_string().replace('\n', " "),
         }
     }
+
+    /// An OS error at `path` while `doing` something (`"creating the run directory"`): the
+    /// message names both.
+    pub fn io(path: impl Into<PathBuf>, doing: &str, e: &std::io::Error) -> Self {
+        CliError::output(path, format!("{doing}: {e}"))
+    }
 }

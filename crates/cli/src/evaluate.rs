@@ -187,11 +187,13 @@ fn refined(
         },
     })?;
     let [shells, step] =
-        deltac::convergence::companion_configs(&refinement.config).map_err(|e| CliError::Physics {
-            file: ctx.file.clone(),
-            index,
-            what: "shells.convergence = \"refine\"".to_string(),
-            message: e.to_string(),
+        deltac::convergence::companion_configs(&refinement.config).map_err(|e| {
+            CliError::Physics {
+                file: ctx.file.clone(),
+                index,
+                what: "shells.convergence = \"refine\"".to_string(),
+                message: e.to_string(),
+            }
         })?;
     let mut rec = shell_record(
         ctx,

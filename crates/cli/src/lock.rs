@@ -4,6 +4,9 @@
 //! A lock whose owner is a dead process of this host (a run killed with `kill -9`) is stale and
 //! taken over; a lock of a live process, or of another host (whose processes cannot be seen
 //! from here), is an error naming its owner and the file to delete if that owner is gone.
+//! A lock file that holds no owner (its creator could not write it: a full disk, or a kill
+//! between the two steps) is removed by its creator when the write fails, and taken over by
+//! anyone once it is older than [`UNWRITTEN_AGE`], so no run has to delete it by hand.
 
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
@@ -13,6 +16,10 @@ use crate::error::CliError;
 
 /// How often a stale lock is taken over before giving up (another process racing for it).
 const TAKEOVER_TRIES: usize = 3;
+
+/// Age after which a lock file without an owner is garbage: its creator writes the owner
+/// within microseconds of creating it, or removes it.
+const UNWRITTEN_AGE: std::time::Duration = std::time::Duration::from_secs(2);
 
 /// A held directory lock; dropping it releases the directory.
 #[derive(Debug)]
@@ -35,7 +42,8 @@ impl Lock {
     /// # Errors
     /// [`CliError::Output`] naming the owner when another live process holds it.
     pub fn acquire(dir: &Path) -> Result<Lock, CliError> {
-        std::fs::create_dir_all(dir).map_err(|e| CliError::output(dir, e))?;
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::io(dir, "creating the run directory", &e))?;
         let path = dir.join(".lock");
         let token = format!("{} {}\n", host(), std::process::id());
         for _ in 0..TAKEOVER_TRIES {
@@ -45,12 +53,15 @@ impl Lock {
                 .open(&path)
             {
                 Ok(mut f) => {
-                    f.write_all(token.as_bytes())
-                        .map_err(|e| CliError::output(&path, e))?;
+                    if let Err(e) = f.write_all(token.as_bytes()).and_then(|()| f.sync_all()) {
+                        drop(f);
+                        let _ = std::fs::remove_file(&path);
+                        return Err(CliError::output(&path, format!("writing the lock: {e}")));
+                    }
                     return Ok(Lock { path, token });
                 }
                 Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => {}
-                Err(e) => return Err(CliError::output(&path, e)),
+                Err(e) => return Err(CliError::io(&path, "creating the lock", &e)),
             }
             let text = std::fs::read_to_string(&path).unwrap_or_default();
             match parse_owner(&text) {
@@ -68,7 +79,11 @@ impl Lock {
                         ),
                     ));
                 }
-                // being written by its creator this instant, or garbage: look again
+                // garbage left by a creator that could not write it: take it over
+                None if unwritten_for(&path) >= UNWRITTEN_AGE => {
+                    let _ = std::fs::remove_file(&path);
+                }
+                // being written by its creator this instant: look again
                 None => std::thread::sleep(std::time::Duration::from_millis(20)),
             }
         }
@@ -77,6 +92,15 @@ impl Lock {
             "cannot take the directory lock (unreadable lock file); delete it if no deltac runs here",
         ))
     }
+}
+
+/// How long the lock file at `path` has gone unchanged (zero when that cannot be told).
+fn unwritten_for(path: &Path) -> std::time::Duration {
+    std::fs::metadata(path)
+        .and_then(|m| m.modified())
+        .ok()
+        .and_then(|t| t.elapsed().ok())
+        .unwrap_or_default()
 }
 
 impl Drop for Lock {
@@ -111,5 +135,17 @@ mod tests {
         std::fs::write(dir.join(".lock"), "elsewhere 1\n").unwrap();
         let e = Lock::acquire(&dir).unwrap_err().to_string();
         assert!(e.contains("on elsewhere"), "{e}");
+        // an empty lock (a full disk while it was written) is taken over once it is old
+        std::fs::write(dir.join(".lock"), "").unwrap();
+        let old = std::time::SystemTime::now() - 2 * UNWRITTEN_AGE;
+        std::fs::File::options()
+            .write(true)
+            .open(dir.join(".lock"))
+            .unwrap()
+            .set_modified(old)
+            .unwrap();
+        let taken = Lock::acquire(&dir).unwrap();
+        drop(taken);
+        assert!(!dir.join(".lock").exists());
     }
 }

@@ -196,9 +196,10 @@ pub fn render(stem: &Path, title: &str, panels: &[Panel]) -> Result<Vec<PathBuf>
         root.present().map_err(|e| CliError::output(&svg, e))?;
     }
     let text = shown_at(&text, size);
-    std::fs::write(&svg_tmp, text).map_err(|e| CliError::output(&svg, e))?;
+    std::fs::write(&svg_tmp, text).map_err(|e| CliError::io(&svg, "writing the figure", &e))?;
     for (from, to) in [(&png_tmp, &png), (&svg_tmp, &svg)] {
-        std::fs::rename(from, to).map_err(|e| CliError::output(to, e))?;
+        std::fs::rename(from, to)
+            .map_err(|e| CliError::io(to, "moving the drawn figure into place", &e))?;
     }
     Ok(vec![png, svg])
 }

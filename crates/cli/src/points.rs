@@ -10,8 +10,11 @@
 //! file the point reads (FNV-1a/64 of the file's bytes, so an edited table or spectrum is a
 //! new point). std's `DefaultHasher` is not used: it may change between Rust releases.
 //!
-//! A point file is trusted only after [`validate`]: its key, its inputs and the type of every
-//! output column are checked; a point that fails is recomputed by `run` (and named).
+//! A point file is trusted only after [`validate`]: its checksum, its key, its inputs and the
+//! type of every output column are checked; a point that fails is recomputed by `run` (and
+//! named). The checksum is FNV-1a/64 of the JSON of its key, record and curves, so a hand
+//! edit or a flipped bit anywhere in them is found (the wall time is not covered: it is no
+//! result).
 
 use std::path::{Path, PathBuf};
 
@@ -110,6 +113,32 @@ pub struct StoredPoint {
     /// bytes depend on the physics only (issue 21).
     #[serde(default)]
     pub seconds: f64,
+    /// [`StoredPoint::contents_checksum`] when the point was made (empty in a file written
+    /// before checksums: such a file is recomputed).
+    #[serde(default)]
+    pub checksum: String,
+}
+
+impl StoredPoint {
+    /// A point with its checksum.
+    pub fn new(key: String, record: Record, traces: Traces, seconds: f64) -> StoredPoint {
+        let mut p = StoredPoint {
+            key,
+            record,
+            traces,
+            seconds,
+            checksum: String::new(),
+        };
+        p.checksum = p.contents_checksum();
+        p
+    }
+
+    /// FNV-1a/64 of the JSON of the key, the record and the curves, as 16 hex digits.
+    pub fn contents_checksum(&self) -> String {
+        let text =
+            serde_json::to_string(&(&self.key, &self.record, &self.traces)).unwrap_or_default();
+        format!("{:016x}", crate::hash::fnv1a64(text.as_bytes()))
+    }
 }
 
 /// What reading a point file found.
@@ -132,7 +161,7 @@ pub fn read(dir: &Path, key: &str, inputs: &Record) -> Result<Found, CliError> {
     let text = match std::fs::read_to_string(&path) {
         Ok(t) => t,
         Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Found::Absent),
-        Err(e) => return Err(CliError::output(&path, e)),
+        Err(e) => return Err(CliError::io(&path, "reading the point file", &e)),
     };
     let p: StoredPoint = match serde_json::from_str(&text) {
         Ok(p) => p,
@@ -144,7 +173,7 @@ pub fn read(dir: &Path, key: &str, inputs: &Record) -> Result<Found, CliError> {
     })
 }
 
-/// Checks a stored point: its key is `key`; its record holds only known columns; every input
+/// Checks a stored point: its checksum matches its contents; its key is `key`; its record holds only known columns; every input
 /// column equals `inputs` bit for bit (`central_ratio = "max"` becomes the evaluated number);
 /// every output column has its type (a name for [`TEXT_OUTPUTS`], else a finite number), and
 /// the outputs its stage and method always produce are present (x_ta, 𝒰_ta, 𝒦_ta from
@@ -154,6 +183,14 @@ pub fn read(dir: &Path, key: &str, inputs: &Record) -> Result<Found, CliError> {
 /// # Errors
 /// One phrase saying what is wrong.
 pub fn validate(p: &StoredPoint, key: &str, inputs: &Record) -> Result<(), String> {
+    if p.checksum.is_empty() {
+        return Err("has no checksum (written by an older deltac)".to_string());
+    }
+    if p.checksum != p.contents_checksum() {
+        return Err(
+            "does not match its checksum (edited by hand, or corrupted on disk)".to_string(),
+        );
+    }
     if p.key != key {
         return Err(format!("holds point {:?}, not {key}", p.key));
     }

@@ -44,7 +44,7 @@ struct Entry {
 /// The paper's run files in `runs`, sorted by name (`only` restricts them).
 fn run_files(runs: &Path, only: &[String]) -> Result<Vec<PathBuf>, CliError> {
     let mut files: Vec<PathBuf> = std::fs::read_dir(runs)
-        .map_err(|e| CliError::output(runs, e))?
+        .map_err(|e| CliError::io(runs, "listing the run files", &e))?
         .filter_map(|e| e.ok().map(|e| e.path()))
         .filter(|p| {
             let stem = run::stem(p);
@@ -228,7 +228,8 @@ pub fn reproduce(
         let points = dir.join("points");
         let collect = shell_run && shells == ShellRuns::Collect;
         if !resume && shells == ShellRuns::Whole && points.is_dir() {
-            std::fs::remove_dir_all(&points).map_err(|e| CliError::output(&points, e))?;
+            std::fs::remove_dir_all(&points)
+                .map_err(|e| CliError::io(&points, "removing the old point files", &e))?;
         }
         if !shell_run {
             o.shard = Shard::WHOLE;
@@ -264,7 +265,8 @@ pub fn reproduce(
                 for f in &figures {
                     let Some(fname) = f.file_name() else { continue };
                     let dest = out.join(fname);
-                    let bytes = std::fs::read(f).map_err(|e| CliError::output(f, e))?;
+                    let bytes = std::fs::read(f)
+                        .map_err(|e| CliError::io(f, "reading the figure to copy", &e))?;
                     write_atomic(&dest, &bytes)?;
                     if dest.extension().is_some_and(|x| x == "csv") {
                         entry.table = Some(String::from_utf8_lossy(&bytes).into_owned());

@@ -295,6 +295,55 @@ fn existing(dir: &Path) -> Result<Option<Loaded>, CliError> {
     }
 }
 
+/// Names that mark a directory as deltac's: a run's files, or a run's leftovers.
+const RUN_DIRECTORY_MARKS: &[&str] = &[
+    "resolved.toml",
+    "points",
+    ".lock",
+    "results.incomplete",
+    "shards",
+];
+
+/// Refuse an output directory that is a file, or an existing directory with other files and
+/// no mark of a deltac run (`--out /` or `--out ~`: a run writes `points/` and results there
+/// and replaces its results set).
+///
+/// # Errors
+/// [`CliError::Output`] naming the directory.
+fn check_out_dir(dir: &Path) -> Result<(), CliError> {
+    let entries = match std::fs::read_dir(dir) {
+        Ok(e) => e,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) if e.kind() == std::io::ErrorKind::NotADirectory && dir.is_file() => {
+            return Err(CliError::output(
+                dir,
+                "is a file, not a directory: give --out a new or empty directory",
+            ));
+        }
+        // a path below a file, or one this process may not read: creating the directory
+        // says which
+        Err(_) => return Ok(()),
+    };
+    let names: Vec<String> = entries
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .collect();
+    let ours = names
+        .iter()
+        .any(|n| RUN_DIRECTORY_MARKS.contains(&n.as_str()));
+    if names.is_empty() || ours {
+        return Ok(());
+    }
+    Err(CliError::output(
+        dir,
+        format!(
+            "holds {} other file(s) and no deltac run (no resolved.toml or points/): give --out \
+             a new or empty directory",
+            names.len()
+        ),
+    ))
+}
+
 /// Refuse a directory that belongs to another run file than `file`.
 fn check_owner(dir: &Path, resolved: Option<&Loaded>, file: &str) -> Result<(), CliError> {
     let owner = resolved
@@ -342,7 +391,9 @@ fn remove_results(dir: &Path, resolved: Option<&Loaded>, stem: &str) -> Result<(
     if files.is_empty() {
         // a marker alone is what a run killed before its first results file leaves
         return match std::fs::remove_file(&marker) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => Err(CliError::output(&marker, e)),
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                Err(CliError::io(&marker, "removing the marker", &e))
+            }
             _ => Ok(()),
         };
     }
@@ -350,12 +401,12 @@ fn remove_results(dir: &Path, resolved: Option<&Loaded>, stem: &str) -> Result<(
     for f in files {
         match std::fs::remove_file(&f) {
             Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
-                return Err(CliError::output(&f, e));
+                return Err(CliError::io(&f, "removing the old results", &e));
             }
             _ => {}
         }
     }
-    std::fs::remove_file(&marker).map_err(|e| CliError::output(&marker, e))
+    std::fs::remove_file(&marker).map_err(|e| CliError::io(&marker, "removing the marker", &e))
 }
 
 /// Refuse a thread count the machine cannot run.
@@ -417,6 +468,7 @@ pub fn run_loaded_with(
     let file = loaded.file.as_path();
     let dir = out_dir(loaded, &opts.out);
     let whole = opts.shard == Shard::WHOLE;
+    check_out_dir(&dir)?;
     let lock = Lock::acquire(&dir)?;
     let before = existing(&dir)?;
     let me = identity(file);
@@ -435,7 +487,8 @@ pub fn run_loaded_with(
         write_atomic(&resolved_path, text.as_bytes())?;
         let shards = dir.join("shards");
         if shards.is_dir() {
-            std::fs::remove_dir_all(&shards).map_err(|e| CliError::output(&shards, e))?;
+            std::fs::remove_dir_all(&shards)
+                .map_err(|e| CliError::io(&shards, "removing the shard records", &e))?;
         }
     } else {
         // the first shard owns resolved.toml; the others check they run the same points
@@ -861,12 +914,12 @@ pub(crate) fn evaluate_point(
         Some(kind) => traces::traces(eval, ctx, index, &point, &out, kind)?,
         None => traces::Traces::new(),
     };
-    Ok(StoredPoint {
-        key: planned.key.clone(),
+    Ok(StoredPoint::new(
+        planned.key.clone(),
         record,
         traces,
         seconds,
-    })
+    ))
 }
 
 /// Evaluates a companion point of point `index` (no curves, and no energy warning: its
@@ -879,12 +932,12 @@ fn evaluate_companion(
 ) -> Result<StoredPoint, CliError> {
     let (_, record, seconds) =
         evaluate::evaluate(eval, ctx, index, &planned.point, planned.inputs.clone())?;
-    Ok(StoredPoint {
-        key: planned.key.clone(),
+    Ok(StoredPoint::new(
+        planned.key.clone(),
         record,
-        traces: traces::Traces::new(),
+        traces::Traces::new(),
         seconds,
-    })
+    ))
 }
 
 /// The command-line overrides a `resolved.toml` was written with.
@@ -1092,7 +1145,7 @@ fn assemble(
         Vec::new()
     };
     let marker = dir.join(INCOMPLETE);
-    std::fs::remove_file(&marker).map_err(|e| CliError::output(&marker, e))?;
+    std::fs::remove_file(&marker).map_err(|e| CliError::io(&marker, "removing the marker", &e))?;
     Ok(figures)
 }
 

@@ -337,21 +337,26 @@ fn forged_and_foreign_point_files_are_recomputed() {
     let text = |p: &Path| std::fs::read_to_string(p).unwrap();
     let empty = format!("{{\"key\": \"{}\", \"record\": {{}}}}", key(&files[0]));
     let foreign = text(&files[2]).replace(&key(&files[2]), &key(&files[1]));
-    let banana = {
-        let mut v: serde_json::Value = serde_json::from_str(&text(&files[3])).unwrap();
-        v["record"]["delta_c"] = "banana".into();
-        v.to_string()
+    let edited = |p: &Path, v: serde_json::Value| {
+        let mut point: serde_json::Value = serde_json::from_str(&text(p)).unwrap();
+        point["record"]["delta_c"] = v;
+        point.to_string()
     };
+    // A wrong type, and a hand edit that is valid JSON of the right type (issue 21): both
+    // differ from the point's checksum of its contents.
+    let banana = edited(&files[3], "banana".into());
+    let retouched = edited(&files[4], 1.0.into());
     std::fs::write(&files[0], empty).unwrap();
     std::fs::write(&files[1], foreign).unwrap();
     std::fs::write(&files[3], banana).unwrap();
+    std::fs::write(&files[4], retouched).unwrap();
     let msg = ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
-    assert!(msg.contains("(3 evaluated"), "{msg}");
-    assert_eq!(msg.matches("recomputing it").count(), 3, "{msg}");
-    assert!(
-        msg.contains("output `delta_c` = \"banana\" has the wrong type"),
-        "{msg}"
-    );
+    assert!(msg.contains("(4 evaluated"), "{msg}");
+    assert_eq!(msg.matches("recomputing it").count(), 4, "{msg}");
+    for f in [&files[1], &files[3], &files[4]] {
+        let named = format!("{}: does not match its checksum", f.display());
+        assert!(msg.contains(&named), "{named} not in {msg}");
+    }
     assert_eq!(common::read_bytes(&out.join("results.csv")), csv);
 }
 
@@ -560,4 +565,59 @@ fn resources_are_bounded() {
     );
     // a usage error is status 2 (clap), an input error status 1 (above)
     assert_eq!(deltac(&["run"]).status.code(), Some(2));
+}
+
+#[test]
+fn an_out_that_is_not_a_run_directory_is_refused_before_anything_is_written() {
+    let dir = scratch("store-out");
+    let file = write(&dir, "small.toml", SMALL);
+    // A directory of other files (`--out /`, `--out ~`): refused, untouched.
+    let home = dir.join("home");
+    std::fs::create_dir_all(&home).unwrap();
+    std::fs::write(home.join("notes.txt"), "mine\n").unwrap();
+    let msg = fails(&["run", s(&file), "--out", s(&home), "--quiet"]);
+    assert!(
+        msg.contains("holds 1 other file(s) and no deltac run"),
+        "{msg}"
+    );
+    let names: Vec<_> = std::fs::read_dir(&home)
+        .unwrap()
+        .map(|e| e.unwrap().file_name())
+        .collect();
+    assert_eq!(names, vec![std::ffi::OsString::from("notes.txt")]);
+    // A file, and a path below a file: the OS error says what was being done.
+    let afile = write(&dir, "afile", "x\n");
+    let msg = fails(&["run", s(&file), "--out", s(&afile), "--quiet"]);
+    assert!(msg.contains("is a file, not a directory"), "{msg}");
+    let below = afile.join("sub");
+    let msg = fails(&["run", s(&file), "--out", s(&below), "--quiet"]);
+    assert!(
+        msg.contains(&format!(
+            "{}: creating the run directory: ",
+            below.display()
+        )),
+        "{msg}"
+    );
+}
+
+#[test]
+fn an_empty_lock_left_by_a_full_disk_is_taken_over() {
+    let dir = scratch("store-empty-lock");
+    let file = write(&dir, "small.toml", SMALL);
+    let out = dir.join("out");
+    ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    let csv = common::read_bytes(&out.join("results.csv"));
+    // The lock's creator could not write its owner (a full disk): an empty file, seconds old.
+    let lock = out.join(".lock");
+    std::fs::write(&lock, "").unwrap();
+    let old = std::time::SystemTime::now() - std::time::Duration::from_secs(10);
+    std::fs::File::options()
+        .write(true)
+        .open(&lock)
+        .unwrap()
+        .set_modified(old)
+        .unwrap();
+    ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+    assert!(!lock.exists());
+    assert_eq!(common::read_bytes(&out.join("results.csv")), csv);
 }

@@ -114,8 +114,9 @@ pub enum Error {
         /// What is allowed, in words (`allowed β > 0`).
         allowed: String,
     },
-    /// A step of the pipeline failed: `step (inputs): reason`.
-    #[error("{step}: {source}")]
+    /// A step of the pipeline failed: `step (inputs): reason` (numbers in their shortest
+    /// form, `numerics::shorten_numbers`).
+    #[error("{step}: {}", numerics::shorten_numbers(&source.to_string()))]
     Physics {
         /// The step and the inputs it used, e.g. `ζ (collapse.z_c = 3)`.
         step: String,
@@ -145,7 +146,9 @@ impl Error {
     /// The message without its step (the physics crate's own words), one line.
     pub fn reason(&self) -> String {
         match self {
-            Error::Physics { source, .. } => source.to_string().replace('\n', " "),
+            Error::Physics { source, .. } => {
+                numerics::shorten_numbers(&source.to_string()).replace('\n', " ")
+            }
             other => other.to_string(),
         }
     }

@@ -47,6 +47,7 @@ pub use config::{
     PeakSpec, Preset, RELATION_NEEDS_PEAK, Smoothing, Solver, SpectrumChoice, Stage, growth_choice,
 };
 pub use context::{CollapseContext, Seed, TopHatValues};
+pub use convergence::{ConvergenceMode, ConvergencePolicy};
 pub use error::{Error, Field, PhysicsError};
 pub use fit::{
     FIT_COEFFICIENTS, FIT_DEGREE, FIT_RANGES, FIT_TERMS, FitRanges, FittedDeltaC, fit_terms,
@@ -57,7 +58,6 @@ pub use outcome::{
     ContextValues, DeltaC, HaloValues, MassFunctionRatio, Outcome, PeakQuantities,
     ShellDiagnostics, Virialized,
 };
-pub use convergence::{ConvergenceMode, ConvergencePolicy};
 pub use pipeline::{Evaluator, Request};
 
 pub use cosmo::{Cosmology, CosmologyParams};

@@ -16,5 +16,5 @@ pub use cubic::{real_roots, smallest_positive_root};
 pub use gamma::regularized_lower_gamma;
 pub use gauss::{GaussLegendre, adaptive, rule20};
 pub use monotone_cubic::MonotoneCubic;
-pub use shortest::Shortest;
+pub use shortest::{Shortest, shorten_numbers};
 pub use tanh_sinh::{Estimate, Integrand, TanhSinh};

@@ -27,9 +27,59 @@ impl fmt::Display for Shortest {
     }
 }
 
+/// `text` with every decimal number longer than [`LONG_NUMBER`] characters rewritten in its
+/// [`Shortest`] form: the physics crates' messages print f64 with Rust's `{}`, which writes
+/// 10³⁰⁰ as 301 digits; a front end passes each message through this once.
+pub fn shorten_numbers(text: &str) -> String {
+    let bytes = text.as_bytes();
+    let mut out = String::with_capacity(text.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        let starts = bytes[i].is_ascii_digit()
+            && (i == 0 || !(bytes[i - 1].is_ascii_alphanumeric() || bytes[i - 1] == b'.'));
+        if !starts {
+            let c = text[i..].chars().next().unwrap_or(' ');
+            out.push(c);
+            i += c.len_utf8();
+            continue;
+        }
+        let mut j = i;
+        while j < bytes.len() && (bytes[j].is_ascii_digit() || bytes[j] == b'.') {
+            j += 1;
+        }
+        let token = text[i..j].trim_end_matches('.');
+        let end = i + token.len();
+        match token.parse::<f64>() {
+            Ok(v) if token.len() > LONG_NUMBER => out.push_str(&Shortest(v).to_string()),
+            _ => out.push_str(token),
+        }
+        i = end;
+    }
+    out
+}
+
+/// Characters above which [`shorten_numbers`] rewrites a number: 17 significant digits, a
+/// point and a sign are the most a shortest round-trip decimal needs.
+const LONG_NUMBER: usize = 20;
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn long_numbers_in_a_message_are_shortened_and_the_rest_kept() {
+        let huge = format!("z_c = {}, t_c = 0, step 12, x = 0.25.", 1e300);
+        assert_eq!(
+            shorten_numbers(&huge),
+            "z_c = 1e300, t_c = 0, step 12, x = 0.25."
+        );
+        let tiny = format!("a = {} and M_⊙/h = {}", 1e-30, 1e12);
+        assert_eq!(
+            shorten_numbers(&tiny),
+            "a = 1e-30 and M_⊙/h = 1000000000000"
+        );
+        assert_eq!(shorten_numbers("v2 ≥ 10 (x1)"), "v2 ≥ 10 (x1)");
+    }
 
     #[test]
     fn large_and_small_values_take_the_exponent_form() {

@@ -124,6 +124,9 @@ def test_bad_value_raises_value_error_naming_it(call, message):
 
 
 COLLAPSE_ERRORS = [
+    # a huge value is echoed in its shortest form through every crate's message, not in 301
+    # digits
+    (dc(z_c=1e300), "no upper seed for z_c = 1e300, t_c = 0"),
     # the analytic mapping refuses shells that cross before turn-around
     (dc(initial=deltac.PowerLaw(1.0, 3.0), method="analytic"), "analytic collapse"),
     (lambda: deltac.realistic(W, 1e10, 0.0, outside="raise"), "no self-consistent concentration"),
