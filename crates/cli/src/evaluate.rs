@@ -13,11 +13,14 @@ use crate::error::CliError;
 use crate::output::{Record, Scalar};
 use crate::resolve::{Convergence, Point};
 
-/// The run a point belongs to, for messages.
+/// The run a point belongs to, for messages, and its cost cap.
 #[derive(Debug, Clone)]
 pub struct Context {
     /// The run file.
     pub file: PathBuf,
+    /// The CPU seconds (`--max-cost`) one point's refinement may spend beyond its first
+    /// round, which the run's estimate counted (`shells.convergence = "refine"`).
+    pub max_cost: f64,
 }
 
 /// The library's error as the CLI's, naming the run file and the point.
@@ -164,6 +167,32 @@ fn refined(
             message: format!("a shell run gave no {what}"),
         })
     };
+    let cosmology = cosmo::Cosmology::new(p.cosmology).ok();
+    let context = cosmology.and_then(|c| eval.context(&c, p.z_c, p.seed).ok());
+    let spent = std::cell::Cell::new(0.0);
+    let affordable = |configs: &[&ShellConfig]| {
+        let Some(context) = &context else {
+            return false;
+        };
+        let round: f64 = configs
+            .iter()
+            .map(|c| {
+                let r = Request {
+                    shells: (*c).clone(),
+                    ..request(p)
+                };
+                eval.shell_cost(context, &r)
+                    .ok()
+                    .flatten()
+                    .map_or(0.0, |e| e.seconds)
+            })
+            .sum();
+        let fits = spent.get() + round <= ctx.max_cost;
+        if fits {
+            spent.set(spent.get() + round);
+        }
+        fits
+    };
     let refinement = deltac::convergence::refine_with(
         config,
         &c.refine_options(),
@@ -176,6 +205,7 @@ fn refined(
             })
         },
         |o| o.delta_c.map(|d| d.critical).ok_or_else(|| missing("Δ_c")),
+        affordable,
     )
     .map_err(|e| match e {
         RefineError::Cli(e) => e,

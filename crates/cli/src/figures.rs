@@ -363,6 +363,7 @@ mod tests {
             let plan = crate::run::plan(&loaded, OV).unwrap();
             let ctx = crate::evaluate::Context {
                 file: loaded.file.clone(),
+                max_cost: crate::schedule::DEFAULT_MAX_COST,
             };
             let eval = deltac::Evaluator::new();
             let kind = loaded

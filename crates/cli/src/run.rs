@@ -528,6 +528,7 @@ pub fn run_loaded_with(
     let with_traces = traces::needed(figure) && loaded.run.output.plots.unwrap_or(true);
     let ctx = Context {
         file: loaded.file.clone(),
+        max_cost: opts.max_cost.unwrap_or(schedule::DEFAULT_MAX_COST),
     };
     let pool = match opts.threads {
         Some(n) => Some(
@@ -836,6 +837,7 @@ pub fn records(
 ) -> Result<Option<Vec<Record>>, CliError> {
     let ctx = Context {
         file: loaded.file.clone(),
+        max_cost: schedule::DEFAULT_MAX_COST,
     };
     let records: Vec<Option<Record>> = plan
         .par_iter()

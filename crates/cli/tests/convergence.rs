@@ -222,6 +222,21 @@ fn refine_stops_at_its_tolerance_or_its_cap_and_says_which() {
         "the step was refined until the shells dominated"
     );
     assert!(num(r, "delta_c_error_shells").abs() > num(r, "delta_c_error_safety").abs());
+    // A tolerance no resolution reaches under caps far away (10⁵ shells, safety 10⁻⁵) is
+    // bounded by the cost cap: the refinement stops where its next round would pass
+    // --max-cost (issue 21), and says so.
+    let (rows, _) = run(
+        &dir,
+        "cost",
+        &text(
+            "tolerance = 1e-9
+",
+        ),
+        &["--max-cost", "2"],
+    );
+    let r = &rows[0];
+    assert_eq!(r["refine_stop"], "max_cost", "{r:?}");
+    assert_eq!(r["converged"], "no");
 }
 
 #[test]

@@ -85,6 +85,7 @@ pub fn stop_name(stop: RefineStop) -> &'static str {
         RefineStop::Converged => "tolerance",
         RefineStop::ShellCap => "max_shells",
         RefineStop::SafetyCap => "min_safety",
+        RefineStop::CostCap => "max_cost",
     }
 }
 

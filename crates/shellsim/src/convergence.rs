@@ -448,6 +448,8 @@ pub enum RefineStop {
     ShellCap,
     /// The step dominates the error and halving it would pass `min_safety`.
     SafetyCap,
+    /// The next round's runs would pass the caller's budget (`refine_with`'s `affordable`).
+    CostCap,
 }
 
 /// The outcome of [`refine`].
@@ -546,6 +548,9 @@ fn finer(config: &ShellConfig, which: Resolution) -> ShellConfig {
 /// [`refine`] over any way of making runs: `run` makes the runs of a list of configurations
 /// (in parallel if it likes, results in order), `energies` reads a run's turn-around energies
 /// and `target` the quantity to converge (e.g. Δ_c as a pipeline computes it from the run).
+/// Before each round `affordable` is asked whether the round's new runs fit the caller's
+/// budget; where they do not, the refinement stops there ([`RefineStop::CostCap`]), so no
+/// tolerance, however small, refines without bound.
 /// A caller that remembers runs (a memo keyed by the configuration) shares them with other
 /// work; [`refine`] is this with [`simulate`] on the rayon pool.
 ///
@@ -557,6 +562,7 @@ pub fn refine_with<R, E: From<ShellError>>(
     run: impl Fn(&[&ShellConfig]) -> Result<Vec<R>, E>,
     energies: impl Fn(&R) -> TurnaroundEnergies,
     target: impl Fn(&R) -> Result<f64, E>,
+    affordable: impl Fn(&[&ShellConfig]) -> bool,
 ) -> Result<Refinement<R>, E> {
     check_refine(config, options)?;
     let sample = |r: &R, c: &ShellConfig| Sample {
@@ -581,7 +587,16 @@ pub fn refine_with<R, E: From<ShellError>>(
             options.orders,
         )?;
         let value = estimate.estimate(target(&run_)?, target(&fewer)?, target(&larger)?);
-        if let Some(stop) = stop_reason(&value, &config, options) {
+        let which = value.dominant();
+        let next = finer(&config, which);
+        let [shells, step] = companion_configs(&next)?;
+        let new = match which {
+            Resolution::Shells => &step,
+            Resolution::Step => &shells,
+        };
+        let stop = stop_reason(&value, &config, options)
+            .or_else(|| (!affordable(&[&next, new])).then_some(RefineStop::CostCap));
+        if let Some(stop) = stop {
             return Ok(Refinement {
                 config,
                 run: run_,
@@ -596,14 +611,7 @@ pub fn refine_with<R, E: From<ShellError>>(
         // One old run is a companion of the refined one: the run (N, c) is the fewer-shells
         // companion of (2N, c), and the fewer-shells companion (N/2, c) the larger-step one
         // of (N, c/2). Two new runs a round.
-        let which = value.dominant();
         refinements.push(which);
-        let next = finer(&config, which);
-        let [shells, step] = companion_configs(&next)?;
-        let new = match which {
-            Resolution::Shells => &step,
-            Resolution::Step => &shells,
-        };
         let [a, b]: [R; 2] = run(&[&next, new])?
             .try_into()
             .unwrap_or_else(|_| unreachable!("one run per configuration"));
@@ -648,6 +656,7 @@ pub fn refine<E: From<ShellError>>(
         },
         |run: &ShellRun| run.energies,
         |run| target(&run.energies),
+        |_| true,
     )?;
     Ok(Refined {
         estimated: EstimatedRun {
