@@ -244,14 +244,20 @@ pub fn reproduce(
                 .map(|s| (s.total, s.evaluated, s.complete, s.figures))
         };
         let seconds = t0.elapsed().as_secs_f64();
+        // Collected points were run by the shards: their title (and its resolution) is the
+        // one in the directory's resolved.toml, whatever this invocation's flags say.
+        let title = if collect {
+            crate::resolve::load(&dir.join("resolved.toml"))
+                .ok()
+                .and_then(|on_disk| on_disk.run.output.title)
+        } else {
+            None
+        };
         let mut entry = Entry {
             name: name.clone(),
             table: None,
-            title: loaded
-                .run
-                .output
-                .title
-                .clone()
+            title: title
+                .or_else(|| loaded.run.output.title.clone())
                 .unwrap_or_else(|| name.clone()),
             caption: loaded.run.output.caption.clone().unwrap_or_default(),
             files: Vec::new(),

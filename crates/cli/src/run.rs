@@ -295,13 +295,16 @@ fn existing(dir: &Path) -> Result<Option<Loaded>, CliError> {
     }
 }
 
-/// Names that mark a directory as deltac's: a run's files, or a run's leftovers.
+/// Names that mark a directory as deltac's: a run's files, or a run's leftovers (a results
+/// file without its run is a stale result, removed by the next run).
 const RUN_DIRECTORY_MARKS: &[&str] = &[
     "resolved.toml",
     "points",
     ".lock",
     "results.incomplete",
     "shards",
+    "results.csv",
+    "results.json",
 ];
 
 /// Refuse an output directory that is a file, or an existing directory with other files and

@@ -66,6 +66,25 @@ fn sharded_paper_resolution_collects_to_the_whole_runs_bytes() {
         index.contains("100 shells, safety 10<sup>−2</sup> (reduced"),
         "{index}"
     );
+    // Labels come from the data: collected without the reduced-resolution flags, the index
+    // still says what the shards ran, not "the paper's resolution" (issue 21).
+    let plain = [
+        "reproduce",
+        "--out",
+        sharded,
+        "--only",
+        "fig_example,fig_results_realistic,fig_y_v_z",
+        "--paper-resolution",
+        "--quiet",
+        "--collect",
+    ];
+    ok(&plain);
+    let index = std::fs::read_to_string(dir.join("sharded/index.html")).unwrap();
+    assert!(
+        index.contains("100 shells, safety 10<sup>−2</sup> (reduced"),
+        "{index}"
+    );
+    assert!(!index.contains("the paper's resolution"), "{index}");
     // a shard of one, or a shard with --collect, is refused
     assert!(!deltac(&args(sharded, &["--shard", "0/1"])).status.success());
     let both = deltac(&args(sharded, &["--shard", "0/2", "--collect"]));

@@ -354,6 +354,16 @@ result_class!(
         delta_c_identity,
         /// Δ_c of the shells' starting energy B₀ (shell runs).
         delta_c_start,
+        /// A shell run's Δ_c error |E_N| + |E_c|, exact where the identity holds (issue 19):
+        /// E_N = delta_c_start − delta_c_identity (the mass bins), E_c = delta_c −
+        /// delta_c_start (the time integration).
+        delta_c_error,
+        /// E_N, the signed error of Δ_c from the mass bins.
+        delta_c_error_shells,
+        /// E_c, the signed error of Δ_c from the time step.
+        delta_c_error_safety,
+        /// Δ_c − E_N − E_c: the energy identity's Δ_c.
+        delta_c_extrapolated,
         /// B₀, the shells' total energy at the start.
         binding_start,
         /// The NFW c = R_vir/r_s of a peak's halo, given or solved from a relation.
@@ -401,6 +411,12 @@ impl Collapse {
         let h = out.halo.as_ref();
         let mf = out.mass_function.as_ref();
         let dc = out.delta_c.as_ref();
+        let split = match (dc, out.delta_c_identity, out.delta_c_start) {
+            (Some(d), Some(identity), Some(start)) => Some(
+                deltac::convergence::exact_delta_c_error(d.critical, identity, start),
+            ),
+            _ => None,
+        };
         vec![
             Cell::F(z_c),
             out.solver
@@ -431,6 +447,10 @@ impl Collapse {
             f(dc.map(|d| d.mean)),
             f(out.delta_c_identity),
             f(out.delta_c_start),
+            f(split.map(|e| e.error())),
+            f(split.map(|e| e.shells_error)),
+            f(split.map(|e| e.step_error)),
+            f(split.map(|e| e.extrapolated())),
             f(s.map(|s| s.start_binding)),
             f(h.map(|h| h.concentration)),
             f(h.map(|h| h.concentration_200c)),

@@ -131,8 +131,13 @@ def test_collapse_columns_are_typed_and_convert():
                         shells=deltac.Shells(count=100, safety=3e-3))
     assert isinstance(s.energy_ok, bool) and isinstance(s.steps, int) and s.steps > 0
     assert s.shell_start in ("bounce", "early")
-    # the identity's Δ_c beside the shells': their difference is the run's own error
+    # the identity's Δ_c beside the shells': their difference is the run's own error, split
+    # exactly into the mass bins' and the time step's (issue 19)
     assert abs(s.delta_c / s.delta_c_identity - 1) < 0.05
+    assert s.delta_c_extrapolated == pytest.approx(s.delta_c_identity, rel=1e-12)
+    assert s.delta_c_error_shells + s.delta_c_error_safety == pytest.approx(
+        s.delta_c - s.delta_c_identity, rel=1e-9)
+    assert s.delta_c_error == abs(s.delta_c_error_shells) + abs(s.delta_c_error_safety)
     pd, xr = require("pandas", "xarray")
     frame = c.to_pandas()
     assert isinstance(frame, pd.DataFrame) and len(frame) == 2
