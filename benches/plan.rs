@@ -1,6 +1,6 @@
 //! Criterion benchmark of planning a sweep (issue 14): 10⁶ points (100 z_c × 100 β × 100
 //! concentrations, power-law initial, NFW final) resolved, keyed and deduplicated by
-//! `deltac_cli::run::Plan::new`. The goal is ≤ 5 s and ≤ 1 GB (peak memory measured with
+//! `deltac_runs::run::Plan::new`. The goal is ≤ 5 s and ≤ 1 GB (peak memory measured with
 //! `/usr/bin/time -v` around the bench binary); the sweep before the streamed plan was
 //! quadratic (10⁵ points in 158 s).
 
@@ -8,8 +8,8 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
 use criterion::{Criterion, criterion_group, criterion_main};
-use deltac_cli::resolve::{Overrides, parse};
-use deltac_cli::run::Plan;
+use deltac_runs::resolve::{Overrides, parse};
+use deltac_runs::run::Plan;
 
 /// `n` values `start + step·i`.
 fn list(n: usize, start: f64, step: f64) -> String {

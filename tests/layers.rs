@@ -37,11 +37,13 @@ const ALLOWED: &[(&str, &[&str])] = &[
             "numerics", "cosmo", "profiles", "peaks", "collapse", "shellsim", "virial",
         ],
     ),
-    // The CLI reaches the analytic mapping and the shell code only through `deltac`.
+    // The run-file layer reaches the analytic mapping and the shell code only through
+    // `deltac`; the command is its arguments over the run-file layer.
     (
-        "crates/cli",
+        "crates/runs",
         &["deltac", "cosmo", "profiles", "peaks", "virial"],
     ),
+    ("crates/cli", &["deltac-runs"]),
 ];
 
 const WORKSPACE: &[&str] = &[
@@ -53,6 +55,7 @@ const WORKSPACE: &[&str] = &[
     "peaks",
     "shellsim",
     "deltac",
+    "deltac-runs",
     "deltac-cli",
 ];
 
@@ -65,7 +68,13 @@ fn every_crate_depends_only_on_the_crates_below_it() {
             }
         }
     }
-    // The Python package wraps the library; the CLI's run-file layer serves `deltac.run` only.
+    // The Python package wraps the library, and the run-file layer serves `deltac.run`; it
+    // never depends on the command (issue 20) nor on the physics the library drives.
     let python = dependencies("crates/python");
-    assert!(!python.contains(&"collapse".to_string()) && !python.contains(&"shellsim".to_string()));
+    for never in ["deltac-cli", "collapse", "shellsim"] {
+        assert!(
+            !python.contains(&never.to_string()),
+            "python depends on {never}"
+        );
+    }
 }

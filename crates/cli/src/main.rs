@@ -16,10 +16,10 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use deltac_cli::error::CliError;
-use deltac_cli::points::Shard;
-use deltac_cli::resolve::Overrides;
-use deltac_cli::{reproduce, run};
+use deltac_runs::error::CliError;
+use deltac_runs::points::Shard;
+use deltac_runs::resolve::Overrides;
+use deltac_runs::{reproduce, run};
 
 /// Command line.
 #[derive(Debug, Parser)]

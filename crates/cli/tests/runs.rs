@@ -5,7 +5,7 @@
 mod common;
 
 use common::{num, run_and_read};
-use deltac_cli::plot::{Dash, Panel};
+use deltac_runs::plot::{Dash, Panel};
 use std::collections::HashMap;
 use std::f64::consts::PI;
 
@@ -102,24 +102,25 @@ fn run_with_panels(name: &str) -> (Vec<HashMap<String, String>>, Vec<Panel>) {
     let out = common::scratch(&format!("{name}-panels"));
     common::run_file(name, &out);
     let rows = common::read_csv(&out.join("results.csv"));
-    let loaded = deltac_cli::resolve::load(&out.join("resolved.toml")).expect("resolved.toml");
+    let loaded = deltac_runs::resolve::load(&out.join("resolved.toml")).expect("resolved.toml");
     let (mut records, mut traces) = (Vec::new(), Vec::new());
     for t in loaded.run.points.as_deref().unwrap_or_default() {
         let key = t["key"].as_str().expect("point key");
-        let path = deltac_cli::points::point_path(&out, key).expect("a valid key");
+        let path = deltac_runs::points::point_path(&out, key).expect("a valid key");
         let text = std::fs::read_to_string(path).expect("point file reads");
-        let p: deltac_cli::points::StoredPoint = serde_json::from_str(&text).expect("point parses");
+        let p: deltac_runs::points::StoredPoint =
+            serde_json::from_str(&text).expect("point parses");
         records.push(p.record);
         traces.push(p.traces);
     }
-    let panels = deltac_cli::figures::panels(&loaded, &records, &traces)
+    let panels = deltac_runs::figures::panels(&loaded, &records, &traces)
         .expect("panels")
         .expect("a figure");
     (rows, panels)
 }
 
 /// The series of `panel` with legend label `label`.
-fn series<'a>(panel: &'a Panel, label: &str) -> &'a deltac_cli::plot::Series {
+fn series<'a>(panel: &'a Panel, label: &str) -> &'a deltac_runs::plot::Series {
     panel
         .series
         .iter()

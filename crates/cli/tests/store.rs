@@ -167,11 +167,11 @@ fn reproduce_resume_recomputes_an_edited_table() {
 
 #[test]
 fn keys_carry_the_physics_fingerprint_of_the_sources() {
-    use deltac_cli::fingerprint::{PHYSICS_SOURCES, physics};
+    use deltac_runs::fingerprint::{PHYSICS_SOURCES, physics};
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     // the fingerprint built in is that of the sources as they are now
-    let now = physics(&root, env!("DELTAC_RUSTC")).unwrap();
-    assert_eq!(now, deltac_cli::points::PHYSICS);
+    let now = physics(&root, deltac_runs::points::RUSTC).unwrap();
+    assert_eq!(now, deltac_runs::points::PHYSICS);
     // one changed byte of a physics source changes it; a file outside the list does not
     let copy = scratch("store-physics");
     for rel in PHYSICS_SOURCES {
@@ -198,8 +198,8 @@ fn keys_carry_the_physics_fingerprint_of_the_sources() {
     );
     // and the key of a point moves with it
     let inputs =
-        deltac_cli::output::Record::from(vec![("z_c", deltac_cli::output::Scalar::Num(0.0))]);
-    let k = |p: &str| deltac_cli::points::key_hash(p, &inputs, &[]);
+        deltac_runs::output::Record::from(vec![("z_c", deltac_runs::output::Scalar::Num(0.0))]);
+    let k = |p: &str| deltac_runs::points::key_hash(p, &inputs, &[]);
     assert_ne!(k(&a), k(&now));
 }
 
@@ -279,7 +279,7 @@ fn a_directory_belongs_to_one_run_file() {
     let out = dir.join("out");
     // a live writer holds the lock (this test process stands in for it)
     std::fs::create_dir_all(&out).unwrap();
-    let host = deltac_cli::atomic::host();
+    let host = deltac_runs::atomic::host();
     std::fs::write(
         out.join(".lock"),
         format!("{host} {}\n", std::process::id()),
@@ -522,7 +522,7 @@ fn stale_temporaries_are_cleaned_and_the_results_set_is_complete() {
     let dir = scratch("store-tmp");
     let file = write(&dir, "small.toml", SMALL);
     let out = dir.join("out");
-    let host = deltac_cli::atomic::host();
+    let host = deltac_runs::atomic::host();
     let stale = out.join(format!(
         "points/0123456789abcdef.json.tmp.{host}.4294967295.0"
     ));

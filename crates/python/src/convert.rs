@@ -3,7 +3,7 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyList, PyString, PyTuple};
 
-use deltac_cli::output::{Record, Scalar};
+use deltac_runs::output::{Record, Scalar};
 
 use pyo3::exceptions::{PyTypeError, PyValueError};
 

@@ -9,9 +9,9 @@ use pyo3::exceptions::{PyOSError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-use deltac_cli::error::CliError;
-use deltac_cli::resolve::{self, Loaded, Overrides};
-use deltac_cli::run::{self, RunOptions};
+use deltac_runs::error::CliError;
+use deltac_runs::resolve::{self, Loaded, Overrides};
+use deltac_runs::run::{self, RunOptions};
 
 use crate::errors::{Failure, type_name};
 use crate::worker;
@@ -102,7 +102,7 @@ pub(crate) fn run_dir(
     let (loaded, bare) = loaded(config, base_dir)?;
     let opts = RunOptions {
         out: Some(out),
-        shard: deltac_cli::points::Shard::WHOLE,
+        shard: deltac_runs::points::Shard::WHOLE,
         threads: None,
         overrides: Overrides::default(),
         no_plots: false,

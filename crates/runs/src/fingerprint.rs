@@ -21,9 +21,9 @@ pub const PHYSICS_SOURCES: &[&str] = &[
     "crates/shellsim",
     "crates/virial",
     "crates/deltac",
-    "crates/cli/src/evaluate.rs",
-    "crates/cli/src/output.rs",
-    "crates/cli/src/traces.rs",
+    "crates/runs/src/evaluate.rs",
+    "crates/runs/src/output.rs",
+    "crates/runs/src/traces.rs",
 ];
 
 /// Every file under `path` (itself if a file), sorted, skipping `target` directories.

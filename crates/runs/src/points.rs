@@ -27,6 +27,9 @@ use crate::traces::Traces;
 /// The physics fingerprint of this build (computed by `build.rs`).
 pub const PHYSICS: &str = env!("DELTAC_PHYSICS");
 
+/// The compiler line the fingerprint covers (`rustc -V` at build time).
+pub const RUSTC: &str = env!("DELTAC_RUSTC");
+
 /// Output columns that hold names; every other output column holds a number.
 const TEXT_OUTPUTS: &[&str] = &[
     "method",

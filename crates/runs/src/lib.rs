@@ -1,5 +1,6 @@
-//! The `deltac` command as a library: run files, sweeps, the point store, results and
-//! figures over the `deltac` library crate. The modules form one way: `schema` (the run
+//! deltac's run files as a library: run files, sweeps, the point store, results and figures
+//! over the `deltac` library crate. The `deltac` command (crate `deltac-cli`: its arguments)
+//! and `deltac.run` in Python are its two front ends. The modules form one way: `schema` (the run
 //! file as written) → `sweep` (its points) → `resolve` (validated library inputs) →
 //! `evaluate` (the library call; `convergence`: companion points and error columns) →
 //! `points`/`output` (the store and the results files) → `legend` (labels and line styles) →
