@@ -621,3 +621,50 @@ fn an_empty_lock_left_by_a_full_disk_is_taken_over() {
     assert!(!lock.exists());
     assert_eq!(common::read_bytes(&out.join("results.csv")), csv);
 }
+
+#[test]
+fn shards_of_one_run_write_one_directory_at_the_same_time() {
+    // The README's cluster recipe: every shard of a run with the same --out, all at once.
+    let dir = scratch("store-concurrent");
+    let file = write(&dir, "small.toml", SMALL);
+    let (whole, shared) = (dir.join("whole"), dir.join("shared"));
+    ok(&["run", s(&file), "--out", s(&whole), "--quiet"]);
+    for round in 0..3 {
+        let _ = std::fs::remove_dir_all(&shared);
+        let children: Vec<_> = (0..4)
+            .map(|k| {
+                std::process::Command::new(env!("CARGO_BIN_EXE_deltac"))
+                    .args([
+                        "run",
+                        s(&file),
+                        "--out",
+                        s(&shared),
+                        "--quiet",
+                        "--threads",
+                        "1",
+                    ])
+                    .arg("--shard")
+                    .arg(format!("{k}/4"))
+                    .stdin(std::process::Stdio::null())
+                    .stderr(std::process::Stdio::piped())
+                    .spawn()
+                    .unwrap()
+            })
+            .collect();
+        for c in children {
+            let o = c.wait_with_output().unwrap();
+            assert!(
+                o.status.success(),
+                "round {round}: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+        }
+        ok(&["collect", s(&shared)]);
+        assert_eq!(
+            common::read_bytes(&shared.join("results.csv")),
+            common::read_bytes(&whole.join("results.csv")),
+            "round {round}"
+        );
+        assert!(!shared.join(".lock").exists());
+    }
+}

@@ -20,7 +20,7 @@ use deltac::convergence::CostProfile;
 use crate::atomic::{clean_temporaries, create_new, write_atomic};
 use crate::error::CliError;
 use crate::evaluate::{self, Context};
-use crate::lock::Lock;
+use crate::lock::{Lock, Purpose};
 use crate::output::{self, Record, Scalar};
 use crate::points::{self, Found, Shard, StoredPoint};
 use crate::resolve::{self, Loaded, Overrides, Point, Tables};
@@ -472,7 +472,17 @@ pub fn run_loaded_with(
     let dir = out_dir(loaded, &opts.out);
     let whole = opts.shard == Shard::WHOLE;
     check_out_dir(&dir)?;
-    let lock = Lock::acquire(&dir)?;
+    // A shard plans before it takes the lock, which then covers only its setup (resolved.toml
+    // and its shard record): shards of one run on one --out wait for each other's setup.
+    let shard_plan = match whole {
+        true => None,
+        false => Some(Plan::new(loaded, opts.overrides)?),
+    };
+    let purpose = match whole {
+        true => Purpose::Run,
+        false => Purpose::ShardSetup,
+    };
+    let lock = Lock::acquire_for(&dir, purpose)?;
     let before = existing(&dir)?;
     let me = identity(file);
     check_owner(&dir, before.as_ref(), &me)?;
@@ -482,7 +492,10 @@ pub fn run_loaded_with(
         // a run that fails must leave no results: remove them before validating
         remove_results(&dir, before.as_ref(), &stem(file))?;
     }
-    let plan = Plan::new(loaded, opts.overrides)?;
+    let plan = match shard_plan {
+        Some(plan) => plan,
+        None => Plan::new(loaded, opts.overrides)?,
+    };
     let text = resolved_text(loaded, &dir, &plan, opts.overrides)?;
     let resolved_path = dir.join("resolved.toml");
     let run_id = plan.run_id(&me);
