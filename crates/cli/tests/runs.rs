@@ -104,9 +104,15 @@ fn run_with_panels(name: &str) -> (Vec<HashMap<String, String>>, Vec<Panel>) {
     let rows = common::read_csv(&out.join("results.csv"));
     let loaded = deltac_runs::resolve::load(&out.join("resolved.toml")).expect("resolved.toml");
     let (mut records, mut traces) = (Vec::new(), Vec::new());
-    for t in loaded.run.points.as_deref().unwrap_or_default() {
-        let key = t["key"].as_str().expect("point key");
-        let path = deltac_runs::points::point_path(&out, key).expect("a valid key");
+    // the overrides the run was made with, as resolved.toml records them
+    let provenance = loaded.run.deltac.clone().expect("provenance");
+    let overrides = deltac_runs::resolve::Overrides {
+        shells_count: provenance.shells_count,
+        shells_safety: provenance.shells_safety,
+    };
+    let plan = deltac_runs::run::plan(&loaded, overrides).expect("plan");
+    for p in &plan {
+        let path = deltac_runs::points::point_path(&out, &p.key).expect("a valid key");
         let text = std::fs::read_to_string(path).expect("point file reads");
         let p: deltac_runs::points::StoredPoint =
             serde_json::from_str(&text).expect("point parses");

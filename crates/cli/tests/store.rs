@@ -361,24 +361,25 @@ fn forged_and_foreign_point_files_are_recomputed() {
 }
 
 #[test]
-fn collect_reads_nothing_outside_points() {
+fn collect_refuses_points_that_are_not_the_run_s() {
+    // resolved.toml holds the sweep and the run id (the keys' digest), not the keys: collect
+    // plans the points again and must find the run id (a key is computed, never read, so no
+    // file outside points/ can be named).
     let dir = scratch("store-evil");
     let file = write(&dir, "small.toml", SMALL);
     let out = dir.join("out");
     ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
-    let first = key_of(&point_files(&out)[0]);
     let resolved = std::fs::read_to_string(out.join("resolved.toml")).unwrap();
-    std::fs::write(
-        out.join("resolved.toml"),
-        resolved.replacen(&format!("key = \"{first}\""), "key = \"../../evil\"", 1),
-    )
-    .unwrap();
+    assert!(!resolved.contains("[[points]]") && resolved.contains("points = 12"));
+    let start = resolved.find("run_id = \"").unwrap() + "run_id = \"".len();
+    let mut edited = resolved.clone();
+    edited.replace_range(start..start + 16, "0123456789abcdef");
+    std::fs::write(out.join("resolved.toml"), edited).unwrap();
     let msg = fails(&["collect", s(&out)]);
-    assert!(msg.contains("\"../../evil\" is not 16 hex digits"), "{msg}");
-}
-
-fn key_of(p: &Path) -> String {
-    p.file_stem().unwrap().to_str().unwrap().to_string()
+    assert!(
+        msg.contains("its points are not what their inputs give now"),
+        "{msg}"
+    );
 }
 
 #[test]
@@ -402,10 +403,14 @@ fn collect_names_every_missing_point_and_refuses_an_empty_list() {
         "{msg}"
     );
     let resolved = std::fs::read_to_string(out.join("resolved.toml")).unwrap();
-    let cut = resolved.find("[[points]]").unwrap();
-    std::fs::write(out.join("resolved.toml"), &resolved[..cut]).unwrap();
+    let cut: String = resolved
+        .lines()
+        .filter(|l| !l.starts_with("points = "))
+        .map(|l| format!("{l}\n"))
+        .collect();
+    std::fs::write(out.join("resolved.toml"), cut).unwrap();
     let msg = fails(&["collect", s(&out)]);
-    assert!(msg.contains("lists no points"), "{msg}");
+    assert!(msg.contains("records no point count"), "{msg}");
 }
 
 #[test]

@@ -21,7 +21,7 @@ use crate::atomic::{clean_temporaries, create_new, write_atomic};
 use crate::error::CliError;
 use crate::evaluate::{self, Context};
 use crate::lock::{Lock, Purpose};
-use crate::output::{self, Record, Scalar};
+use crate::output::{self, Record};
 use crate::points::{self, Found, Shard, StoredPoint};
 use crate::resolve::{self, Loaded, Overrides, Point, Tables};
 use crate::schema::{FigureKind, Provenance, RunFile};
@@ -265,24 +265,11 @@ fn resolved_text(
         shells_safety: ov.shells_safety,
         run_id: Some(plan.run_id(&file)),
         file: Some(file),
+        points: Some(plan.len() as u64),
     });
     run.points = None;
     let mut text = String::from(RESOLVED_HEADER);
     text += &toml::to_string(&run).map_err(|e| CliError::output(&path, e))?;
-    // the points, one table each, written as they are resolved (never all held at once)
-    for j in 0..plan.len() {
-        let p = plan.planned(j)?;
-        let _ = write!(text, "\n[[points]]\nkey = \"{}\"\n", p.key);
-        for (k, v) in p.inputs.iter() {
-            let value = match v {
-                Scalar::Null => continue,
-                Scalar::Num(x) => toml::Value::Float(*x),
-                Scalar::Int(n) => toml::Value::Integer(i64::try_from(*n).unwrap_or(i64::MAX)),
-                Scalar::Text(s) => toml::Value::String(s.clone()),
-            };
-            let _ = writeln!(text, "{k} = {value}");
-        }
-    }
     Ok(text)
 }
 
@@ -1005,14 +992,15 @@ pub fn collect(dir: &Path, plots: bool) -> Result<Vec<PathBuf>, CliError> {
         .as_ref()
         .map_or_else(|| "figure".to_string(), |p| p.source.clone());
     remove_results(dir, Some(&loaded), &stem)?;
-    let listed = loaded.run.points.clone().unwrap_or_default();
-    if listed.is_empty() {
+    let provenance = loaded.run.deltac.clone().unwrap_or_default();
+    let (Some(count), Some(file)) = (provenance.points, provenance.file.as_deref()) else {
         return Err(CliError::output(
             &path,
-            "lists no points (not written by `deltac run`, or cut short); run the run file again",
+            "records no point count (not written by this `deltac run`, or cut short); run the \
+             run file again",
         ));
-    }
-    let run_id = loaded.run.deltac.as_ref().and_then(|p| p.run_id.clone());
+    };
+    let run_id = provenance.run_id.clone();
     if let Ok(entries) = std::fs::read_dir(dir.join("shards")) {
         let mut foreign: Vec<String> = entries
             .filter_map(Result::ok)
@@ -1035,31 +1023,20 @@ pub fn collect(dir: &Path, plots: bool) -> Result<Vec<PathBuf>, CliError> {
         }
     }
     let plan = Plan::new(&loaded, overrides_of(&loaded))?;
-    for (j, t) in listed.iter().enumerate() {
-        let key = t.get("key").and_then(|k| k.as_str()).unwrap_or_default();
-        if !points::is_key(key) {
-            return Err(CliError::output(
-                &path,
-                format!("point {j}: key {key:?} is not 16 hex digits"),
-            ));
-        }
-        if j >= plan.len() || plan.key(j) != key {
-            return Err(CliError::output(
-                &path,
-                format!(
-                    "point {j} ({key}) is not what its inputs give now: a data file or the physics of                      deltac changed since the run (or resolved.toml was edited); rerun the run file"
-                ),
-            ));
-        }
-    }
-    if plan.len() != listed.len() {
+    if plan.len() as u64 != count {
         return Err(CliError::output(
             &path,
             format!(
-                "lists {} points but its sweep has {}; rerun the run file",
-                listed.len(),
+                "records {count} points but its sweep has {}; rerun the run file",
                 plan.len()
             ),
+        ));
+    }
+    if Some(plan.run_id(file)) != run_id {
+        return Err(CliError::output(
+            &path,
+            "its points are not what their inputs give now: a data file or the physics of \
+             deltac changed since the run (or resolved.toml was edited); rerun the run file",
         ));
     }
     assemble(dir, &loaded, &plan, plots)
@@ -1192,8 +1169,14 @@ mod tests {
         let keys = |p: &[Planned]| p.iter().map(|q| q.key.clone()).collect::<Vec<_>>();
         assert_eq!(keys(&replanned), keys(&original));
         assert_eq!(original.len(), 60); // 5 zipped (M, M_f) × 12 z_c (fig_results_realistic)
-        let listed = again.run.points.as_ref().map_or(0, Vec::len);
-        assert_eq!(listed, 60);
+        let recorded = again.run.deltac.as_ref().and_then(|p| p.points);
+        assert_eq!(recorded, Some(60));
+        // the sweep, not a table per point: the file does not grow with the points
+        assert!(
+            !std::fs::read_to_string(&path)
+                .unwrap()
+                .contains("[[points]]")
+        );
     }
 
     #[test]

@@ -171,8 +171,10 @@ pub struct RunFile {
     /// `[sweep]`: lists to pair up instead of multiplying.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSection>,
-    /// Written by deltac into `resolved.toml`: each point's key and inputs; ignored on input.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    /// A table per point, which `resolved.toml` held before deltac 0.1 recorded the point
+    /// count and run id instead (`deltac.points`, `deltac.run_id`); read and ignored, never
+    /// written.
+    #[serde(default, skip_serializing)]
     pub points: Option<Vec<toml::Table>>,
 }
 
@@ -198,9 +200,14 @@ pub struct Provenance {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
     /// FNV-1a/64 of the run file's path and every point key, in order: shards of one run
-    /// agree on it.
+    /// agree on it, and `collect` plans the points again and must find it (else a data file
+    /// or the physics changed since the run).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub run_id: Option<String>,
+    /// The number of distinct points (a point's inputs follow from its index in the sweep:
+    /// `resolved.toml` holds the resolved sweep, not a table per point).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<u64>,
     /// The directory relative file names (`initial.file`, …) are taken from.
     pub base_dir: String,
     /// `--shells-count` of the run, if given.
