@@ -7,7 +7,7 @@ mod common;
 
 use common::{deltac, num, read_csv, scratch};
 use std::io::{BufRead, BufReader};
-use std::process::{Command, Stdio};
+use std::process::Stdio;
 
 /// fig_results_realistic at the paper's resolution (10⁴ shells, safety 10⁻⁴, block steps):
 /// its 60 points and 120 convergence companions are 180 shell runs, and the run prints their
@@ -29,7 +29,7 @@ fn the_paper_resolution_figure_prints_its_estimate_and_passes_the_default_cap() 
     assert!(text.contains("count = 10000") && text.contains("safety = 1e-4"));
     let file = dir.join("paper.toml");
     std::fs::write(&file, text).unwrap();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_deltac"))
+    let mut child = common::command()
         .args(["run", file.to_str().unwrap(), "--out"])
         .arg(dir.join("out"))
         .args(["--no-plots", "--threads", "1"])

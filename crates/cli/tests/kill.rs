@@ -32,7 +32,7 @@ const POLL: Duration = Duration::from_millis(1);
 const SEED: u64 = 0x9e37_79b9_7f4a_7c15;
 
 fn command(file: &Path, out: &Path) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_deltac"));
+    let mut c = common::command();
     c.args([
         "run",
         file.to_str().unwrap(),

@@ -638,7 +638,7 @@ fn shards_of_one_run_write_one_directory_at_the_same_time() {
         let _ = std::fs::remove_dir_all(&shared);
         let children: Vec<_> = (0..4)
             .map(|k| {
-                std::process::Command::new(env!("CARGO_BIN_EXE_deltac"))
+                common::command()
                     .args([
                         "run",
                         s(&file),

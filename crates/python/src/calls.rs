@@ -318,7 +318,11 @@ impl CollapseCall {
                 .map_err(at(&self.shape, i))
         })?;
         let runs = costs.iter().flatten().count();
-        Ok((runs, costs.iter().flatten().map(|c| c.seconds).sum()))
+        let calibration = deltac::convergence::Calibration::this_machine();
+        Ok((
+            runs,
+            costs.iter().flatten().map(|c| calibration.seconds(c)).sum(),
+        ))
     }
 
     /// Every element's z_c and outcome through `keep`, once the shell runs' estimated cost

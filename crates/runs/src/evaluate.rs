@@ -170,6 +170,7 @@ fn refined(
     let cosmology = cosmo::Cosmology::new(p.cosmology).ok();
     let context = cosmology.and_then(|c| eval.context(&c, p.z_c, p.seed).ok());
     let spent = std::cell::Cell::new(0.0);
+    let calibration = deltac::convergence::Calibration::this_machine();
     let affordable = |configs: &[&ShellConfig]| {
         let Some(context) = &context else {
             return false;
@@ -184,7 +185,7 @@ fn refined(
                 eval.shell_cost(context, &r)
                     .ok()
                     .flatten()
-                    .map_or(0.0, |e| e.seconds)
+                    .map_or(0.0, |e| calibration.seconds(&e))
             })
             .sum();
         let fits = spent.get() + round <= ctx.max_cost;

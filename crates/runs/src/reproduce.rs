@@ -202,9 +202,10 @@ pub fn reproduce(
              {runs_to_do} shell run(s) (points and their convergence companions), estimated \
              {} of CPU time, about {} on {threads} thread(s) (--only to choose run files; \
              --resume continues an interrupted run; --shard K/N, then --collect, spreads it \
-             over machines)",
+             over machines; {})",
             schedule::duration(cost),
-            schedule::duration(cost / threads as f64)
+            schedule::duration(cost / threads as f64),
+            schedule::calibration_note()
         );
         schedule::check_cost(runs, runs_to_do, cost, opts.max_cost, threads, true)?;
     }

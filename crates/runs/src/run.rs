@@ -622,7 +622,7 @@ pub fn run_loaded_with(
 
 /// What a run of `loaded` with `opts` would cost before it starts: the number of shell runs
 /// to do (points and companions, of `opts.shard`; with `reuse`, skipping the valid points
-/// stored in its output directory) and their expected CPU seconds ([`schedule::shell_cost`]).
+/// stored in its output directory) and their expected CPU seconds ([`schedule::shell_seconds`]).
 /// `deltac reproduce` sums it over its run files to check the cap once, before any runs;
 /// `eval` remembers the profiles made on the way for the runs ([`run_loaded_with`]).
 ///
@@ -754,7 +754,7 @@ fn jobs(
             };
             match (known, &point.shells) {
                 (Some((profile, crosses)), Some(config)) => {
-                    schedule::shell_cost(config, &profile, crosses).seconds
+                    schedule::shell_seconds(config, &profile, crosses)
                 }
                 _ => 0.0,
             }

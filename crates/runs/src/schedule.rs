@@ -13,7 +13,7 @@ use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 use deltac::ShellConfig;
-use deltac::convergence::{CostEstimate, CostProfile, StartKind};
+use deltac::convergence::{Calibration, CostProfile, StartKind};
 
 use crate::error::CliError;
 
@@ -23,15 +23,23 @@ pub const DEFAULT_MAX_COST: f64 = 3600.0;
 /// Estimated CPU seconds above which a run prints its estimate before it starts.
 pub const ANNOUNCE_COST: f64 = 60.0;
 
-/// The expected cost of a shell run with `config` of `profile` (`crosses`: shells cross
-/// before turn-around, so the run starts at the paper's t₀; else at the early start).
-pub fn shell_cost(config: &ShellConfig, profile: &CostProfile, crosses: bool) -> CostEstimate {
+/// The expected CPU seconds of a shell run with `config` of `profile` (`crosses`: shells
+/// cross before turn-around, so the run starts at the paper's t₀; else at the early start):
+/// the shell code's work estimate priced by this machine's [`Calibration`].
+pub fn shell_seconds(config: &ShellConfig, profile: &CostProfile, crosses: bool) -> f64 {
     let start = if crosses {
         StartKind::Bounce
     } else {
         StartKind::Early
     };
-    deltac::convergence::expected_cost(config, profile, start)
+    Calibration::this_machine().seconds(&deltac::convergence::expected_cost(config, profile, start))
+}
+
+/// How the estimate was priced, for messages: this machine's factor over the development
+/// machine's time (measured by a probe run, or `DELTAC_CALIBRATION`).
+pub fn calibration_note() -> String {
+    let factor = Calibration::this_machine().factor;
+    format!("calibrated: this machine takes {factor:.2}× the development machine's time")
 }
 
 /// A duration in words: seconds, minutes or hours.
@@ -65,8 +73,9 @@ pub fn check_cost(
             file: file.to_path_buf(),
             key: "estimated cost".to_string(),
             value: format!(
-                "{} of CPU time ({runs} shell run(s), {total:.0} s)",
-                duration(total)
+                "{} of CPU time ({runs} shell run(s), {total:.0} s; {})",
+                duration(total),
+                calibration_note()
             ),
             allowed: format!(
                 "above the cap of {cap} s (--max-cost, default {DEFAULT_MAX_COST} s); raise it with --max-cost {:.0} (CPU seconds), or lower shells.count / raise shells.safety",
@@ -76,10 +85,11 @@ pub fn check_cost(
     }
     if total > ANNOUNCE_COST && !quiet {
         eprintln!(
-            "deltac: {}: {runs} shell run(s), estimated {} of CPU time (about {} on {threads} thread(s))",
+            "deltac: {}: {runs} shell run(s), estimated {} of CPU time (about {} on {threads} thread(s); {})",
             file.display(),
             duration(total),
-            duration(total / threads.max(1) as f64)
+            duration(total / threads.max(1) as f64),
+            calibration_note()
         );
     }
     Ok(())

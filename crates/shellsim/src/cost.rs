@@ -15,8 +15,8 @@
 //!   set the step after the core has formed (s = [`SPHERE_EXPONENT`] = 1, measured);
 //! - crossings ≈ κ N² with κ = 0.133 (ratio − 1.479)^{1.31} for power laws above the
 //!   z_c = 0 no-crossing limit 1.479 (within 15 % for ratios 3–20; independent of c);
-//! - seconds ≈ 1.1 ns per shell-step + 40 ns per crossing on the 2-core development machine
-//!   (the paper's run: 3.35·10⁹ shell-steps and 2.3·10⁷ crossings in 4.6 s).
+//! - work: shell-steps and crossings (the paper's run: 3.35·10⁹ shell-steps and 2.3·10⁷
+//!   crossings; 4.6 s on the development machine, see `deltac::convergence::Calibration`).
 //!
 //! # Block steps ([`StepScheme::Block`]) from the paper's t₀
 //!
@@ -39,13 +39,9 @@
 //!   for block steps: s = 1.05 at ratio 3, 1.21 at ratio 10, r̃_in 0.01 → 0.003);
 //! - crossings = κ N² with κ = 1.08 f² (1 − f)^{−0.62}, within 0.94–1.09× on the peaks,
 //!   0.78–1.33× on the power laws (independent of c);
-//! - seconds = 0.36 µs per event + 0.15 ns per shell and event + 42 ns per crossing: an
-//!   event steps only the fast shells (power laws: 8.4–9.4 % of N), so its cost grows more
-//!   slowly than N. First fitted to the runs' own counts (0.54–1.60× of the measured seconds
-//!   on single peak runs, whose timings scatter with the runs beside them, 0.60–1.07× on the
-//!   power laws), then scaled by 0.79 for the faster block steps of issue 13 (two lazy tiers,
-//!   no library copies in the kick pass): on the same 180 runs, measured seconds over the
-//!   unscaled counts' seconds went from 0.876 to 0.695.
+//! - work: events, shell-events and crossings; an event steps only the fast shells (power
+//!   laws: 8.4–9.4 % of N), so its cost grows more slowly than N. What they cost in seconds
+//!   is a machine's calibration (`deltac::convergence::Calibration`), not physics.
 //!
 //! A sweep's total is within 15 %. At the paper's resolution, with the step companion at
 //! (⌊N/2⌋, 2c) and the scaled coefficients, on the idle machine: fig_results_realistic
@@ -107,9 +103,11 @@ impl CostProfile {
     }
 }
 
-/// The expected cost of one run ([`expected_cost`]).
+/// The expected work of one run ([`expected_cost`]): counts, not seconds.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CostEstimate {
+    /// The step scheme the counts are of.
+    pub scheme: StepScheme,
     /// Steps: global steps, or block-step events.
     pub steps: f64,
     /// Shell-steps, N per step (with block steps N per event, an upper bound of the shells
@@ -117,8 +115,6 @@ pub struct CostEstimate {
     pub shell_steps: f64,
     /// Pairwise shell crossings.
     pub crossings: f64,
-    /// CPU seconds of one core of the 2-core development machine, from the counts.
-    pub seconds: f64,
 }
 
 /// The expected cost of a run with `config` (its [`ShellConfig::steps`] scheme) of a
@@ -140,10 +136,10 @@ pub fn expected_cost(
         let steps = per_safety * sphere / config.safety_dyn;
         let crossings = 1.08 * f * f / (1.0 - f).powf(0.62) * n * n;
         return CostEstimate {
+            scheme: StepScheme::Block,
             steps,
             shell_steps: steps * n,
             crossings,
-            seconds: 3.6e-7 * steps + 1.5e-10 * n * steps + 4.2e-8 * crossings,
         };
     }
     let excess = (ratio - 1.0).max(0.0);
@@ -155,10 +151,10 @@ pub fn expected_cost(
     let shell_steps = steps * n;
     let crossings = 0.133 * (ratio - 1.479).max(0.0).powf(1.31) * n * n;
     CostEstimate {
+        scheme: StepScheme::Global,
         steps,
         shell_steps,
         crossings,
-        seconds: 1.1e-9 * shell_steps + 4e-8 * crossings,
     }
 }
 
@@ -188,11 +184,6 @@ mod tests {
         assert!((0.86..1.15).contains(&events), "{cost:?}");
         let crossings = cost.crossings / 32_028_498.0;
         assert!((0.94..1.09).contains(&crossings), "{cost:?}");
-        // a single peak run within the stated 0.52–1.63× of its CPU time
-        assert!(
-            (0.52 * 11.2..1.63 * 12.0).contains(&cost.seconds),
-            "{cost:?}"
-        );
         // the global fit for the same run: c·steps 10.7 (ratio − 1)^1.5 = 1462 per 10⁻⁴
         let global = expected_cost(
             &ShellConfig::with_resolution(10_000, 1e-4),

@@ -52,8 +52,8 @@ fn expected_cost_matches_measured_runs_and_ranks_them() {
         }
         assert_eq!(cost.shell_steps, cost.steps * 1000.0);
         // Ranked like the runs: the list is in the order of their measured cost.
-        assert!(cost.seconds > previous, "ratio {ratio}: {cost:?}");
-        previous = cost.seconds;
+        assert!(cost.steps > previous, "ratio {ratio}: {cost:?}");
+        previous = cost.steps;
     }
 }
 
@@ -86,7 +86,7 @@ fn block_step_fit_matches_measured_power_law_runs() {
         );
         let crossings = cost.crossings / run.crossings as f64;
         assert!((0.78..1.33).contains(&crossings), "ratio {ratio}: {cost:?}");
-        assert!(cost.seconds > previous, "ratio {ratio}: {cost:?}");
-        previous = cost.seconds;
+        assert!(cost.steps > previous, "ratio {ratio}: {cost:?}");
+        previous = cost.steps;
     }
 }

@@ -27,10 +27,16 @@ pub fn scratch(name: &str) -> PathBuf {
 
 /// Run `deltac` with `args`.
 pub fn deltac(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_deltac"))
-        .args(args)
-        .output()
-        .expect("deltac runs")
+    command().args(args).output().expect("deltac runs")
+}
+
+/// The `deltac` binary, its cost calibration pinned to the development machine's
+/// (`DELTAC_CALIBRATION=1`): what a cost cap refuses is then a count, the same on every
+/// machine.
+pub fn command() -> Command {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_deltac"));
+    c.env("DELTAC_CALIBRATION", "1");
+    c
 }
 
 /// Run `deltac run runs/NAME.toml` into `out` with the test shell settings; panics on failure.
