@@ -18,11 +18,10 @@ fn within(estimate: f64, measured: f64) -> bool {
 }
 
 #[test]
-fn expected_cost_matches_measured_runs_and_ranks_them() {
+fn expected_cost_matches_measured_runs() {
     let cosmo = Cosmology::with_densities(0.27, 0.73).expect("ΛCDM (0.27, 0.73)");
     let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
     let limit = collapse::max_central_ratio(&cosmo, seed).expect("no-crossing limit");
-    let mut previous = 0.0;
     for (ratio, start, kind) in [
         // Measured: 0.07 s, 0.34 s and 0.84 s on the development machine.
         (3.0, StartRule::Paper, StartKind::Bounce),
@@ -51,10 +50,8 @@ fn expected_cost_matches_measured_runs_and_ranks_them() {
             assert_eq!(cost.crossings, 0.0);
         }
         assert_eq!(cost.shell_steps, cost.steps * 1000.0);
-        // Ranked like the runs: the list is in the order of their measured cost.
-        assert!(cost.steps > previous, "ratio {ratio}: {cost:?}");
-        previous = cost.steps;
     }
+    // (Their seconds rank like the runs: `deltac::convergence`'s calibration test.)
 }
 
 /// The block-step fit holds to 0.81–1.15× (events) and 0.78–1.33× (crossings) on the power
