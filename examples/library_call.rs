@@ -3,12 +3,15 @@
 //! top-hat's 18π² in Einstein–de Sitter, then a power law at the no-crossing limit into NFW
 //! halos of three concentrations in the paper's ΛCDM. Run with
 //!
-//!     cargo run --release --example library_call
+//!     cargo run --release -p deltac-suite --example library_call
 
 use deltac::{CentralRatio, Cosmology, Evaluator, FinalSpec, InitialSpec, Method, SeedChoice};
 
-/// The example's numbers: the E-dS top-hat Δ_c, then (c, Δ_c, R_vir/R_ta) of each halo.
-pub fn run() -> Result<(f64, Vec<(f64, f64, f64)>), deltac::Error> {
+/// One NFW halo of the example: its concentration c, Δ_c over ρ_c and R_vir/R_ta.
+pub type Halo = (f64, f64, f64);
+
+/// The example's numbers: the E-dS top-hat Δ_c, then each halo.
+pub fn run() -> Result<(f64, Vec<Halo>), deltac::Error> {
     let eval = Evaluator::new();
     let eds = eval.context(&Cosmology::eds(), 0.0, SeedChoice::Exact)?;
     let top_hat = eval.virialize(&eds, &InitialSpec::TopHat, &FinalSpec::TopHat, Method::Auto)?;
