@@ -25,7 +25,7 @@ pub fn run() -> Result<(f64, Vec<Halo>), deltac::Error> {
         central_ratio: CentralRatio::Max,
     };
     let mut halos = Vec::new();
-    for concentration in [4.0, 8.0, 16.0] {
+    for concentration in [4.0, 6.0, 8.0] {
         let halo = FinalSpec::Nfw { concentration };
         let v = eval.virialize(&context, &peak, &halo, Method::Auto)?;
         println!(
