@@ -1,4 +1,4 @@
-//! The crates' layering (README "Crates"): each crate's `[dependencies]` name only the crates
+//! The crates' layering (docs/library.md, "Crates"): each crate's `[dependencies]` name only the crates
 //! below it, and the front ends reach the physics through the library. Read from the
 //! manifests themselves, so a dependency added against the layering fails here.
 

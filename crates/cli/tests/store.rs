@@ -629,7 +629,7 @@ fn an_empty_lock_left_by_a_full_disk_is_taken_over() {
 
 #[test]
 fn shards_of_one_run_write_one_directory_at_the_same_time() {
-    // The README's cluster recipe: every shard of a run with the same --out, all at once.
+    // The cluster recipe (docs/cli.md): every shard of a run with the same --out, all at once.
     let dir = scratch("store-concurrent");
     let file = write(&dir, "small.toml", SMALL);
     let (whole, shared) = (dir.join("whole"), dir.join("shared"));

@@ -9,7 +9,7 @@
 //! (diemer19, M_f/M = 10⁻⁵, Eisenstein & Hu, exact growth) that virialize inside their
 //! turn-around radius, in 16 flat ΛCDM cosmologies with Ω_m ∈ [0.2, 0.4], σ8 ∈ [0.7, 0.9],
 //! n_s ∈ [0.92, 1.0], h ∈ [0.6, 0.8], M = 10⁹–10¹⁵ M_⊙/h, z = 0–6; 6 more cosmologies are
-//! held out. The accuracy reached is in the README ("A fitting formula").
+//! held out. The accuracy reached is in docs/library.md ("A fitting formula").
 
 use cosmo::Cosmology;
 use peaks::PowerSpectrum;

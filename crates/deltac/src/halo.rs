@@ -43,7 +43,7 @@ pub const MIN_CONCENTRATION: f64 = 0.5;
 /// The default smoothing mass ratio M_f/M of a realistic halo's peak: Δ_c converges as
 /// M_f/M → 0, and at 10⁻⁵ it is within 0.4 % (NFW c = 4, WMAP7) and 0.3 % (self-consistent
 /// diemer19 halos inside R_ta, Planck 2018) of its value at 10⁻⁷ for M = 10⁹–10¹⁵ M_⊙/h and
-/// z = 0–6, against up to 1.6 % at 10⁻⁴ and 10 % at 10⁻³ (README, "Realistic halos"). It is
+/// z = 0–6, against up to 1.6 % at 10⁻⁴ and 10 % at 10⁻³ (docs/library.md, "Realistic halos"). It is
 /// the middle of the paper's range (10⁻⁴–10⁻⁶), and smaller ratios make the ν solve slower.
 pub const DEFAULT_SMOOTHING_RATIO: f64 = 1e-5;
 

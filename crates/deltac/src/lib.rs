@@ -31,6 +31,11 @@
 //! to an [`Outcome`] with whatever the stage reached; [`InitialSpec::Custom`] and
 //! [`FinalSpec::Custom`] take any profile written in Rust.
 
+/// The README's Rust quick start, compiled and run as a doctest so it cannot rot.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeDoctests;
+
 mod config;
 mod context;
 pub mod convergence;

@@ -133,5 +133,5 @@ def test_dask_example_maps_shell_runs_over_a_local_cluster(repo):
         assert result == example["one_run"](beta, ratio)
         assert result.method == "shells" and result.steps > 0
         # 400 shells: the shells' Δ_c is the identity's to the run's resolution (0.3–0.7/N
-        # from the mass bins, README "Δ_c from the conserved energy"), well inside 5 %.
+        # from the mass bins, the shell code against the energy identity, docs/library.md), well inside 5 %.
         assert abs(result.delta_c / result.delta_c_identity - 1) < 0.05

@@ -1,6 +1,6 @@
-"""The README's Python examples are promises: each ```python block of README.md and
-crates/python/README.md runs as a doctest (its printed outputs must match) and type-checks
-with mypy --strict against the package's stubs."""
+"""The README's Python examples are promises: each ```python block of README.md,
+docs/python.md and crates/python/README.md runs as a doctest (its printed outputs must match)
+and type-checks with mypy --strict against the package's stubs."""
 
 import doctest
 import re
@@ -11,7 +11,8 @@ import pytest
 
 from conftest import ROOT, require
 
-READMES = [ROOT / "README.md", ROOT / "crates" / "python" / "README.md"]
+READMES = [ROOT / "README.md", ROOT / "docs" / "python.md",
+           ROOT / "crates" / "python" / "README.md"]
 
 
 def blocks():
@@ -27,7 +28,7 @@ BLOCKS = blocks()
 
 
 def test_the_readmes_have_python_examples():
-    assert len(BLOCKS) >= 2 and all(">>>" in text for _, _, text in BLOCKS)
+    assert len(BLOCKS) >= 3 and all(">>>" in text for _, _, text in BLOCKS)
 
 
 @pytest.mark.parametrize("path,index,text", BLOCKS, ids=[f"{p}#{i}" for p, i, _ in BLOCKS])

@@ -18,7 +18,7 @@ use deltac::{CentralRatio, FinalSpec, InitialSpec, ShellConfig, Smoothing, Spect
 use crate::resolve::{Loaded, Point};
 use crate::schema::{ConvergenceMode, FigureKind, Method, Preset, SeedChoice, Stage, StepScheme};
 
-/// Input columns, in order (see the README's output contract).
+/// Input columns, in order (see the output contract, docs/cli.md).
 pub const INPUT_COLUMNS: &[&str] = &[
     "preset",
     "omega_m",
@@ -62,7 +62,7 @@ pub const INPUT_COLUMNS: &[&str] = &[
     "min_safety",
 ];
 
-/// Output columns, in order (see the README's output contract).
+/// Output columns, in order (see the output contract, docs/cli.md).
 pub const OUTPUT_COLUMNS: &[&str] = &[
     "method",
     "seed",
@@ -484,7 +484,7 @@ pub fn check_output(loaded: &Loaded) -> Result<(), CliError> {
             Err(invalid(
                 key,
                 format!("\"{name}\""),
-                format!("not {what} of results.csv (see the README's output contract)"),
+                format!("not {what} of results.csv (see the output contract, docs/cli.md)"),
             ))
         }
     };

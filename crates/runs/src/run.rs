@@ -1,6 +1,6 @@
 //! `deltac run` and `deltac collect`: plan, evaluate missing points, assemble results.
 //!
-//! The store's promises (see the README): a directory belongs to one run file (`.lock` for
+//! The store's promises (see docs/cli.md): a directory belongs to one run file (`.lock` for
 //! writers, the run file's path and run id in `resolved.toml`); a point is reused only when its
 //! file passes [`points::validate`]; results of a rejected run or a failed collect are removed
 //! before anything is validated; `results.json`, `results.csv` and the figure are written
@@ -243,7 +243,7 @@ const RESOLVED_HEADER: &str = "\
 # Written by deltac: the run file with every default made explicit, and its points.
 # Units: masses in M_sun/h, lengths in Mpc/h, k in h/Mpc. shells.inner_radius is the
 # reflecting sphere r_in as a fraction of X_c, the outer shell's radius when the centre
-# collapses (App. C; the README's [shells] table); the safety factors are dimensionless.
+# collapses (App. C; docs/cli.md's [shells] table); the safety factors are dimensionless.
 
 ";
 
@@ -769,7 +769,7 @@ fn jobs(
                 .convergence
                 .is_some_and(|c| c.mode == crate::schema::ConvergenceMode::Refine);
             // a refined point runs its first companions itself; its further rounds (up to
-            // max_shells and min_safety) are not estimated (README)
+            // max_shells and min_safety) are not estimated (docs/cli.md)
             let factor = if refine { 2.0 } else { 1.0 };
             jobs.push(Job {
                 index: j,

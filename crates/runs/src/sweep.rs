@@ -1,6 +1,6 @@
 //! The cartesian product of a run file's lists: one single-valued run file per point.
 //!
-//! Order (deterministic, documented in the README): the swept keys are taken in the order
+//! Order (deterministic, documented in docs/cli.md): the swept keys are taken in the order
 //! [`RunFile::axes`] lists them (sections cosmology, collapse, initial, final, shells; keys in
 //! the order of the run-file reference) and the *last* swept key varies fastest.
 
