@@ -25,10 +25,8 @@ const ALLOWED: &[(&str, &[&str])] = &[
     ("crates/cosmo", &["numerics"]),
     ("crates/profiles", &["numerics"]),
     ("crates/collapse", &["cosmo", "profiles", "numerics"]),
-    (
-        "crates/virial",
-        &["cosmo", "profiles", "collapse", "numerics", "peaks"],
-    ),
+    // virial needs no collapse (issue 22: its one use was an error variant nobody made)
+    ("crates/virial", &["cosmo", "profiles", "numerics", "peaks"]),
     ("crates/peaks", &["cosmo", "profiles", "numerics"]),
     ("crates/shellsim", &["cosmo", "profiles", "numerics"]),
     (

@@ -89,7 +89,18 @@ pub fn regular_file(path: &Path) -> std::io::Result<()> {
 /// # Errors
 /// [`CliError::Syntax`] naming the line and the dotted key.
 pub fn parse(file: &Path, text: &str, base_dir: PathBuf) -> Result<Loaded, CliError> {
-    let run: RunFile = toml::from_str(text).map_err(|e| syntax_error(file, text, &e))?;
+    let run: RunFile = toml::Deserializer::parse(text)
+        .map_err(|e| {
+            // not TOML at all: no key was read, the line's own `key =` names it
+            let start = e.span().map_or(0, |s| s.start).min(text.len());
+            syntax_error(file, text, &line_key(text, start).unwrap_or_default(), &e)
+        })
+        .and_then(|d| {
+            serde_path_to_error::deserialize(d).map_err(|e| {
+                let path = e.path().to_string();
+                syntax_error(file, text, &path, e.inner())
+            })
+        })?;
     let base_dir = match &run.deltac {
         Some(p) => PathBuf::from(&p.base_dir),
         None => base_dir,
@@ -101,13 +112,20 @@ pub fn parse(file: &Path, text: &str, base_dir: PathBuf) -> Result<Loaded, CliEr
     })
 }
 
-/// Turn a TOML error into one line: the file, the line, the dotted key when one is found.
-fn syntax_error(file: &Path, text: &str, e: &toml::de::Error) -> CliError {
+/// Turn a TOML error into one line: the file, the line, and the dotted key `path` (as
+/// `serde_path_to_error` tracked it; `.` or empty where the error is not at a key) with the
+/// value written after it on the error's line.
+fn syntax_error(file: &Path, text: &str, path: &str, e: &toml::de::Error) -> CliError {
     let start = e.span().map_or(0, |s| s.start).min(text.len());
     let line = text[..start].matches('\n').count() + 1;
-    let key = dotted_key(text, start)
-        .map(|k| format!("key `{k}: "))
-        .unwrap_or_default();
+    let key = if path.is_empty() || path == "." {
+        String::new()
+    } else {
+        match written_value(text, start) {
+            Some(value) => format!("key `{path}` = {value}: "),
+            None => format!("key `{path}`: "),
+        }
+    };
     CliError::Syntax {
         file: file.to_path_buf(),
         line,
@@ -116,29 +134,38 @@ fn syntax_error(file: &Path, text: &str, e: &toml::de::Error) -> CliError {
     }
 }
 
-/// The dotted key (`section.key`) written on the line containing byte `pos`, with the value
-/// written after it (shortened), if the line holds `key = value`.
-fn dotted_key(text: &str, pos: usize) -> Option<String> {
-    /// Longest value quoted back in a message.
-    const VALUE_CHARS: usize = 40;
+/// The dotted key (`section.key`) written on the line containing byte `pos`, for a text that
+/// is not TOML (where no deserializer tracked a path).
+fn line_key(text: &str, pos: usize) -> Option<String> {
     let line_start = text[..pos].rfind('\n').map_or(0, |i| i + 1);
     let line_end = text[pos..].find('\n').map_or(text.len(), |i| pos + i);
-    let line = &text[line_start..line_end];
-    let (key, value) = line.split_once('=')?;
+    let (key, _) = text[line_start..line_end].split_once('=')?;
     let key = key.trim();
     if key.is_empty() || key.starts_with('#') {
         return None;
     }
-    let value: String = value.trim().chars().take(VALUE_CHARS).collect();
     let section = text[..line_start].lines().rev().find_map(|l| {
-        let l = l.trim();
-        let inner = l.strip_prefix('[')?.split(']').next()?;
+        let inner = l.trim().strip_prefix('[')?.split(']').next()?;
         Some(inner.trim_matches(['[', ']', ' ']).to_string())
     });
     Some(match section {
-        Some(s) => format!("{s}.{key}` = {value}"),
-        None => format!("{key}` = {value}"),
+        Some(s) => format!("{s}.{key}"),
+        None => key.to_string(),
     })
+}
+
+/// The value written on the line containing byte `pos` after its `=` (shortened), if the
+/// line holds `key = value`.
+fn written_value(text: &str, pos: usize) -> Option<String> {
+    /// Longest value quoted back in a message.
+    const VALUE_CHARS: usize = 40;
+    let line_start = text[..pos].rfind('\n').map_or(0, |i| i + 1);
+    let line_end = text[pos..].find('\n').map_or(text.len(), |i| pos + i);
+    let (key, value) = text[line_start..line_end].split_once('=')?;
+    if key.trim().is_empty() || key.trim().starts_with('#') {
+        return None;
+    }
+    Some(value.trim().chars().take(VALUE_CHARS).collect())
 }
 
 /// The file names a point reads, as written in the run file (relative to it).
@@ -758,8 +785,9 @@ mod tests {
     use super::*;
 
     fn parse_err(text: &str) -> String {
-        let e = toml::from_str::<RunFile>(text).expect_err("must fail");
-        syntax_error(Path::new("bad.toml"), text, &e).to_string()
+        parse(Path::new("bad.toml"), text, PathBuf::new())
+            .expect_err("must fail")
+            .to_string()
     }
 
     #[test]
@@ -770,6 +798,16 @@ mod tests {
             "{msg}"
         );
         assert!(!msg.contains('\n'), "{msg}");
+    }
+
+    #[test]
+    fn keys_come_from_the_deserializer_not_from_the_text() {
+        // A bad element on a continuation line of a multi-line list, and an unknown key in an
+        // inline table: no `key = value` line to guess from, the path is still exact.
+        let msg = parse_err("[initial]\nprofile = \"power-law\"\nbeta = [\n  1,\n  \"two\",\n]\n");
+        assert!(msg.contains("key `initial.beta`"), "{msg}");
+        let msg = parse_err("initial = { profile = \"power-law\", betta = 2 }\n");
+        assert!(msg.contains("key `initial.betta`"), "{msg}");
     }
 
     #[test]

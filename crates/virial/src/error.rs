@@ -1,6 +1,5 @@
 //! Errors of the virialization step.
 
-use collapse::CollapseError;
 use cosmo::CosmoError;
 use numerics::BrentError;
 use peaks::PeaksError;
@@ -12,9 +11,6 @@ pub enum VirialError {
     /// A background-cosmology computation failed.
     #[error(transparent)]
     Cosmo(#[from] CosmoError),
-    /// The turn-around state could not be computed.
-    #[error(transparent)]
-    Collapse(#[from] CollapseError),
     /// eq:cubic_gen (or eq:rvir_rta) has no positive real root: the sphere's energy at
     /// turn-around cannot be matched by any virialized configuration of the given profile.
     #[error(
