@@ -144,11 +144,11 @@ pub enum LineStyle {
 }
 
 /// A whole run file.
+#[serde_with::skip_serializing_none]
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct RunFile {
     /// Provenance written into `resolved.toml`; ignored on input.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub deltac: Option<Provenance>,
     /// `[cosmology]`.
     #[serde(default)]
@@ -169,7 +169,6 @@ pub struct RunFile {
     #[serde(default)]
     pub output: OutputSection,
     /// `[sweep]`: lists to pair up instead of multiplying.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sweep: Option<SweepSection>,
     /// A table per point, which `resolved.toml` held before deltac 0.1 recorded the point
     /// count and run id instead (`deltac.points`, `deltac.run_id`); read and ignored, never
@@ -189,6 +188,7 @@ pub struct SweepSection {
 }
 
 /// `[deltac]`: written by deltac into `resolved.toml`.
+#[serde_with::skip_serializing_none]
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Provenance {
@@ -197,176 +197,136 @@ pub struct Provenance {
     /// The run file it was resolved from (its name without extension).
     pub source: String,
     /// The run file's path (absolute where it exists): the directory belongs to this file.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub file: Option<String>,
     /// FNV-1a/64 of the run file's path and every point key, in order: shards of one run
     /// agree on it, and `collect` plans the points again and must find it (else a data file
     /// or the physics changed since the run).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub run_id: Option<String>,
     /// The number of distinct points (a point's inputs follow from its index in the sweep:
     /// `resolved.toml` holds the resolved sweep, not a table per point).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub points: Option<u64>,
     /// The directory relative file names (`initial.file`, …) are taken from.
     pub base_dir: String,
     /// `--shells-count` of the run, if given.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shells_count: Option<u64>,
     /// `--shells-safety` of the run, if given.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shells_safety: Option<f64>,
 }
 
 /// `[cosmology]`: a preset, individual parameters overriding it.
+#[serde_with::skip_serializing_none]
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CosmologySection {
     /// `eds`, `wmap7` (default) or `planck18`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub preset: Key<Preset>,
+    pub preset: Option<OneOrMany<Preset>>,
     /// Ω_m.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub omega_m: Key<f64>,
+    pub omega_m: Option<OneOrMany<f64>>,
     /// Ω_Λ.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub omega_lambda: Key<f64>,
+    pub omega_lambda: Option<OneOrMany<f64>>,
     /// h = H0 / (100 km/s/Mpc).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub h: Key<f64>,
+    pub h: Option<OneOrMany<f64>>,
     /// Ω_b.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub omega_b: Key<f64>,
+    pub omega_b: Option<OneOrMany<f64>>,
     /// σ8.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub sigma8: Key<f64>,
+    pub sigma8: Option<OneOrMany<f64>>,
     /// n_s.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub n_s: Key<f64>,
+    pub n_s: Option<OneOrMany<f64>>,
 }
 
 /// `[collapse]`.
+#[serde_with::skip_serializing_none]
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct CollapseSection {
     /// Collapse redshift z_c.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub z_c: Key<f64>,
+    pub z_c: Option<OneOrMany<f64>>,
     /// `exact` or `fit`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub seed: Key<SeedChoice>,
+    pub seed: Option<OneOrMany<SeedChoice>>,
     /// `auto`, `analytic` or `shells`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub method: Key<Method>,
+    pub method: Option<OneOrMany<Method>>,
     /// `spectrum`, `profile`, `turnaround` or `virial`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub stage: Key<Stage>,
+    pub stage: Option<OneOrMany<Stage>>,
 }
 
 /// `[initial]`.
+#[serde_with::skip_serializing_none]
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct InitialSection {
     /// `power-law`, `top-hat`, `peak` or `table`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub profile: Key<InitialKind>,
+    pub profile: Option<OneOrMany<InitialKind>>,
     /// Power-law slope β.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub beta: Key<f64>,
+    pub beta: Option<OneOrMany<f64>>,
     /// δ̄_i(0)/δ̄_i(R_i) or `"max"`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub central_ratio: Key<CentralRatio>,
+    pub central_ratio: Option<OneOrMany<CentralRatio>>,
     /// Halo mass M in M_⊙/h.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub mass_msun_h: Key<f64>,
+    pub mass_msun_h: Option<OneOrMany<f64>>,
     /// Smoothing mass M_f in M_⊙/h.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub smoothing_mass_msun_h: Key<f64>,
+    pub smoothing_mass_msun_h: Option<OneOrMany<f64>>,
     /// M_f / M.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub smoothing_mass_ratio: Key<f64>,
+    pub smoothing_mass_ratio: Option<OneOrMany<f64>>,
     /// `eisenstein-hu`, `eisenstein-hu-no-wiggle`, `bbks` or a file name.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub power_spectrum: Key<String>,
+    pub power_spectrum: Option<OneOrMany<String>>,
     /// Upper limit of every k integral, in h/Mpc.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub k_max_h_mpc: Key<f64>,
+    pub k_max_h_mpc: Option<OneOrMany<f64>>,
     /// The growth-factor choice of the ν solve.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub growth: Key<String>,
+    pub growth: Option<OneOrMany<String>>,
     /// CSV table for `profile = "table"`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub file: Key<String>,
+    pub file: Option<OneOrMany<String>>,
 }
 
 /// `[final]`.
+#[serde_with::skip_serializing_none]
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct FinalSection {
     /// `nfw`, `top-hat`, `einasto`, `hernquist` or `table`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub profile: Key<FinalKind>,
+    pub profile: Option<OneOrMany<FinalKind>>,
     /// Concentration c, or a concentration–mass relation (`"diemer19"`, `"duffy08"`) solved
     /// at the halo's own Δ_c (NFW of a peak).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub concentration: Key<Concentration>,
+    pub concentration: Option<OneOrMany<Concentration>>,
     /// Einasto α.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub alpha: Key<f64>,
+    pub alpha: Option<OneOrMany<f64>>,
     /// CSV table for `profile = "table"`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub file: Key<String>,
+    pub file: Option<OneOrMany<String>>,
 }
 
 /// `[shells]`: the Lagrangian shell code's settings.
+#[serde_with::skip_serializing_none]
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct ShellsSection {
     /// Number of equal-mass shells.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub count: Key<u64>,
+    pub count: Option<OneOrMany<u64>>,
     /// c_dyn = c_v = c_a.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub safety: Key<f64>,
+    pub safety: Option<OneOrMany<f64>>,
     /// c_dyn.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub safety_dyn: Key<f64>,
+    pub safety_dyn: Option<OneOrMany<f64>>,
     /// c_v.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub safety_v: Key<f64>,
+    pub safety_v: Option<OneOrMany<f64>>,
     /// c_a.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub safety_a: Key<f64>,
+    pub safety_a: Option<OneOrMany<f64>>,
     /// Reflecting inner sphere r_in / R.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub inner_radius: Key<f64>,
+    pub inner_radius: Option<OneOrMany<f64>>,
     /// Thick-shell softening width w in r/R₀ (sec. soften); 0 = thin shells.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub softening: Key<f64>,
+    pub softening: Option<OneOrMany<f64>>,
     /// Steps per overlap of a crossing pair with softening (n_cross).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub crossing_steps: Key<f64>,
+    pub crossing_steps: Option<OneOrMany<f64>>,
     /// ε, the floor added to |v| and |a| in the step criteria (App. C).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub epsilon: Key<f64>,
+    pub epsilon: Option<OneOrMany<f64>>,
     /// Largest tolerated relative energy drift before a point is flagged.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub energy_tolerance: Key<f64>,
+    pub energy_tolerance: Option<OneOrMany<f64>>,
     /// `global` or `block`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub steps: Key<StepScheme>,
+    pub steps: Option<OneOrMany<StepScheme>>,
     /// `estimate` (default), `refine` or `off`: the convergence estimate of shell points
     /// (one policy per run: never swept).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub convergence: Option<ConvergenceMode>,
     /// Relative error of Δ_c a shell point is held to (`converged`; `refine`'s goal).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tolerance: Option<f64>,
     /// The most shells `refine` may use.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_shells: Option<u64>,
     /// The smallest safety factor `refine` may use.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_safety: Option<f64>,
 }
 
@@ -375,65 +335,48 @@ pub struct ShellsSection {
 pub use deltac::ConvergenceMode;
 
 /// `[output]`: where results go and which figure a run draws (never swept).
+#[serde_with::skip_serializing_none]
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct OutputSection {
     /// Output directory (`--out` overrides it).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dir: Option<String>,
     /// Draw the run's figure (PNG and SVG).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub plots: Option<bool>,
     /// Which figure: see `plot::FigureKind`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub figure: Option<FigureKind>,
     /// The swept key (flat output name, e.g. `beta`) on the figure's x axis.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub x: Option<String>,
     /// The figure's title.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub title: Option<String>,
     /// What the figure shows, in words (used by `deltac reproduce`'s index.html).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub caption: Option<String>,
     /// For `figure = "columns"`: panels, each `[x_column, y_column, ...]`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub panels: Option<Vec<Vec<String>>>,
     /// For `figure = "columns"`: a panel whose x column is this one is drawn into the panel
     /// before it, against a second x axis on top (fig:ke_u_v_beta: β below, c above).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub top_x: Option<String>,
     /// The swept column that sets line colours (default: the last varying one); the others
     /// set the dash pattern.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub color_by: Option<String>,
     /// Shells whose histories `figure = "shell-example"` draws (initial index, 0 = innermost).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub record_shells: Option<Vec<u64>>,
     /// One panel per combination of these swept columns (profile and mapping figures).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub panel_by: Option<Vec<String>>,
     /// Logarithmic x axis.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub log_x: Option<bool>,
     /// Logarithmic y axis.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub log_y: Option<bool>,
     /// Line patterns, in order, of the values of the column that sets the dash pattern (the
     /// first varying one; the only one, when alone); for `figure = "columns"` with a panel of
     /// several y columns, of the y columns in the order the panels list them.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dashes: Option<Vec<LineStyle>>,
     /// Draw the standard top-hat line in `figure = "delta-c"` (default true).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub top_hat: Option<bool>,
     /// The top-hat line's pattern (default dashed; it is black).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub top_hat_style: Option<LineStyle>,
     /// Logarithmic Δ_c axis in `figure = "delta-c"` (the radius-ratio panel stays linear).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub log_delta_c: Option<bool>,
     /// Columns written to the table CSV (`figure = "table"`), in order.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub columns: Option<Vec<String>>,
 }
