@@ -19,7 +19,7 @@ use deltac::{
 use crate::cosmology::PyCosmology;
 use crate::errors::{Failure, type_name};
 use crate::helpers::choice;
-use crate::params::{Reader, Values, array, broadcast, index_text};
+use crate::params::{Broadcast, Reader, Values, array, index_text};
 use crate::profiles::{ConcentrationOrValues, FinalKind, InitialKind, PyFinal, PyInitial};
 use crate::results::{Collapse, Halo};
 use crate::shells::PyShells;
@@ -238,12 +238,7 @@ impl CollapseCall {
         if let Some(f) = &final_ {
             args.extend(f.params());
         }
-        let shapes: Vec<(&str, &[usize])> = args.iter().map(|(n, v)| (*n, &v.shape[..])).collect();
-        let shape = broadcast(&shapes)?;
-        let readers = args
-            .iter()
-            .map(|(_, v)| Reader::new(&v.shape, &shape))
-            .collect();
+        let Broadcast { shape, readers } = Broadcast::of(&args)?;
         Ok(CollapseCall {
             cosmology,
             seed: seed_arg(seed)?,
@@ -563,19 +558,14 @@ pub(crate) fn realistic(
     if let ConcentrationOrValues::Values(v) = &conc {
         args.push(("concentration", v));
     }
-    let shapes: Vec<(&str, &[usize])> = args.iter().map(|(n, v)| (*n, &v.shape[..])).collect();
-    let shape = broadcast(&shapes)?;
-    let readers: Vec<Reader> = args
-        .iter()
-        .map(|(_, v)| Reader::new(&v.shape, &shape))
-        .collect();
+    let b = Broadcast::of(&args)?;
     let values: Vec<Values> = args.iter().map(|(_, v)| (*v).clone()).collect();
-    let n: usize = shape.iter().product();
-    let out_shape = shape.clone();
+    let n = b.len();
+    let out_shape = b.shape.clone();
     let rows = worker::run(py, true, threads, move |cancel| {
         let eval = worker::evaluator();
         each(n, cancel, |i| {
-            let v = |k: usize| values[k].values[readers[k].index(&shape, i)];
+            let v = |k: usize| b.read(k, &values[k], i);
             let request = HaloRequest {
                 mass_msun_h: v(0),
                 z: v(1),
@@ -592,11 +582,11 @@ pub(crate) fn realistic(
                 {
                     return Ok(Halo::without_concentration(v(0), v(1)));
                 }
-                other => other.map_err(at(&shape, i))?,
+                other => other.map_err(at(&b.shape, i))?,
             };
             if outside == "raise" {
                 halo.require_inside_turnaround(&request)
-                    .map_err(at(&shape, i))?;
+                    .map_err(at(&b.shape, i))?;
             }
             Ok(Halo::row(v(0), v(1), &halo, outside == "keep"))
         })
@@ -778,25 +768,18 @@ pub(crate) fn concentration(
     let mdef: MassDefinition = mdef_text.parse().map_err(|e: virial::VirialError| {
         PyValueError::new_err(format!("mdef = \"{mdef_text}\": {e}"))
     })?;
-    let shape = broadcast(&[("mass", &mass.shape), ("z", &z.shape)])?;
-    let (rm, rz) = (
-        Reader::new(&mass.shape, &shape),
-        Reader::new(&z.shape, &shape),
-    );
-    let n: usize = shape.iter().product();
-    let out_shape = shape.clone();
+    let b = Broadcast::of(&[("mass", &mass), ("z", &z)])?;
+    let n = b.len();
+    let out_shape = b.shape.clone();
     let values = worker::run(py, n > 1, worker::default_threads(), move |cancel| {
         let spectrum = peaks::EisensteinHu::new(&cosmology, peaks::EhForm::Wiggles)
             .map_err(|e| Failure::Value(format!("power spectrum: {e}")))?;
         each(n, cancel, |i| {
-            let (m, zi) = (
-                mass.values[rm.index(&shape, i)],
-                z.values[rz.index(&shape, i)],
-            );
+            let (m, zi) = (b.read(0, &mass, i), b.read(1, &z, i));
             virial::concentration(model, &cosmology, &spectrum, m, zi, mdef).map_err(|e| {
                 Failure::Value(format!(
                     "concentration (mass{} = {}, z = {}): {}",
-                    index_text(&shape, i),
+                    index_text(&b.shape, i),
                     deltac::Shortest(m),
                     deltac::Shortest(zi),
                     e.to_string().replace('\n', " ")
@@ -833,16 +816,11 @@ pub(crate) fn watson_rescaling(
         Values::from_py("sigma", sigma)?,
         Values::from_py("z", z)?,
     );
-    let shape = broadcast(&[("delta", &d.shape), ("sigma", &s.shape), ("z", &zv.shape)])?;
-    let readers = [&d, &s, &zv].map(|v| Reader::new(&v.shape, &shape));
-    let n: usize = shape.iter().product();
-    let mut out = Vec::with_capacity(n);
-    for i in 0..n {
-        let (di, si, zi) = (
-            d.values[readers[0].index(&shape, i)],
-            s.values[readers[1].index(&shape, i)],
-            zv.values[readers[2].index(&shape, i)],
-        );
+    let b = Broadcast::of(&[("delta", &d), ("sigma", &s), ("z", &zv)])?;
+    let shape = b.shape.clone();
+    let mut out = Vec::with_capacity(b.len());
+    for i in 0..b.len() {
+        let (di, si, zi) = (b.read(0, &d, i), b.read(1, &s, i), b.read(2, &zv, i));
         let overdensity = if mean {
             virial::Overdensity::Mean(di)
         } else {

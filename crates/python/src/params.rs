@@ -153,6 +153,42 @@ pub(crate) fn broadcast(args: &[(&str, &[usize])]) -> PyResult<Vec<usize>> {
     Ok(out)
 }
 
+/// Named arguments broadcast together: the result's shape, and where each element reads each
+/// argument.
+#[derive(Debug, Clone)]
+pub(crate) struct Broadcast {
+    /// The broadcast shape.
+    pub(crate) shape: Vec<usize>,
+    /// One reader per argument, in the arguments' order.
+    pub(crate) readers: Vec<Reader>,
+}
+
+impl Broadcast {
+    /// The broadcast of `args`.
+    ///
+    /// # Errors
+    /// As [`broadcast`].
+    pub(crate) fn of(args: &[(&str, &Values)]) -> PyResult<Broadcast> {
+        let shapes: Vec<(&str, &[usize])> = args.iter().map(|(n, v)| (*n, &v.shape[..])).collect();
+        let shape = broadcast(&shapes)?;
+        let readers = args
+            .iter()
+            .map(|(_, v)| Reader::new(&v.shape, &shape))
+            .collect();
+        Ok(Broadcast { shape, readers })
+    }
+
+    /// Elements of the result.
+    pub(crate) fn len(&self) -> usize {
+        self.shape.iter().product()
+    }
+
+    /// Argument `k`'s value (of `values`) at the result's flat index `i`.
+    pub(crate) fn read(&self, k: usize, values: &Values, i: usize) -> f64 {
+        values.values[self.readers[k].index(&self.shape, i)]
+    }
+}
+
 /// Where each element of a broadcast result reads one argument.
 #[derive(Debug, Clone)]
 pub(crate) struct Reader {

@@ -19,7 +19,7 @@ use deltac::{
 
 use crate::errors::library_error;
 use crate::helpers::{choice, column, text};
-use crate::params::{Reader, Values, broadcast, index_text};
+use crate::params::{Broadcast, Values, index_text};
 
 /// A profile's numeric parameters, by argument name, in the order its spec reads them.
 pub(crate) type Params<'a> = Vec<(&'static str, &'a Values)>;
@@ -192,19 +192,13 @@ fn check_elements<S>(
     spec: impl Fn(&[f64]) -> S,
     check: impl Fn(&S) -> Result<(), deltac::Error>,
 ) -> PyResult<()> {
-    let shapes: Vec<(&str, &[usize])> = params.iter().map(|(n, v)| (*n, &v.shape[..])).collect();
-    let out = broadcast(&shapes)?;
-    let readers: Vec<Reader> = params
-        .iter()
-        .map(|(_, v)| Reader::new(&v.shape, &out))
-        .collect();
-    let n: usize = out.iter().product();
+    let b = Broadcast::of(params)?;
     let mut vals = vec![0.0; params.len()];
-    for i in 0..n {
+    for i in 0..b.len() {
         for (k, (_, v)) in params.iter().enumerate() {
-            vals[k] = v.values[readers[k].index(&out, i)];
+            vals[k] = b.read(k, v, i);
         }
-        check(&spec(&vals)).map_err(|e| library_error(e, &index_text(&out, i)))?;
+        check(&spec(&vals)).map_err(|e| library_error(e, &index_text(&b.shape, i)))?;
     }
     Ok(())
 }
@@ -403,37 +397,46 @@ fn reduce<'py>(
     Ok((slf.get_type(), PyTuple::new(slf.py(), values)?))
 }
 
-#[pymethods]
-impl PyInitial {
-    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        repr_of(py, self.kind_name(), self.args(py)?)
-    }
-    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other.cast::<PyInitial>().is_ok_and(|o| self.same(o.get()))
-    }
-    fn __hash__(&self) -> u64 {
-        self.identity()
-    }
-    #[allow(clippy::type_complexity)]
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, pyo3::types::PyType>, Bound<'py, PyTuple>)> {
-        reduce(slf.as_any(), slf.get().args(slf.py())?)
-    }
-    fn __copy__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
-        slf
-    }
-    fn __deepcopy__<'py>(slf: PyRef<'py, Self>, _memo: &Bound<'py, PyAny>) -> PyRef<'py, Self> {
-        slf
-    }
-    /// The broadcast shape of the profile's numeric parameters (`()` for numbers).
-    #[getter]
-    fn shape(&self) -> PyResult<Vec<usize>> {
-        let p = self.kind.params();
-        let shapes: Vec<(&str, &[usize])> = p.iter().map(|(n, v)| (*n, &v.shape[..])).collect();
-        broadcast(&shapes)
-    }
+/// The methods both profile base classes have, over their `kind_name`, `args`, `identity`
+/// and `same`: `repr`, value equality and hashing, pickling, copying and the broadcast shape.
+macro_rules! value_methods {
+    ($class:ident) => {
+        #[pymethods]
+        impl $class {
+            fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
+                repr_of(py, self.kind_name(), self.args(py)?)
+            }
+            fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
+                other.cast::<$class>().is_ok_and(|o| self.same(o.get()))
+            }
+            fn __hash__(&self) -> u64 {
+                self.identity()
+            }
+            #[allow(clippy::type_complexity)]
+            fn __reduce__<'py>(
+                slf: &Bound<'py, Self>,
+            ) -> PyResult<(Bound<'py, pyo3::types::PyType>, Bound<'py, PyTuple>)> {
+                reduce(slf.as_any(), slf.get().args(slf.py())?)
+            }
+            fn __copy__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
+                slf
+            }
+            fn __deepcopy__<'py>(
+                slf: PyRef<'py, Self>,
+                _memo: &Bound<'py, PyAny>,
+            ) -> PyRef<'py, Self> {
+                slf
+            }
+            /// The broadcast shape of the profile's numeric parameters (`()` for numbers).
+            #[getter]
+            fn shape(&self) -> PyResult<Vec<usize>> {
+                Broadcast::of(&self.kind.params()).map(|b| b.shape)
+            }
+        }
+    };
 }
+
+value_methods!(PyInitial);
 
 /// Initial profile δ̄_i(x)/δ̄_i(R_i) = 1 + (C − 1)(1 − x^β) (eq:initial_density_profile).
 ///
@@ -707,37 +710,7 @@ impl PyFinal {
     }
 }
 
-#[pymethods]
-impl PyFinal {
-    fn __repr__(&self, py: Python<'_>) -> PyResult<String> {
-        repr_of(py, self.kind_name(), self.args(py)?)
-    }
-    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        other.cast::<PyFinal>().is_ok_and(|o| self.same(o.get()))
-    }
-    fn __hash__(&self) -> u64 {
-        self.identity()
-    }
-    #[allow(clippy::type_complexity)]
-    fn __reduce__<'py>(
-        slf: &Bound<'py, Self>,
-    ) -> PyResult<(Bound<'py, pyo3::types::PyType>, Bound<'py, PyTuple>)> {
-        reduce(slf.as_any(), slf.get().args(slf.py())?)
-    }
-    fn __copy__(slf: PyRef<'_, Self>) -> PyRef<'_, Self> {
-        slf
-    }
-    fn __deepcopy__<'py>(slf: PyRef<'py, Self>, _memo: &Bound<'py, PyAny>) -> PyRef<'py, Self> {
-        slf
-    }
-    /// The broadcast shape of the profile's numeric parameters (`()` for numbers).
-    #[getter]
-    fn shape(&self) -> PyResult<Vec<usize>> {
-        let p = self.kind.params();
-        let shapes: Vec<(&str, &[usize])> = p.iter().map(|(n, v)| (*n, &v.shape[..])).collect();
-        broadcast(&shapes)
-    }
-}
+value_methods!(PyFinal);
 
 /// A concentration argument: numbers, or a relation's name (NFW only).
 fn concentration_arg(obj: &Bound<'_, PyAny>, relations: bool) -> PyResult<ConcentrationArg> {
