@@ -596,30 +596,6 @@ pub(crate) fn realistic(
     })
 }
 
-/// A value of the collapse context at each z_c (number or array), on all cores for an
-/// array.
-fn context_values(
-    py: Python<'_>,
-    cosmology: &Bound<'_, PyAny>,
-    z_c: &Bound<'_, PyAny>,
-    seed: SeedChoice,
-    value: fn(&CollapseContext) -> Result<f64, Error>,
-) -> PyResult<Py<PyAny>> {
-    let cosmology = cosmology_arg(cosmology)?;
-    let z = Values::from_py("z_c", z_c)?;
-    let shape = z.shape.clone();
-    let n = z.values.len();
-    let values = worker::run(py, n > 1, worker::default_threads(), move |cancel| {
-        let eval = worker::evaluator();
-        each(n, cancel, |i| {
-            eval.context(&cosmology, z.values[i], seed)
-                .and_then(|c| value(&c))
-                .map_err(at(&z.shape, i))
-        })
-    })?;
-    numbers(py, &values, &shape)
-}
-
 /// The textbook top-hat Δ_c(z) over the critical density, exact (no fit): the exact seed,
 /// (𝒰_ta, 𝒦_ta, 𝒰_ta^Λ) = (1, 0, 1) and (𝒰_vir, 𝒰_vir^Λ) = (1, 1) in eq:cubic_gen and
 /// eq:delta_c_gen; 18π² in E-dS. ``z`` ≥ 0, number or array.
@@ -631,9 +607,16 @@ pub(crate) fn top_hat_delta_c(
 ) -> PyResult<Py<PyAny>> {
     // The value every collapse context carries (`TopHatValues::delta_c`), without the rest
     // of the context.
-    over_z(py, cosmology, z, "top_hat_delta_c", false, |c, z| {
-        virial::delta_c_top_hat(c, z).map_err(|e| e.to_string().replace('\n', " "))
-    })
+    over_z(
+        py,
+        (cosmology, z),
+        ("top_hat_delta_c", "z"),
+        false,
+        |c, z| {
+            virial::delta_c_top_hat(c, z)
+                .map_err(|e| Failure::Value(e.to_string().replace('\n', " ")))
+        },
+    )
 }
 
 /// (δ̄_i(0)/δ̄_i(R_i))_max (eq:t_ta_max): the largest central ratio whose shells do not
@@ -645,9 +628,14 @@ pub(crate) fn no_crossing_limit(
     cosmology: &Bound<'_, PyAny>,
     z_c: &Bound<'_, PyAny>,
 ) -> PyResult<Py<PyAny>> {
-    context_values(py, cosmology, z_c, SeedChoice::Exact, |c| {
-        Ok(c.max_central_ratio())
-    })
+    let limit = context_value(SeedChoice::Exact, CollapseContext::max_central_ratio);
+    over_z(
+        py,
+        (cosmology, z_c),
+        ("no_crossing_limit", "z_c"),
+        false,
+        limit,
+    )
 }
 
 /// The seed δ̄_i(R_i)/a_i of a top-hat that collapses at z_c (linear, extrapolated to a → 0,
@@ -668,21 +656,23 @@ pub(crate) fn seed(
         },
         None => SeedChoice::Exact,
     };
-    context_values(py, cosmology, z_c, choice, |c| Ok(c.seed().value()))
+    let seed = context_value(choice, |c| c.seed().value());
+    over_z(py, (cosmology, z_c), ("seed", "z_c"), false, seed)
 }
 
-/// Element-wise `f(cosmology, z)` over `z` (number or array) with z ≥ 0 (`past`: z > −1
-/// is allowed), on all cores for an array.
+/// Element-wise `f(cosmology, z)` of the function `what` over its argument `name` (a
+/// redshift, number or array), on all cores for an array. `past` allows −1 < z < 0 (a fit,
+/// the growth factor); otherwise z ≥ 0 (a collapse). `f` fails with a message
+/// ([`Failure::Value`], given the element) or a library error.
 fn over_z(
     py: Python<'_>,
-    cosmology: &Bound<'_, PyAny>,
-    z: &Bound<'_, PyAny>,
-    what: &'static str,
+    (cosmology, z): (&Bound<'_, PyAny>, &Bound<'_, PyAny>),
+    (what, name): (&'static str, &'static str),
     past: bool,
-    f: fn(&deltac::Cosmology, f64) -> Result<f64, String>,
+    f: impl Fn(&deltac::Cosmology, f64) -> Result<f64, Failure> + Send + Sync + 'static,
 ) -> PyResult<Py<PyAny>> {
     let cosmology = cosmology_arg(cosmology)?;
-    let z = Values::from_py("z", z)?;
+    let z = Values::from_py(name, z)?;
     let shape = z.shape.clone();
     let n = z.values.len();
     let values = worker::run(py, n > 1, worker::default_threads(), move |cancel| {
@@ -691,22 +681,40 @@ fn over_z(
             let index = index_text(&z.shape, i);
             let ok = zi.is_finite() && if past { zi > -1.0 } else { zi >= 0.0 };
             if !ok {
-                let allowed = if past {
-                    "allowed −1 < z < ∞"
-                } else {
-                    "allowed z ≥ 0"
-                };
+                let allowed = if past { "−1 < z < ∞" } else { "z ≥ 0" };
                 return Err(Failure::Value(format!(
-                    "z{index} = {}: {allowed}",
-                    deltac::Shortest(zi)
+                    "{name}{index} = {}: allowed {}",
+                    deltac::Shortest(zi),
+                    allowed.replace('z', name)
                 )));
             }
-            f(&cosmology, zi).map_err(|m| {
-                Failure::Value(format!("{what} (z{index} = {}): {m}", deltac::Shortest(zi)))
+            f(&cosmology, zi).map_err(|e| match e {
+                Failure::Library { error, .. } => Failure::Library { error, index },
+                Failure::Value(m) => Failure::Value(format!(
+                    "{what} ({name}{index} = {}): {m}",
+                    deltac::Shortest(zi)
+                )),
+                other => other,
             })
         })
     })?;
     numbers(py, &values, &shape)
+}
+
+/// A value of the collapse context at z_c by the seed rule `seed`, for [`over_z`].
+fn context_value(
+    seed: SeedChoice,
+    value: fn(&CollapseContext) -> f64,
+) -> impl Fn(&deltac::Cosmology, f64) -> Result<f64, Failure> + Send + Sync + 'static {
+    move |cosmology, z| {
+        worker::evaluator()
+            .context(cosmology, z, seed)
+            .map(|c| value(&c))
+            .map_err(|error| Failure::Library {
+                error: Box::new(error),
+                index: String::new(),
+            })
+    }
 }
 
 /// Bryan & Norman's (1998, ApJ 495, 80) fit to the top-hat Δ_c over the critical density,
@@ -718,8 +726,8 @@ pub(crate) fn bryan_norman(
     cosmology: &Bound<'_, PyAny>,
     z: &Bound<'_, PyAny>,
 ) -> PyResult<Py<PyAny>> {
-    over_z(py, cosmology, z, "bryan_norman", true, |c, z| {
-        virial::delta_c_bryan_norman(c, z).map_err(|e| format!("not defined: {e}"))
+    over_z(py, (cosmology, z), ("bryan_norman", "z"), true, |c, z| {
+        virial::delta_c_bryan_norman(c, z).map_err(|e| Failure::Value(format!("not defined: {e}")))
     })
 }
 
@@ -731,8 +739,9 @@ pub(crate) fn growth(
     cosmology: &Bound<'_, PyAny>,
     z: &Bound<'_, PyAny>,
 ) -> PyResult<Py<PyAny>> {
-    over_z(py, cosmology, z, "growth", true, |c, z| {
-        c.growth(1.0 / (1.0 + z)).map_err(|e| e.to_string())
+    over_z(py, (cosmology, z), ("growth", "z"), true, |c, z| {
+        c.growth(1.0 / (1.0 + z))
+            .map_err(|e| Failure::Value(e.to_string()))
     })
 }
 

@@ -198,15 +198,18 @@ mod tests {
         std::fs::write(dir.join(".lock"), "elsewhere 1\n").unwrap();
         let e = Lock::acquire(&dir).unwrap_err().to_string();
         assert!(e.contains("on elsewhere"), "{e}");
+        // a lock file holding `text`, last written `age` ago
+        let aged = |text: &str, age: std::time::Duration| {
+            std::fs::write(dir.join(".lock"), text).unwrap();
+            std::fs::File::options()
+                .write(true)
+                .open(dir.join(".lock"))
+                .unwrap()
+                .set_modified(std::time::SystemTime::now() - age)
+                .unwrap();
+        };
         // an empty lock (a full disk while it was written) is taken over once it is old
-        std::fs::write(dir.join(".lock"), "").unwrap();
-        let old = std::time::SystemTime::now() - 2 * UNWRITTEN_AGE;
-        std::fs::File::options()
-            .write(true)
-            .open(dir.join(".lock"))
-            .unwrap()
-            .set_modified(old)
-            .unwrap();
+        aged("", 2 * UNWRITTEN_AGE);
         let taken = Lock::acquire(&dir).unwrap();
         drop(taken);
         assert!(!dir.join(".lock").exists());
@@ -220,19 +223,9 @@ mod tests {
         drop(setup);
         waiter.join().unwrap().unwrap();
         // another host's setup lock older than STALE_SETUP is taken over; a run's is not
-        let aged = |text: &str| {
-            std::fs::write(dir.join(".lock"), text).unwrap();
-            let old = std::time::SystemTime::now() - 2 * STALE_SETUP;
-            std::fs::File::options()
-                .write(true)
-                .open(dir.join(".lock"))
-                .unwrap()
-                .set_modified(old)
-                .unwrap();
-        };
-        aged("elsewhere 1 shard-setup\n");
+        aged("elsewhere 1 shard-setup\n", 2 * STALE_SETUP);
         drop(Lock::acquire_for(&dir, Purpose::ShardSetup).unwrap());
-        aged("elsewhere 1 run\n");
+        aged("elsewhere 1 run\n", 2 * STALE_SETUP);
         let e = Lock::acquire_for(&dir, Purpose::ShardSetup)
             .unwrap_err()
             .to_string();
