@@ -14,8 +14,9 @@ pub use deltac::{CentralRatio, Concentration, Method, Preset, SeedChoice, Stage,
 pub enum OneOrMany<T> {
     /// A single value.
     One(T),
-    /// A non-empty list of values; each becomes its own point.
-    Many(Vec<T>),
+    /// A non-empty list of values; each becomes its own point. Shared, so that a point of a
+    /// sweep (a copy of the run file with one value selected) costs no copy of the lists.
+    Many(std::sync::Arc<[T]>),
 }
 
 impl<T> OneOrMany<T> {
@@ -52,7 +53,7 @@ impl<'de, T: DeserializeOwned> Deserialize<'de> for OneOrMany<T> {
                     .into_iter()
                     .map(|item| T::deserialize(item).map_err(|e| D::Error::custom(e.message())))
                     .collect::<Result<Vec<T>, D::Error>>()
-                    .map(OneOrMany::Many)
+                    .map(|v| OneOrMany::Many(v.into()))
             }
             other => T::deserialize(other)
                 .map(OneOrMany::One)
@@ -65,7 +66,7 @@ impl<T: Serialize> Serialize for OneOrMany<T> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         match self {
             OneOrMany::One(v) => v.serialize(s),
-            OneOrMany::Many(v) => v.serialize(s),
+            OneOrMany::Many(v) => v.as_ref().serialize(s),
         }
     }
 }
