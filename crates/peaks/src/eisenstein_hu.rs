@@ -6,10 +6,7 @@
 //! the fit formulas (as in the paper).
 
 use crate::error::Result;
-use crate::spectrum::{
-    ANALYTIC_K_RANGE, PowerSpectrum, analytic_power, check_cut_keeps_sigma8, check_k_max,
-    sigma8_amplitude,
-};
+use crate::spectrum::{AnalyticShape, Normalisation};
 use cosmo::Cosmology;
 use std::f64::consts::E;
 
@@ -33,9 +30,7 @@ pub struct EisensteinHu {
     form: EhForm,
     h: f64,
     n_s: f64,
-    sigma8: f64,
-    amplitude: f64,
-    k_max: Option<f64>,
+    normalisation: Normalisation,
     // full-fit constants (Mpc⁻¹, Mpc)
     f_b: f64,
     f_c: f64,
@@ -115,9 +110,7 @@ impl EisensteinHu {
             form,
             h,
             n_s: cosmo.n_s(),
-            sigma8: cosmo.sigma8(),
-            amplitude: 1.0,
-            k_max: None,
+            normalisation: Normalisation::to(cosmo.sigma8()),
             f_b,
             f_c,
             k_eq,
@@ -138,12 +131,8 @@ impl EisensteinHu {
     }
 
     /// The same spectrum with all integrals stopping at `k_max` (h/Mpc), re-normalised to σ8.
-    pub fn with_k_max(mut self, k_max: f64) -> Result<Self> {
-        let k_max = check_k_max(k_max, ANALYTIC_K_RANGE)?;
-        check_cut_keeps_sigma8(&|k| self.shape(k), self.integration_limits(), k_max, &[])?;
-        self.k_max = Some(k_max);
-        self.normalise()?;
-        Ok(self)
+    pub fn with_k_max(self, k_max: f64) -> Result<Self> {
+        self.cut_at(k_max)
     }
 
     /// Which fit this is.
@@ -203,29 +192,18 @@ impl EisensteinHu {
         let c0 = 14.2 + 731.0 / (1.0 + 62.5 * q);
         l0 / (l0 + c0 * q * q)
     }
+}
 
+impl AnalyticShape for EisensteinHu {
     fn shape(&self, k_h: f64) -> f64 {
         let t = self.transfer(k_h);
         k_h.powf(self.n_s) * t * t
     }
 
-    fn normalise(&mut self) -> Result<()> {
-        let (lo, hi) = self.integration_limits();
-        self.amplitude = sigma8_amplitude(&|k| self.shape(k), (lo, hi), &[], self.sigma8)?;
-        Ok(())
+    fn normalisation(&self) -> &Normalisation {
+        &self.normalisation
     }
-}
-
-impl PowerSpectrum for EisensteinHu {
-    fn power(&self, k: f64) -> f64 {
-        analytic_power(self.integration_limits(), self.amplitude, k, |k| {
-            self.shape(k)
-        })
-    }
-    fn valid_k_range(&self) -> (f64, f64) {
-        ANALYTIC_K_RANGE
-    }
-    fn k_max(&self) -> Option<f64> {
-        self.k_max
+    fn normalisation_mut(&mut self) -> &mut Normalisation {
+        &mut self.normalisation
     }
 }

@@ -196,17 +196,83 @@ pub(crate) fn check_cut_keeps_sigma8(
     }
 }
 
-/// A·shape(k) inside the integration `limits`, 0 outside: the P(k) of an analytic spectrum.
-pub(crate) fn analytic_power(
-    limits: (f64, f64),
-    amplitude: f64,
-    k: f64,
-    shape: impl Fn(f64) -> f64,
-) -> f64 {
-    if k >= limits.0 && k <= limits.1 {
-        amplitude * shape(k)
-    } else {
-        0.0
+/// How an analytic spectrum is normalised: P(k) = `amplitude`·shape(k) with top-hat
+/// σ(8 Mpc/h) = `sigma8`, every integral stopping at `k_max` when set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Normalisation {
+    /// σ8 it is normalised to.
+    pub(crate) sigma8: f64,
+    /// A.
+    pub(crate) amplitude: f64,
+    /// The cut, h/Mpc.
+    pub(crate) k_max: Option<f64>,
+}
+
+impl Normalisation {
+    /// Not yet normalised (A = 1), to `sigma8`, uncut.
+    pub(crate) fn to(sigma8: f64) -> Normalisation {
+        Normalisation {
+            sigma8,
+            amplitude: 1.0,
+            k_max: None,
+        }
+    }
+}
+
+/// A fitting formula's spectrum (BBKS, Eisenstein & Hu): its shape k^{n_s} T(k)² on
+/// [`ANALYTIC_K_RANGE`] and its [`Normalisation`]; normalising, cutting and the
+/// [`PowerSpectrum`] impl are shared.
+pub(crate) trait AnalyticShape {
+    /// The unnormalised shape at k (h/Mpc).
+    fn shape(&self, k: f64) -> f64;
+    /// The normalisation.
+    fn normalisation(&self) -> &Normalisation;
+    /// The normalisation, to set.
+    fn normalisation_mut(&mut self) -> &mut Normalisation;
+
+    /// The k interval integrated: [`ANALYTIC_K_RANGE`], cut at `k_max` when set.
+    fn analytic_limits(&self) -> (f64, f64) {
+        let (lo, hi) = ANALYTIC_K_RANGE;
+        (lo, self.normalisation().k_max.map_or(hi, |m| m.min(hi)))
+    }
+
+    /// Sets A so that the top-hat σ(8 Mpc/h) is σ8.
+    fn normalise(&mut self) -> Result<()> {
+        let limits = self.analytic_limits();
+        let sigma8 = self.normalisation().sigma8;
+        let amplitude = sigma8_amplitude(&|k| self.shape(k), limits, &[], sigma8)?;
+        self.normalisation_mut().amplitude = amplitude;
+        Ok(())
+    }
+
+    /// The same spectrum with all integrals stopping at `k_max` (h/Mpc), re-normalised.
+    fn cut_at(mut self, k_max: f64) -> Result<Self>
+    where
+        Self: Sized,
+    {
+        let k_max = check_k_max(k_max, ANALYTIC_K_RANGE)?;
+        check_cut_keeps_sigma8(&|k| self.shape(k), self.analytic_limits(), k_max, &[])?;
+        self.normalisation_mut().k_max = Some(k_max);
+        self.normalise()?;
+        Ok(self)
+    }
+}
+
+impl<T: AnalyticShape + Send + Sync + std::fmt::Debug> PowerSpectrum for T {
+    /// A·shape(k) inside the integration limits, 0 outside.
+    fn power(&self, k: f64) -> f64 {
+        let (lo, hi) = self.analytic_limits();
+        if k >= lo && k <= hi {
+            self.normalisation().amplitude * self.shape(k)
+        } else {
+            0.0
+        }
+    }
+    fn valid_k_range(&self) -> (f64, f64) {
+        ANALYTIC_K_RANGE
+    }
+    fn k_max(&self) -> Option<f64> {
+        self.normalisation().k_max
     }
 }
 
@@ -283,9 +349,7 @@ impl PowerSpectrum for PowerLawSpectrum {
 pub struct Bbks {
     shape_gamma: f64,
     n_s: f64,
-    sigma8: f64,
-    amplitude: f64,
-    k_max: Option<f64>,
+    normalisation: Normalisation,
 }
 
 impl Bbks {
@@ -296,26 +360,23 @@ impl Bbks {
         let mut s = Self {
             shape_gamma,
             n_s: cosmo.n_s(),
-            sigma8: cosmo.sigma8(),
-            amplitude: 1.0,
-            k_max: None,
+            normalisation: Normalisation::to(cosmo.sigma8()),
         };
         s.normalise()?;
         Ok(s)
     }
     /// The same spectrum with all integrals stopping at `k_max` (h/Mpc), re-normalised to σ8.
-    pub fn with_k_max(mut self, k_max: f64) -> Result<Self> {
-        let k_max = check_k_max(k_max, ANALYTIC_K_RANGE)?;
-        check_cut_keeps_sigma8(&|k| self.shape(k), self.integration_limits(), k_max, &[])?;
-        self.k_max = Some(k_max);
-        self.normalise()?;
-        Ok(self)
+    pub fn with_k_max(self, k_max: f64) -> Result<Self> {
+        self.cut_at(k_max)
     }
     /// Sugiyama's shape parameter Γ (h/Mpc).
     #[doc(alias = "Gamma")]
     pub fn shape_parameter(&self) -> f64 {
         self.shape_gamma
     }
+}
+
+impl AnalyticShape for Bbks {
     fn shape(&self, k: f64) -> f64 {
         let q = k / self.shape_gamma;
         let t = (1.0 + 2.34 * q).ln() / (2.34 * q)
@@ -323,24 +384,11 @@ impl Bbks {
                 .powf(-0.25);
         k.powf(self.n_s) * t * t
     }
-    fn normalise(&mut self) -> Result<()> {
-        let (lo, hi) = self.integration_limits();
-        self.amplitude = sigma8_amplitude(&|k| self.shape(k), (lo, hi), &[], self.sigma8)?;
-        Ok(())
+    fn normalisation(&self) -> &Normalisation {
+        &self.normalisation
     }
-}
-
-impl PowerSpectrum for Bbks {
-    fn power(&self, k: f64) -> f64 {
-        analytic_power(self.integration_limits(), self.amplitude, k, |k| {
-            self.shape(k)
-        })
-    }
-    fn valid_k_range(&self) -> (f64, f64) {
-        ANALYTIC_K_RANGE
-    }
-    fn k_max(&self) -> Option<f64> {
-        self.k_max
+    fn normalisation_mut(&mut self) -> &mut Normalisation {
+        &mut self.normalisation
     }
 }
 

@@ -65,6 +65,17 @@ pub enum ProfileError {
     },
 }
 
+/// Largest concentration of the cusped closed-form halos (NFW, Hernquist): their closed forms
+/// divide by c⁴, safe far beyond this.
+pub(crate) const MAX_CUSPED_CONCENTRATION: f64 = 1e6;
+
+/// A cusped halo's concentration c, checked: 0 < c ≤ [`MAX_CUSPED_CONCENTRATION`].
+pub(crate) fn check_cusped_concentration(c: f64) -> Result<f64, ProfileError> {
+    check("concentration", c, "0 < concentration <= 1e6", |c| {
+        c > 0.0 && c <= MAX_CUSPED_CONCENTRATION
+    })
+}
+
 /// Returns `value` if it is finite and satisfies `ok`, else `InvalidParameter`.
 pub(crate) fn check(
     name: &'static str,

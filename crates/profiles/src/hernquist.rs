@@ -11,15 +11,12 @@
 //! Σ_k (−1)^k (k+1)(k+2) c^k / (2(k+4)) below [`SERIES_BELOW`]. As c → 0 the profile tends to
 //! ϱ = 2/(3w), 𝓜 = w² (as NFW does): 𝒰_vir → 10/9, 𝒰^Λ_vir → 5/6.
 
-use crate::error::check;
+use crate::error::check_cusped_concentration;
 use crate::{FinalProfile, ProfileError};
 
 /// Below this c the series for Q/c⁴ (≤ 90 terms to 1e-17) replaces the closed form, whose
 /// cancellation costs ~4ε/c³ relative (≈ 7e-15 at c = 0.5).
 const SERIES_BELOW: f64 = 0.5;
-
-/// Largest accepted concentration (Q/c⁴ is formed with c⁴).
-const MAX_CONCENTRATION: f64 = 1e6;
 
 /// ∫₀¹ w³/(1+cw)³ dw = Q(c)/c⁴.
 fn cubic_moment(c: f64) -> f64 {
@@ -56,12 +53,7 @@ impl Hernquist {
     /// # Errors
     /// [`ProfileError::InvalidParameter`] unless 0 < c ≤ 1e6.
     pub fn new(concentration: f64) -> Result<Self, ProfileError> {
-        let concentration = check(
-            "concentration",
-            concentration,
-            "0 < concentration <= 1e6",
-            |c| c > 0.0 && c <= MAX_CONCENTRATION,
-        )?;
+        let concentration = check_cusped_concentration(concentration)?;
         Ok(Self { concentration })
     }
 

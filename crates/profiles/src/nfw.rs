@@ -15,15 +15,12 @@
 //! terms), so S_k is summed as a series below [`SERIES_BELOW`]. The c → 0 limit is the
 //! singular isothermal-like ϱ = 2/(3w), 𝓜 = w²: 𝒰_vir → 10/9, 𝒰^Λ_vir → 5/6.
 
-use crate::error::check;
+use crate::error::check_cusped_concentration;
 use crate::{FinalProfile, ProfileError};
 
 /// Below this argument S_k is summed as its power series (≤ 60 terms to 1e-17) instead of the
 /// closed form, whose cancellation costs ~12ε/c³ relative (≈ 2e-14 at c = 0.5).
 const SERIES_BELOW: f64 = 0.5;
-
-/// Largest accepted concentration: S_k's closed form divides by c⁴, safe far beyond this.
-const MAX_CONCENTRATION: f64 = 1e6;
 
 /// Scaled logarithm tail S_k(c) = c^{−k} Σ_{n≥k} (−1)ⁿ cⁿ/(n(n−1)), k ∈ {2, 3, 4}, c ≥ 0.
 pub(crate) fn log_tail(c: f64, k: u32) -> f64 {
@@ -68,12 +65,7 @@ impl Nfw {
     /// # Errors
     /// [`ProfileError::InvalidParameter`] unless 0 < c ≤ 1e6.
     pub fn new(concentration: f64) -> Result<Self, ProfileError> {
-        let c = check(
-            "concentration",
-            concentration,
-            "0 < concentration <= 1e6",
-            |c| c > 0.0 && c <= MAX_CONCENTRATION,
-        )?;
+        let c = check_cusped_concentration(concentration)?;
         Ok(Self {
             concentration: c,
             s2: log_tail(c, 2),
