@@ -1,5 +1,16 @@
 //! Block (individual power-of-two) time steps: a hierarchical KDK leapfrog.
 //!
+//! The algorithm, in short: hierarchical block time steps as in Aarseth's and Makino's
+//! (1991) N-body codes. Each shell steps by the power-of-two fraction of a base step that
+//! its own step criteria allow; at each event (the end of a finest step) every shell drifts
+//! to the event, the radius order is restored, and the shells whose step ends there get
+//! their closing and next opening half kick. Ours adds two lazy tiers: the slow outer shells
+//! are drifted only when one of them is due or the fast ones could reach them. A base step
+//! is [`BlockSystem::block_step`]: [`BlockSystem::own_steps`], [`BlockSystem::base_step`],
+//! [`BlockSystem::open_kicks`], [`BlockSystem::census`] and [`BlockSystem::choose_tiers`],
+//! then the events (drifts by tier, [`BlockSystem::restore_order`],
+//! [`BlockSystem::kick_pass`]). The details:
+//!
 //! Each base step Δ is split into 2^40 ticks. Shell i takes steps τ_i = Δ/2^{k_i}, with k_i
 //! the smallest level whose step is within its own criteria min{Δt̃_dyn,i, Δt̃_v,i, Δt̃_a,i}
 //! (the global scheme takes the minimum over all shells instead). Δ is chosen so that the
@@ -199,10 +210,9 @@ impl BlockSystem {
         k.clamp(0, i64::from(TICK_BITS))
     }
 
-    /// One base step: from a synchronised state to the next synchronised state.
+    /// Every shell's acceleration and own step; the smallest and largest own step.
     #[inline(always)]
-    pub(crate) fn block_step(&mut self) {
-        let remaining = self.end_time - self.time;
+    fn own_steps(&mut self) -> (f64, f64) {
         let d = self.dynamics;
         let rule = self.rule;
         // Extremes of the (positive) own steps as magnitude keys: float minima and maxima
@@ -218,8 +228,13 @@ impl BlockSystem {
             smallest = smallest.min(magnitude_key(*own));
             largest = largest.max(magnitude_key(*own));
         }
-        let (smallest, largest) = (from_key(smallest), from_key(largest));
-        // Σ 1/τ_i in four partial sums (a vectorised pass; only the scheme choice reads it).
+        (from_key(smallest), from_key(largest))
+    }
+
+    /// Σ_i τ_min/τ_i / N of the own steps, `smallest` = τ_min (only the choice of scheme
+    /// reads it): Σ 1/τ_i in four partial sums, a vectorised pass.
+    #[inline(always)]
+    fn set_work_fraction(&mut self, smallest: f64) {
         let (chunks, tail) = self.own.as_chunks::<4>();
         let mut rates = [0.0f64; 4];
         for chunk in chunks {
@@ -233,8 +248,14 @@ impl BlockSystem {
                 s + 1.0 / o
             });
         self.work_fraction = rate * smallest / self.radius.len() as f64;
-        // The finest level steps exactly by the global step; the base spans the largest own
-        // step, at least 2^MIN_DEPTH and at most 2^40 finest steps, and never passes the end.
+    }
+
+    /// The base step Δ, and whether it ends the run: the finest level steps exactly by the
+    /// global step `smallest`; the base spans the largest own step, at least 2^MIN_DEPTH and
+    /// at most 2^40 finest steps, and never passes the end. Sets each level's step.
+    #[inline(always)]
+    fn base_step(&mut self, smallest: f64, largest: f64) -> (f64, bool) {
+        let remaining = self.end_time - self.time;
         let mut span = smallest;
         let mut levels = 0u32;
         while levels < TICK_BITS && (span * 2.0 <= largest || levels < MIN_DEPTH) {
@@ -251,7 +272,13 @@ impl BlockSystem {
             *step = s;
             s *= 0.5;
         }
-        // The opening half kicks, g·Δ·2^{−k}/2 with the bits of Δ/2 as in [`Kick::half`].
+        (base, last)
+    }
+
+    /// Every shell's level for the base step `base` and its opening half kick,
+    /// g·Δ·2^{−k}/2 with the bits of Δ/2 as in [`Kick::half`].
+    #[inline(always)]
+    fn open_kicks(&mut self, base: f64) {
         let half_base = (0.5 * base).to_bits();
         let shells = self.velocity.iter_mut().zip(self.level.iter_mut());
         for ((v, lv), (&own, &g)) in shells.zip(self.own.iter().zip(&self.accel)) {
@@ -259,16 +286,31 @@ impl BlockSystem {
             *lv = k as u8;
             *v += g * f64::from_bits(half_base - ((k as u64) << 52));
         }
-        let tick = base / (1u64 << TICK_BITS) as f64;
-        let full: u64 = 1 << TICK_BITS;
-        let n = self.radius.len();
-        // The census, and one past the highest rank on each level.
+    }
+
+    /// The census of the levels, and one past the highest rank on each level.
+    #[inline(always)]
+    fn census(&mut self) -> [usize; LEVELS] {
         self.census = [0; LEVELS];
         let mut top_of = [0usize; LEVELS];
         for (&l, top) in self.level.iter().zip(1..) {
             self.census[l as usize] += 1;
             top_of[l as usize] = top;
         }
+        top_of
+    }
+
+    /// One base step: from a synchronised state to the next synchronised state.
+    #[inline(always)]
+    pub(crate) fn block_step(&mut self) {
+        let (smallest, largest) = self.own_steps();
+        self.set_work_fraction(smallest);
+        let (base, last) = self.base_step(smallest, largest);
+        self.open_kicks(base);
+        let tick = base / (1u64 << TICK_BITS) as f64;
+        let full: u64 = 1 << TICK_BITS;
+        let n = self.radius.len();
+        let top_of = self.census();
         let mut finest = self.census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
         // The lazy tiers: tier t holds the ranks from split[t] up to the next tier's split,
         // all on levels ≤ coarse[t]; it is drifted only at events where one of its shells may
