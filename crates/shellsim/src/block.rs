@@ -51,7 +51,7 @@
 //! start).
 
 use crate::integrator::{Dynamics, EventCounts, StepRule, from_key, magnitude_key, max_abs};
-use crate::order::{self, Descents, Payload};
+use crate::order::{self, Descents};
 use crate::run::{Outcome, View};
 use crate::system::{ShellSystem, code_energies};
 
@@ -456,11 +456,11 @@ impl BlockSystem {
         if self.descents.is_empty() {
             return;
         }
-        let mut payload = Following {
-            velocity: &mut self.velocity,
-            id: &mut self.id,
-            level: &mut self.level,
-        };
+        let mut payload = (
+            &mut self.velocity[..],
+            &mut self.id[..],
+            &mut self.level[..],
+        );
         self.reranked.clear();
         self.counts.crossings += order::restore(
             &mut self.radius[..hi],
@@ -881,29 +881,6 @@ impl Kick {
 fn levels_finer(key: i64) -> i64 {
     let ceil_log2 = (((key as u64) + MANTISSA) >> 52) as i64 - 1023;
     ((ceil_log2.max(0) + 1) as u64 >> 1) as i64
-}
-
-/// The arrays that follow the radii in the block scheme.
-struct Following<'a> {
-    velocity: &'a mut [f64],
-    id: &'a mut [u32],
-    level: &'a mut [u8],
-}
-
-impl Payload for Following<'_> {
-    #[inline(always)]
-    fn exchange(&mut self, i: usize, swap: bool) {
-        order::exchange(self.velocity, i, swap);
-        order::exchange(self.id, i, swap);
-        order::exchange(self.level, i, swap);
-    }
-
-    #[inline(always)]
-    fn lift(&mut self, j: usize, i: usize) {
-        order::lift(self.velocity, j, i);
-        order::lift(self.id, j, i);
-        order::lift(self.level, j, i);
-    }
 }
 
 #[cfg(test)]

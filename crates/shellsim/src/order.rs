@@ -118,35 +118,26 @@ pub(crate) trait Payload {
     fn lift(&mut self, j: usize, i: usize);
 }
 
-/// Velocities and ids of the softened step.
-impl Payload for (&mut [f64], &mut [u32]) {
-    #[inline(always)]
-    fn exchange(&mut self, i: usize, swap: bool) {
-        exchange(self.0, i, swap);
-        exchange(self.1, i, swap);
-    }
-    #[inline(always)]
-    fn lift(&mut self, j: usize, i: usize) {
-        lift(self.0, j, i);
-        lift(self.1, j, i);
-    }
+/// Arrays that follow the radii, as a tuple of slices of any element types: every one moves
+/// as the radii do. The softened step sorts (velocities, ids), the fused thin-shell step
+/// (velocities, accelerations, ids) and the block scheme (velocities, ids, levels).
+macro_rules! tuple_payload {
+    ($($t:ident . $n:tt),+) => {
+        impl<$($t: Copy),+> Payload for ($(&mut [$t],)+) {
+            #[inline(always)]
+            fn exchange(&mut self, i: usize, swap: bool) {
+                $(exchange(self.$n, i, swap);)+
+            }
+            #[inline(always)]
+            fn lift(&mut self, j: usize, i: usize) {
+                $(lift(self.$n, j, i);)+
+            }
+        }
+    };
 }
 
-/// Velocities, accelerations and ids of the fused thin-shell step.
-impl Payload for (&mut [f64], &mut [f64], &mut [u32]) {
-    #[inline(always)]
-    fn exchange(&mut self, i: usize, swap: bool) {
-        exchange(self.0, i, swap);
-        exchange(self.1, i, swap);
-        exchange(self.2, i, swap);
-    }
-    #[inline(always)]
-    fn lift(&mut self, j: usize, i: usize) {
-        lift(self.0, j, i);
-        lift(self.1, j, i);
-        lift(self.2, j, i);
-    }
-}
+tuple_payload!(A.0, B.1);
+tuple_payload!(A.0, B.1, C.2);
 
 /// Exchanges `a[i − 1]` and `a[i]` if `exchange`, by selects rather than a branch.
 #[inline(always)]
