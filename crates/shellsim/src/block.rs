@@ -50,10 +50,10 @@
 //! where nearly all shells need about the same step, the expanding phase of an early
 //! start).
 
-use crate::integrator::{Dynamics, EventCounts, StepRule, from_key, magnitude_key, max_abs};
+use crate::dynamics::Dynamics;
+use crate::integrator::{EventCounts, StepRule, from_key, magnitude_key, max_abs};
 use crate::order::{self, Descents};
-use crate::run::{Outcome, View};
-use crate::system::{ShellSystem, code_energies};
+use crate::system::{Outcome, ShellSystem, View, code_energies};
 
 /// Ticks per base step: 2^TICK_BITS; the finest level is TICK_BITS.
 const TICK_BITS: u32 = 40;

@@ -28,6 +28,7 @@ mod block;
 mod config;
 mod convergence;
 mod cost;
+mod dynamics;
 mod error;
 mod initial;
 mod integrator;
@@ -37,6 +38,7 @@ mod soften;
 mod stepper;
 mod sweep;
 mod system;
+mod vector_units;
 
 pub use config::{ShellConfig, StartRule, StepScheme};
 pub use convergence::{

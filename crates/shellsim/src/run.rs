@@ -8,7 +8,8 @@ use profiles::TurnaroundEnergies;
 
 use crate::block::BlockRun;
 use crate::initial::StartState;
-use crate::system::{CodeEnergies, softened_sums};
+use crate::system::{CodeEnergies, Outcome, View, softened_sums};
+use crate::vector_units::{Kernel, on_vector_units};
 use crate::{ShellConfig, ShellError, ShellIntegrator, StepScheme};
 
 /// One energy sample of the run (fig:example, bottom right panel).
@@ -222,19 +223,6 @@ pub fn simulate_cancellable(
     })
 }
 
-/// Work that [`on_vector_units`] runs in a copy compiled for the vector units of the CPU it
-/// finds at run time.
-///
-/// The copy holds only what is inlined into it, so `run` is `#[inline(always)]` and so are
-/// the hot functions it reaches (the fused KDK pass, the insertion sort, the block-step
-/// passes); what is not inlined runs as compiled for baseline x86-64.
-pub(crate) trait Kernel {
-    /// What the work returns.
-    type Output;
-    /// Does the work.
-    fn run(self) -> Self::Output;
-}
-
 /// The integration loop of [`simulate`]: global or block steps to the outer turn-around,
 /// with the energy samples and shell tracks; `None` once `cancel` is set.
 struct Integration<'a> {
@@ -289,66 +277,6 @@ impl Kernel for Integration<'_> {
             }
         }
     }
-}
-
-/// Runs `work` compiled for AVX-512 (F and VL) or AVX2, whichever is the widest the CPU has,
-/// else as compiled (baseline x86-64 in a portable build).
-///
-/// A build for one machine (`-C target-cpu=native`) needs no detection, but one built to be
-/// copied (a wheel, a cluster's login node) must not assume the vector units of the build
-/// machine. Results are bit-identical between the copies: the same IEEE operations in the
-/// same order, in wider registers (Rust never contracts a·b + c into an FMA).
-#[allow(unsafe_code)]
-pub(crate) fn on_vector_units<K: Kernel>(work: K) -> K::Output {
-    #[cfg(target_arch = "x86_64")]
-    {
-        use std::arch::is_x86_feature_detected as has;
-        if has!("avx512f") && has!("avx512vl") {
-            // SAFETY: `with_avx512` needs AVX-512F and VL, found on this CPU just above.
-            return unsafe { with_avx512(work) };
-        }
-        if has!("avx2") {
-            // SAFETY: `with_avx2` needs AVX2, found on this CPU just above.
-            return unsafe { with_avx2(work) };
-        }
-    }
-    work.run()
-}
-
-/// `work` compiled with AVX-512F and VL enabled (the unsigned 64-bit maxima of the step
-/// criteria become one instruction).
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx512f,avx512vl")]
-fn with_avx512<K: Kernel>(work: K) -> K::Output {
-    work.run()
-}
-
-/// `work` compiled with AVX2 (and the AVX it implies) enabled.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn with_avx2<K: Kernel>(work: K) -> K::Output {
-    work.run()
-}
-
-/// A synchronised snapshot of a system for the diagnostics.
-pub(crate) struct View<'a> {
-    pub time: f64,
-    pub steps: u64,
-    pub radius: &'a [f64],
-    pub velocity: &'a [f64],
-    pub id: &'a [u32],
-    pub energies: CodeEnergies,
-}
-
-/// What a finished system hands back.
-pub(crate) struct Outcome {
-    pub steps: u64,
-    pub shell_steps: u64,
-    pub crossings: u64,
-    pub reflections: u64,
-    pub radius: Vec<f64>,
-    pub velocity: Vec<f64>,
-    pub id: Vec<u32>,
 }
 
 /// Collects energy samples and shell tracks.

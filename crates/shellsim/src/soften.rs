@@ -28,7 +28,7 @@
 //! Only shells within w of each other overlap; in radius order they are near neighbours, so
 //! the force costs O(N + overlapping pairs) per step.
 
-use crate::integrator::Dynamics;
+use crate::dynamics::Dynamics;
 
 /// F(s) and g(s) of the module doc for |s| < w: the mass fraction of the other shell below
 /// this one and the mean |separation| of the two mass distributions.

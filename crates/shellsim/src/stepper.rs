@@ -3,10 +3,11 @@
 use cosmo::Cosmology;
 use profiles::InitialProfile;
 
+use crate::dynamics::Dynamics;
 use crate::initial::{StartState, initial_state};
-use crate::integrator::{Dynamics, StepRule};
-use crate::run::{Kernel, on_vector_units};
+use crate::integrator::StepRule;
 use crate::system::{CodeEnergies, ShellSystem};
+use crate::vector_units::{Kernel, on_vector_units};
 use crate::{ShellConfig, ShellError};
 
 /// The shells of a run with the paper's global adaptive step, advanced step by step.

@@ -1,7 +1,7 @@
 //! A shell system advanced in time with the global adaptive step (App. C).
 
-use crate::integrator::{Dynamics, EventCounts, ShellArrays, StepMaxima, StepRule};
-use crate::run::{Outcome, View};
+use crate::dynamics::Dynamics;
+use crate::integrator::{EventCounts, ShellArrays, StepMaxima, StepRule};
 use crate::soften;
 
 /// Energies of the shell system in code units (mass M_0, length R_0, time 1/H₀).
@@ -162,4 +162,25 @@ pub(crate) fn code_energies(radius: &[f64], velocity: &[f64], d: &Dynamics) -> C
         gravitational: -d.grav * m_over_r,
         lambda: -0.5 * d.lambda * dm * r2,
     }
+}
+
+/// A synchronised snapshot of a system for the diagnostics.
+pub(crate) struct View<'a> {
+    pub time: f64,
+    pub steps: u64,
+    pub radius: &'a [f64],
+    pub velocity: &'a [f64],
+    pub id: &'a [u32],
+    pub energies: CodeEnergies,
+}
+
+/// What a finished system hands back.
+pub(crate) struct Outcome {
+    pub steps: u64,
+    pub shell_steps: u64,
+    pub crossings: u64,
+    pub reflections: u64,
+    pub radius: Vec<f64>,
+    pub velocity: Vec<f64>,
+    pub id: Vec<u32>,
 }
