@@ -701,14 +701,15 @@ fn over_z(
     numbers(py, &values, &shape)
 }
 
-/// A value of the collapse context at z_c by the seed rule `seed`, for [`over_z`].
+/// A value of the collapse context at z_c by the seed rule `seed`, for [`over_z`] (the
+/// shared evaluator is taken once per call, not once per element).
 fn context_value(
     seed: SeedChoice,
     value: fn(&CollapseContext) -> f64,
 ) -> impl Fn(&deltac::Cosmology, f64) -> Result<f64, Failure> + Send + Sync + 'static {
+    let eval = worker::evaluator();
     move |cosmology, z| {
-        worker::evaluator()
-            .context(cosmology, z, seed)
+        eval.context(cosmology, z, seed)
             .map(|c| value(&c))
             .map_err(|error| Failure::Library {
                 error: Box::new(error),
