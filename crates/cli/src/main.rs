@@ -2,8 +2,8 @@
 //!
 //! `deltac run FILE` sweeps a run file's lists, evaluates each point with the physics crates
 //! (cosmo → profiles → collapse/virial → peaks → shellsim) and writes `resolved.toml`,
-//! `points/*.json`, `results.json`, `results.csv` and a figure; `deltac collect DIR` merges
-//! the points of a sharded run; `deltac reproduce` redraws every figure and table of the paper.
+//! `points/` (the point store), `results.csv`, `results.parquet`, `results.json` and a
+//! figure; `deltac collect DIR` merges the points of a sharded run; `deltac reproduce` redraws every figure and table of the paper.
 //!
 //! Exit status: 0 on success; 1 when a command fails (a bad run file or value, a failed
 //! point, a directory in use by another run or belonging to another run file, missing
@@ -181,6 +181,7 @@ fn real_main() -> Result<(), CliError> {
                 no_plots,
                 quiet: common.quiet,
                 max_cost: common.max_cost()?,
+                json: false,
             };
             let s = run::run(&file, &opts)?;
             if s.complete {
@@ -260,5 +261,6 @@ fn common_opts(c: &Common) -> Result<run::RunOptions, CliError> {
         no_plots: false,
         quiet: c.quiet,
         max_cost: c.max_cost()?,
+        json: false,
     })
 }

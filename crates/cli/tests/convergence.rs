@@ -167,8 +167,7 @@ fn companions_are_shared_between_points_and_policies() {
         msg.contains("(0 evaluated, with 3 companion run(s)"),
         "{msg}"
     );
-    let files = std::fs::read_dir(dir.join("share/points")).unwrap().count();
-    assert_eq!(files, 3 + 3);
+    assert_eq!(common::stored_points(&dir.join("share")), 3 + 3);
     assert_eq!(rows.len(), 3, "results hold the sweep's points only");
     for r in rows.iter().filter(|r| r["method"] == "shells") {
         assert!(num(r, "delta_c_error") > 0.0, "{r:?}");

@@ -1,7 +1,7 @@
 //! The kill -9 harness: a run killed while its points are running, at pseudo-random points
 //! of its progress (a fixed seed, so a failure reproduces), then run to the end, gives the
 //! bytes of an uninterrupted run, and leaves no lock, temporary or incomplete-results marker
-//! behind. Each kill waits on the store (a count of finished point files), never on a clock,
+//! behind. Each kill waits on the store (a count of whole rows in it), never on a clock,
 //! and the harness fails unless every kill left some points done and some still to do.
 
 mod common;
@@ -17,11 +17,11 @@ const RUN: &str = "[collapse]\nz_c = [0, 0.5, 1, 2, 3, 4]\nmethod = \"shells\"\n
     beta = [1, 3]\ncentral_ratio = [2.5, 3]\n[final]\nprofile = \"nfw\"\nconcentration = 4\n\
     [shells]\ncount = 400\nsafety = 1e-3\n[output]\nplots = true\n";
 
-/// The point files of [`RUN`]: each of its 24 points and its two convergence companions
-/// (`convergence = "estimate"`, the default) are stored as a file each.
+/// The stored points of [`RUN`]: each of its 24 points and its two convergence companions
+/// (`convergence = "estimate"`, the default) are a row each.
 const POINTS: usize = 3 * 24;
 
-/// Kills per test: each advances the store by a point file or two, so eight leave room to
+/// Kills per test: each advances the store by a point or two, so eight leave room to
 /// spare.
 const TRIALS: u64 = 8;
 
@@ -51,13 +51,15 @@ fn command(file: &Path, out: &Path) -> Command {
 /// it).
 fn results(out: &Path) -> Vec<Vec<u8>> {
     let dir = out.to_str().unwrap();
-    ["results.csv", "results.json", "small.svg"]
+    let mut files: Vec<Vec<u8>> = ["results.csv", "results.json", "small.svg"]
         .iter()
         .map(|f| {
             let text = String::from_utf8(common::read_bytes(&out.join(f))).unwrap();
             text.replace(dir, "OUT").into_bytes()
         })
-        .collect()
+        .collect();
+    files.push(common::read_bytes(&out.join("results.parquet")));
+    files
 }
 
 /// Every file under `dir` whose name marks it as a leftover.
@@ -74,21 +76,9 @@ fn leftovers(dir: &Path) -> Vec<String> {
     found
 }
 
-/// Finished point files under `out/points` (a temporary file is not one).
+/// Points with a whole row in the store of `out` (a row torn by the kill is not one).
 fn points_done(out: &Path) -> usize {
-    std::fs::read_dir(out.join("points")).map_or(0, |entries| {
-        entries
-            .filter(|e| {
-                let name = e
-                    .as_ref()
-                    .unwrap()
-                    .file_name()
-                    .to_string_lossy()
-                    .into_owned();
-                name.ends_with(".json") && !name.contains(".tmp.")
-            })
-            .count()
-    })
+    common::stored_points(out)
 }
 
 #[test]
@@ -108,7 +98,7 @@ fn runs_killed_while_points_run_resume_to_the_same_bytes() {
             before + 1 < POINTS,
             "kill {trial}: {before} of {POINTS} points done, no room left for a kill mid-run"
         );
-        // 64-bit LCG (Knuth's MMIX constants): kill once 1 or 2 more point files are done
+        // 64-bit LCG (Knuth's MMIX constants): kill once 1 or 2 more points are stored
         state = state
             .wrapping_mul(6_364_136_223_846_793_005)
             .wrapping_add(1_442_695_040_888_963_407);
@@ -137,4 +127,7 @@ fn runs_killed_while_points_run_resume_to_the_same_bytes() {
         "killed-then-resumed equals uninterrupted"
     );
     assert_eq!(leftovers(&out), Vec::<String>::new());
+    // the killed runs' segments were merged into one by the complete run
+    let segments = std::fs::read_dir(out.join("points")).unwrap().count();
+    assert_eq!(segments, 1, "one segment after the complete run");
 }

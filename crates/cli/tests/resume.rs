@@ -45,20 +45,21 @@ fn deleted_points_are_recomputed_to_identical_results() {
     ok(&["run", &file, "--out", o, "--quiet"]);
     let csv = read_bytes(&out.join("results.csv"));
     let json = read_bytes(&out.join("results.json"));
-    let mut points: Vec<_> = std::fs::read_dir(out.join("points"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    points.sort();
+    let parquet = read_bytes(&out.join("results.parquet"));
+    let rows = common::stored_rows(&out);
     assert_eq!(
-        points.len(),
+        rows.len(),
         16 + 2 * 8,
         "2 z_c × 2 methods × 2 β × 2 central ratios, and two companions of each of the 8 \
          shell points"
     );
-    for p in points.iter().step_by(3) {
-        std::fs::remove_file(p).unwrap();
-    }
+    let kept: Vec<String> = rows
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| i % 3 != 0)
+        .map(|(_, (_, r))| r)
+        .collect();
+    common::rewrite_store(&out, &kept);
     let msg = ok(&["run", &file, "--out", o, "--quiet"]);
     assert_eq!(
         common::evaluated(&msg),
@@ -67,6 +68,7 @@ fn deleted_points_are_recomputed_to_identical_results() {
     );
     assert_eq!(read_bytes(&out.join("results.csv")), csv);
     assert_eq!(read_bytes(&out.join("results.json")), json);
+    assert_eq!(read_bytes(&out.join("results.parquet")), parquet);
 }
 
 #[test]
@@ -110,9 +112,17 @@ fn shards_collected_equal_the_whole_run() {
         );
     }
     ok(&["collect", s]);
+    for f in ["results.csv", "results.parquet"] {
+        assert_eq!(
+            read_bytes(&sharded.join(f)),
+            read_bytes(&whole.join(f)),
+            "{f}"
+        );
+    }
+    // three shards' segments are merged into one by collect
     assert_eq!(
-        read_bytes(&sharded.join("results.csv")),
-        read_bytes(&whole.join("results.csv"))
+        std::fs::read_dir(sharded.join("points")).unwrap().count(),
+        1
     );
     // whole files: results.json too, but for the output directory its run section names
     let json = |d: &Path| {

@@ -111,11 +111,12 @@ fn run_with_panels(name: &str) -> (Vec<HashMap<String, String>>, Vec<Panel>) {
         shells_safety: provenance.shells_safety,
     };
     let plan = deltac_runs::run::plan(&loaded, overrides).expect("plan");
+    let store = deltac_runs::store::Store::open(&out).expect("the store opens");
     for p in &plan {
-        let path = deltac_runs::points::point_path(&out, &p.key).expect("a valid key");
-        let text = std::fs::read_to_string(path).expect("point file reads");
-        let p: deltac_runs::points::StoredPoint =
-            serde_json::from_str(&text).expect("point parses");
+        let deltac_runs::points::Found::Valid(p) = store.read(&p.key, &p.inputs).expect("reads")
+        else {
+            panic!("point {} is stored and valid", p.key)
+        };
         records.push(p.record);
         traces.push(p.traces);
     }

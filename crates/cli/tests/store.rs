@@ -260,12 +260,9 @@ fn a_failed_collect_leaves_no_previous_results() {
     let file = write(&dir, "small.toml", SMALL);
     let out = dir.join("out");
     ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
-    let first = std::fs::read_dir(out.join("points"))
-        .unwrap()
-        .next()
-        .unwrap()
-        .unwrap();
-    std::fs::remove_file(first.path()).unwrap();
+    let rows = common::stored_rows(&out);
+    let kept: Vec<String> = rows.into_iter().skip(1).map(|(_, r)| r).collect();
+    common::rewrite_store(&out, &kept);
     let msg = fails(&["collect", s(&out)]);
     assert!(msg.contains("1 of 12 points not computed"), "{msg}");
     assert!(!out.join("results.csv").exists() && !out.join("results.json").exists());
@@ -315,48 +312,70 @@ fn a_directory_belongs_to_one_run_file() {
     );
 }
 
-/// A point file of `out` other than `not`.
-fn point_files(out: &Path) -> Vec<PathBuf> {
-    let mut v: Vec<PathBuf> = std::fs::read_dir(out.join("points"))
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    v.sort();
-    v
-}
-
 #[test]
-fn forged_and_foreign_point_files_are_recomputed() {
+fn forged_and_foreign_stored_points_are_recomputed() {
     let dir = scratch("store-forged");
     let file = write(&dir, "small.toml", SMALL);
     let out = dir.join("out");
     ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
     let csv = common::read_bytes(&out.join("results.csv"));
-    let files = point_files(&out);
-    let key = |p: &Path| p.file_stem().unwrap().to_str().unwrap().to_string();
-    let text = |p: &Path| std::fs::read_to_string(p).unwrap();
-    let empty = format!("{{\"key\": \"{}\", \"record\": {{}}}}", key(&files[0]));
-    let foreign = text(&files[2]).replace(&key(&files[2]), &key(&files[1]));
-    let edited = |p: &Path, v: serde_json::Value| {
-        let mut point: serde_json::Value = serde_json::from_str(&text(p)).unwrap();
-        point["record"]["delta_c"] = v;
-        point.to_string()
+    let mut rows: Vec<String> = common::stored_rows(&out)
+        .into_iter()
+        .map(|(_, r)| r)
+        .collect();
+    let body = |r: &str| r[17..].to_string();
+    let delta_c = |r: &str, v: &str| {
+        // the delta_c cell of a row: its header's position
+        let header = std::fs::read_to_string(
+            std::fs::read_dir(out.join("points"))
+                .unwrap()
+                .next()
+                .unwrap()
+                .unwrap()
+                .path(),
+        )
+        .unwrap();
+        let at = header
+            .lines()
+            .next()
+            .unwrap()
+            .split(',')
+            .position(|c| c == "delta_c")
+            .unwrap();
+        let mut cells: Vec<String> = r.split(',').map(str::to_string).collect();
+        cells[at] = v.to_string();
+        cells.join(",")
     };
-    // A wrong type, and a hand edit that is valid JSON of the right type (issue 21): both
-    // differ from the point's checksum of its contents.
-    let banana = edited(&files[3], "banana".into());
-    let retouched = edited(&files[4], 1.0.into());
-    std::fs::write(&files[0], empty).unwrap();
-    std::fs::write(&files[1], foreign).unwrap();
-    std::fs::write(&files[3], banana).unwrap();
-    std::fs::write(&files[4], retouched).unwrap();
+    let (k0, k2) = (
+        common::row_key(&rows[0]).to_string(),
+        common::row_key(&rows[2]).to_string(),
+    );
+    // Sealed with a valid checksum, as a forger who knows the format would: a row that is
+    // another point's under this key, a row with a name for a number. Unsealed: a hand edit
+    // of a number (issue 21) and a flipped bit.
+    rows[0] = common::sealed(&body(&rows[2]).replacen(&k2, &k0, 1));
+    rows[3] = common::sealed(&body(&delta_c(&rows[3], "banana")));
+    rows[4] = delta_c(&rows[4], "1.0");
+    let mut flipped = rows[5].clone().into_bytes();
+    flipped[60] ^= 0x04;
+    rows[5] = String::from_utf8(flipped).unwrap();
+    common::rewrite_store(&out, &rows);
     let msg = ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
     assert!(msg.contains("(4 evaluated"), "{msg}");
     assert_eq!(msg.matches("recomputing it").count(), 4, "{msg}");
-    for f in [&files[1], &files[3], &files[4]] {
-        let named = format!("{}: does not match its checksum", f.display());
+    let store = out.join("points/edited.csv");
+    for (line, why) in [
+        (6, "does not match its checksum"),
+        (7, "does not match its checksum"),
+    ] {
+        let named = format!("{} line {line}: {why}", store.display());
         assert!(msg.contains(&named), "{named} not in {msg}");
     }
+    assert!(msg.contains(&format!("(point {k0}): input `")), "{msg}");
+    assert!(
+        msg.contains("output `delta_c` = \"banana\" has the wrong type"),
+        "{msg}"
+    );
     assert_eq!(common::read_bytes(&out.join("results.csv")), csv);
 }
 

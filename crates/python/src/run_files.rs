@@ -108,6 +108,7 @@ pub(crate) fn run_dir(
         no_plots: false,
         quiet: true,
         max_cost: None,
+        json: true,
     };
     worker::run(py, true, worker::default_threads(), move |_cancel| {
         run::run_loaded(&loaded, &opts)

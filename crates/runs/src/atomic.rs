@@ -77,6 +77,74 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
     })
 }
 
+/// A file written through a temporary beside `path`: [`Staged::commit`] renames it into
+/// place; dropped uncommitted (an error on the way), the temporary is removed.
+#[derive(Debug)]
+pub struct Staged {
+    path: PathBuf,
+    tmp: PathBuf,
+    file: Option<std::io::BufWriter<std::fs::File>>,
+}
+
+impl Staged {
+    /// Start writing `path` (creating its directory).
+    ///
+    /// # Errors
+    /// An OS error, naming `path`.
+    pub fn create(path: &Path) -> Result<Staged, CliError> {
+        let tmp = stage(path, b"")?;
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .open(&tmp)
+            .map_err(|e| CliError::io(path, "writing", &e))?;
+        Ok(Staged {
+            path: path.to_path_buf(),
+            tmp,
+            file: Some(std::io::BufWriter::with_capacity(1 << 20, file)),
+        })
+    }
+
+    /// The file's final path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// The buffered temporary to write into.
+    pub fn writer(&mut self) -> &mut std::io::BufWriter<std::fs::File> {
+        self.file
+            .as_mut()
+            .expect("a staged file is open until committed")
+    }
+
+    /// An OS error while writing, naming the final path.
+    pub fn error(&self, e: &std::io::Error) -> CliError {
+        CliError::io(&self.path, "writing", e)
+    }
+
+    /// Flush and rename the temporary into place.
+    ///
+    /// # Errors
+    /// An OS error (the temporary is removed), naming the final path.
+    pub fn commit(mut self) -> Result<(), CliError> {
+        use std::io::Write as _;
+        let mut file = self.file.take().expect("committed once");
+        file.flush().map_err(|e| self.error(&e))?;
+        drop(file);
+        std::fs::rename(&self.tmp, &self.path).map_err(|e| {
+            let _ = std::fs::remove_file(&self.tmp);
+            CliError::io(&self.path, "moving the written temporary into place", &e)
+        })
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if self.file.take().is_some() {
+            let _ = std::fs::remove_file(&self.tmp);
+        }
+    }
+}
+
 /// Create `path` holding `bytes` unless it exists, atomically (a hard link of a complete
 /// temporary, which fails when the name is taken); `false` if it existed.
 pub fn create_new(path: &Path, bytes: &[u8]) -> Result<bool, CliError> {

@@ -14,7 +14,7 @@ pub fn fnv1a64(bytes: &[u8]) -> u64 {
 }
 
 /// An FNV-1a/64 state that text is written into (no string is built).
-pub(crate) struct Fnv(pub(crate) u64);
+pub struct Fnv(pub(crate) u64);
 
 impl Fnv {
     pub(crate) fn eat(&mut self, bytes: &[u8]) {
@@ -28,5 +28,26 @@ impl std::fmt::Write for Fnv {
     fn write_str(&mut self, s: &str) -> std::fmt::Result {
         self.eat(s.as_bytes());
         Ok(())
+    }
+}
+
+impl std::hash::Hasher for Fnv {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        self.eat(bytes);
+    }
+}
+
+/// FNV-1a for hash maps keyed by short names (column names): several times faster than
+/// std's SipHash there, and these keys come from the program, not from an adversary.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct FnvBuild;
+
+impl std::hash::BuildHasher for FnvBuild {
+    type Hasher = Fnv;
+    fn build_hasher(&self) -> Fnv {
+        Fnv(FNV_OFFSET)
     }
 }

@@ -3,7 +3,8 @@
 //! and `deltac.run` in Python are its two front ends. The modules form one way: `schema` (the run
 //! file as written) → `sweep` (its points) → `resolve` (validated library inputs) →
 //! `evaluate` (the library call; `convergence`: companion points and error columns) →
-//! `points`/`output` (the store and the results files) → `legend` (labels and line styles) →
+//! `points`/`store` (keys and the point store) → `output`/`results` (columns and the
+//! results files) → `legend` (labels and line styles) →
 //! `figures`/`curves` (panels from stored results) → `plot` (PNG and SVG, labels set by
 //! `markup`). `run` (ordered by `schedule`: cost estimates, the cap, costliest first) and
 //! `reproduce` drive them; the `deltac` binary and the Python package call `run`.
@@ -25,8 +26,10 @@ pub mod points;
 pub mod progress;
 pub mod reproduce;
 pub mod resolve;
+pub mod results;
 pub mod run;
 pub mod schedule;
 pub mod schema;
+pub mod store;
 pub mod sweep;
 pub mod traces;

@@ -5,7 +5,10 @@
 //! written in the shortest form that reads back to the same `f64` (serde_json's), in JSON and
 //! CSV alike, so files are identical whatever the thread count or sharding.
 
+use std::borrow::Cow;
+use std::collections::HashMap;
 use std::path::Path;
+use std::sync::OnceLock;
 
 use serde::de::{MapAccess, Visitor};
 use serde::ser::SerializeMap;
@@ -13,6 +16,7 @@ use serde::{Deserialize, Deserializer, Serialize, Serializer};
 
 use crate::atomic::write_atomic;
 use crate::error::CliError;
+use crate::hash::FnvBuild;
 use deltac::{CentralRatio, FinalSpec, InitialSpec, ShellConfig, Smoothing, SpectrumChoice};
 
 use crate::resolve::{Loaded, Point};
@@ -123,6 +127,62 @@ pub const OUTPUT_COLUMNS: &[&str] = &[
     "refine_stop",
 ];
 
+/// What a column holds, in every file of the results (`results.parquet` types its columns
+/// by it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Kind {
+    /// Names.
+    Name,
+    /// Counts.
+    Count,
+    /// Real numbers (`concentration` holds the relation's name where one set it, and
+    /// `central_ratio` the text `max` in a plan before it is evaluated).
+    Real,
+}
+
+/// The columns that hold names.
+const NAME_COLUMNS: &[&str] = &[
+    "preset",
+    "seed_method",
+    "method_requested",
+    "stage",
+    "initial_profile",
+    "power_spectrum",
+    "growth",
+    "initial_file",
+    "final_profile",
+    "final_file",
+    "step_scheme",
+    "convergence",
+    "method",
+    "shell_start",
+    "energy_ok",
+    "converged",
+    "refine_stop",
+    "inside_turnaround",
+];
+
+/// The columns that hold counts.
+const COUNT_COLUMNS: &[&str] = &[
+    "shell_count",
+    "max_shells",
+    "shells",
+    "steps",
+    "crossings",
+    "reflections",
+];
+
+/// What column `name` holds.
+pub fn kind(name: &str) -> Kind {
+    if NAME_COLUMNS.contains(&name) {
+        Kind::Name
+    } else if COUNT_COLUMNS.contains(&name) {
+        Kind::Count
+    } else {
+        Kind::Real
+    }
+}
+
 /// One cell.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Scalar {
@@ -199,27 +259,61 @@ impl<'de> Deserialize<'de> for Scalar {
     }
 }
 
-/// An ordered list of named cells.
+/// An ordered list of named cells. A column of the contract is named by its `&'static`
+/// name (no allocation), and found at once where the record is in contract order (as the
+/// store and the results read them).
 #[derive(Debug, Clone, PartialEq, Default)]
-pub struct Record(Vec<(String, Scalar)>);
+pub struct Record(Vec<(Cow<'static, str>, Scalar)>);
+
+/// Position of each contract column in [`INPUT_COLUMNS`] then [`OUTPUT_COLUMNS`], with its
+/// `'static` name.
+fn contract_position(name: &str) -> Option<(usize, &'static str)> {
+    static POSITIONS: OnceLock<HashMap<&'static str, usize, FnvBuild>> = OnceLock::new();
+    let positions = POSITIONS.get_or_init(|| {
+        INPUT_COLUMNS
+            .iter()
+            .chain(OUTPUT_COLUMNS)
+            .enumerate()
+            .map(|(i, c)| (*c, i))
+            .collect()
+    });
+    positions.get_key_value(name).map(|(&c, &i)| (i, c))
+}
 
 impl Record {
+    /// A record of `cells`, whose names are distinct (not checked).
+    pub fn from_cells(cells: impl Iterator<Item = (&'static str, Scalar)>) -> Record {
+        Record(cells.map(|(k, v)| (Cow::Borrowed(k), v)).collect())
+    }
     /// The cells in order.
     pub fn iter(&self) -> impl Iterator<Item = (&str, &Scalar)> {
-        self.0.iter().map(|(k, v)| (k.as_str(), v))
+        self.0.iter().map(|(k, v)| (k.as_ref(), v))
+    }
+    /// The position of the cell `name`.
+    fn position(&self, name: &str) -> Option<usize> {
+        self.0.iter().position(|(k, _)| k == name)
+    }
+    /// The cell `name`, looked for first at position `i` (where a record in contract order
+    /// holds column `i`).
+    pub fn get_at(&self, i: usize, name: &str) -> &Scalar {
+        match self.0.get(i) {
+            Some((k, v)) if k == name => v,
+            _ => self.get(name),
+        }
     }
     /// The cell `name`, `Null` if absent.
     pub fn get(&self, name: &str) -> &Scalar {
-        self.0
-            .iter()
-            .find(|(k, _)| k == name)
-            .map_or(&Scalar::Null, |(_, v)| v)
+        self.position(name).map_or(&Scalar::Null, |i| &self.0[i].1)
     }
     /// Set (or append) the cell `name`.
     pub fn set(&mut self, name: &str, v: Scalar) {
-        match self.0.iter_mut().find(|(k, _)| k == name) {
-            Some(cell) => cell.1 = v,
-            None => self.0.push((name.to_string(), v)),
+        match self.position(name) {
+            Some(i) => self.0[i].1 = v,
+            None => {
+                let key = contract_position(name)
+                    .map_or_else(|| Cow::Owned(name.to_string()), |(_, c)| Cow::Borrowed(c));
+                self.0.push((key, v));
+            }
         }
     }
     /// The cell as a number.
@@ -230,7 +324,11 @@ impl Record {
 
 impl From<Vec<(&str, Scalar)>> for Record {
     fn from(v: Vec<(&str, Scalar)>) -> Self {
-        Record(v.into_iter().map(|(k, s)| (k.to_string(), s)).collect())
+        let mut r = Record::default();
+        for (k, s) in v {
+            r.set(k, s);
+        }
+        r
     }
 }
 
@@ -255,7 +353,7 @@ impl<'de> Deserialize<'de> for Record {
             fn visit_map<A: MapAccess<'de>>(self, mut a: A) -> Result<Record, A::Error> {
                 let mut cells = Vec::new();
                 while let Some((k, v)) = a.next_entry::<String, Scalar>()? {
-                    cells.push((k, v));
+                    cells.push((Cow::Owned(k), v));
                 }
                 Ok(Record(cells))
             }
@@ -405,22 +503,21 @@ pub fn full_row(rec: &Record) -> Vec<Scalar> {
     INPUT_COLUMNS
         .iter()
         .chain(OUTPUT_COLUMNS)
-        .map(|c| rec.get(c).clone())
+        .enumerate()
+        .map(|(i, c)| rec.get_at(i, c).clone())
         .collect()
 }
 
 /// `rec` with every column in contract order (`Null` where absent): a point of
 /// `results.json`.
 pub fn full_record(rec: &Record) -> Record {
-    let mut full = Record::default();
-    for (c, v) in INPUT_COLUMNS
-        .iter()
-        .chain(OUTPUT_COLUMNS)
-        .zip(full_row(rec))
-    {
-        full.set(c, v);
-    }
-    full
+    Record::from_cells(
+        INPUT_COLUMNS
+            .iter()
+            .chain(OUTPUT_COLUMNS)
+            .copied()
+            .zip(full_row(rec)),
+    )
 }
 
 /// `results.csv`: a header of every column, one row per point.

@@ -1,5 +1,5 @@
-//! Per-point result files under `DIR/points/`, keyed by a stable hash of what the point's
-//! numbers depend on.
+//! Points' keys, a stable hash of what a point's numbers depend on, and the checks a stored
+//! point passes before it is reused (the store itself is [`crate::store`]).
 //!
 //! The key is FNV-1a/64 (offset basis 0xcbf29ce484222325, prime 0x100000001b3) over the
 //! canonical text of the point: a line `physics=<fingerprint>` (see [`crate::fingerprint`]:
@@ -10,18 +10,13 @@
 //! file the point reads (FNV-1a/64 of the file's bytes, so an edited table or spectrum is a
 //! new point). std's `DefaultHasher` is not used: it may change between Rust releases.
 //!
-//! A point file is trusted only after [`validate`]: its checksum, its key, its inputs and the
-//! type of every output column are checked; a point that fails is recomputed by `run` (and
-//! named). The checksum is FNV-1a/64 of the JSON of its key, record and curves, so a hand
-//! edit or a flipped bit anywhere in them is found (the wall time is not covered: it is no
-//! result).
+//! A stored point is trusted only after its row's checksum and [`validate`]: its key, its
+//! inputs and the type of every output column are checked; a point that fails is recomputed
+//! by `run` (and named).
 
-use std::path::{Path, PathBuf};
-
-use crate::atomic::write_atomic;
 use crate::error::CliError;
 use crate::hash::{FNV_OFFSET, Fnv};
-use crate::output::{INPUT_COLUMNS, OUTPUT_COLUMNS, Record, Scalar};
+use crate::output::{INPUT_COLUMNS, Kind, OUTPUT_COLUMNS, Record, Scalar, kind};
 use crate::traces::Traces;
 
 /// The physics fingerprint of this build (computed by `build.rs`).
@@ -29,16 +24,6 @@ pub const PHYSICS: &str = env!("DELTAC_PHYSICS");
 
 /// The compiler line the fingerprint covers (`rustc -V` at build time).
 pub const RUSTC: &str = env!("DELTAC_RUSTC");
-
-/// Output columns that hold names; every other output column holds a number.
-const TEXT_OUTPUTS: &[&str] = &[
-    "method",
-    "shell_start",
-    "energy_ok",
-    "converged",
-    "refine_stop",
-    "inside_turnaround",
-];
 
 /// Writes the canonical text (see the module doc) into `w`.
 fn write_canonical(
@@ -82,23 +67,9 @@ pub fn key_hash(physics: &str, inputs: &Record, contents: &[(&str, u64)]) -> u64
     h.0
 }
 
-/// Whether `key` is a key (16 lower-case hex digits): nothing else becomes a file name.
+/// Whether `key` is a key (16 lower-case hex digits).
 pub fn is_key(key: &str) -> bool {
     key.len() == 16 && key.bytes().all(|b| matches!(b, b'0'..=b'9' | b'a'..=b'f'))
-}
-
-/// The file holding the point with `key` in run directory `dir`.
-///
-/// # Errors
-/// A `key` that is not 16 hex digits (it could name a file outside `points/`).
-pub fn point_path(dir: &Path, key: &str) -> Result<PathBuf, CliError> {
-    if !is_key(key) {
-        return Err(CliError::output(
-            dir.join("resolved.toml"),
-            format!("point key {key:?} is not 16 hex digits"),
-        ));
-    }
-    Ok(dir.join("points").join(format!("{key}.json")))
 }
 
 /// A stored point: its key, its full record (inputs then outputs) and the curves its
@@ -112,73 +83,25 @@ pub struct StoredPoint {
     /// The curves a figure of the run draws for this point (see `traces`).
     #[serde(default, skip_serializing_if = "Traces::is_empty")]
     pub traces: Traces,
-    /// Wall time of the point's evaluation in seconds: kept here, never in the results, whose
-    /// bytes depend on the physics only (issue 21).
-    #[serde(default)]
+    /// Wall time of the point's evaluation in seconds: kept in the store, never in the
+    /// results, whose bytes depend on the physics only (issue 21).
     pub seconds: f64,
-    /// [`StoredPoint::contents_checksum`] when the point was made (empty in a file written
-    /// before checksums: such a file is recomputed).
-    #[serde(default)]
-    pub checksum: String,
 }
 
-impl StoredPoint {
-    /// A point with its checksum.
-    pub fn new(key: String, record: Record, traces: Traces, seconds: f64) -> StoredPoint {
-        let mut p = StoredPoint {
-            key,
-            record,
-            traces,
-            seconds,
-            checksum: String::new(),
-        };
-        p.checksum = p.contents_checksum();
-        p
-    }
-
-    /// FNV-1a/64 of the JSON of the key, the record and the curves, as 16 hex digits.
-    pub fn contents_checksum(&self) -> String {
-        let text =
-            serde_json::to_string(&(&self.key, &self.record, &self.traces)).unwrap_or_default();
-        format!("{:016x}", crate::hash::fnv1a64(text.as_bytes()))
-    }
-}
-
-/// What reading a point file found.
+/// What looking up a stored point found.
 #[derive(Debug)]
 pub enum Found {
     /// No file.
     Absent,
-    /// A file that fails [`validate`] (or does not parse): why.
+    /// A row that fails its checksum or [`validate`]: where it lies, and why.
     Invalid(String),
     /// A valid point.
     Valid(StoredPoint),
 }
 
-/// Read the point with `key` and check it against its planned `inputs` (see [`validate`]).
-///
-/// # Errors
-/// Only an I/O error other than absence.
-pub fn read(dir: &Path, key: &str, inputs: &Record) -> Result<Found, CliError> {
-    let path = point_path(dir, key)?;
-    let text = match std::fs::read_to_string(&path) {
-        Ok(t) => t,
-        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Found::Absent),
-        Err(e) => return Err(CliError::io(&path, "reading the point file", &e)),
-    };
-    let p: StoredPoint = match serde_json::from_str(&text) {
-        Ok(p) => p,
-        Err(e) => return Ok(Found::Invalid(format!("does not parse ({e})"))),
-    };
-    Ok(match validate(&p, key, inputs) {
-        Ok(()) => Found::Valid(p),
-        Err(why) => Found::Invalid(why),
-    })
-}
-
-/// Checks a stored point: its checksum matches its contents; its key is `key`; its record holds only known columns; every input
+/// Checks a stored point (whose row matched its checksum, [`crate::store`]): its key is `key`; its record holds only known columns; every input
 /// column equals `inputs` bit for bit (`central_ratio = "max"` becomes the evaluated number);
-/// every output column has its type (a name for [`TEXT_OUTPUTS`], else a finite number), and
+/// every output column has its [`kind`], and
 /// the outputs its stage and method always produce are present (x_ta, 𝒰_ta, 𝒦_ta from
 /// turn-around on; the solver, 𝒰_vir, R_vir/R_ta and Δ_c at the virial stage; the shell
 /// counters when the shell code ran).
@@ -186,14 +109,6 @@ pub fn read(dir: &Path, key: &str, inputs: &Record) -> Result<Found, CliError> {
 /// # Errors
 /// One phrase saying what is wrong.
 pub fn validate(p: &StoredPoint, key: &str, inputs: &Record) -> Result<(), String> {
-    if p.checksum.is_empty() {
-        return Err("has no checksum (written by an older deltac)".to_string());
-    }
-    if p.checksum != p.contents_checksum() {
-        return Err(
-            "does not match its checksum (edited by hand, or corrupted on disk)".to_string(),
-        );
-    }
     if p.key != key {
         return Err(format!("holds point {:?}, not {key}", p.key));
     }
@@ -204,8 +119,8 @@ pub fn validate(p: &StoredPoint, key: &str, inputs: &Record) -> Result<(), Strin
     {
         return Err(format!("has an unknown column `{c}`"));
     }
-    for &c in INPUT_COLUMNS {
-        let (want, got) = (inputs.get(c), r.get(c));
+    for (i, &c) in INPUT_COLUMNS.iter().enumerate() {
+        let (want, got) = (inputs.get_at(i, c), r.get_at(i, c));
         let same = match (want, got) {
             // evaluated: "max" becomes its value, and peaks and tables get theirs
             (Scalar::Text(m), Scalar::Num(x)) if c == "central_ratio" && m == "max" => {
@@ -223,18 +138,16 @@ pub fn validate(p: &StoredPoint, key: &str, inputs: &Record) -> Result<(), Strin
             ));
         }
     }
-    for &c in OUTPUT_COLUMNS {
-        let ok = match r.get(c) {
+    for (i, &c) in OUTPUT_COLUMNS.iter().enumerate() {
+        let cell = r.get_at(INPUT_COLUMNS.len() + i, c);
+        let ok = match cell {
             Scalar::Null => true,
-            Scalar::Text(_) => TEXT_OUTPUTS.contains(&c),
-            Scalar::Num(x) => x.is_finite() && !TEXT_OUTPUTS.contains(&c),
-            Scalar::Int(_) => !TEXT_OUTPUTS.contains(&c),
+            Scalar::Text(_) => kind(c) == Kind::Name,
+            Scalar::Num(x) => x.is_finite() && kind(c) != Kind::Name,
+            Scalar::Int(_) => kind(c) != Kind::Name,
         };
         if !ok {
-            return Err(format!(
-                "output `{c}` = {} has the wrong type",
-                shown(r.get(c))
-            ));
+            return Err(format!("output `{c}` = {} has the wrong type", shown(cell)));
         }
     }
     let stage = r.get("stage").csv();
@@ -265,13 +178,6 @@ fn shown(v: &Scalar) -> String {
         Scalar::Text(t) => format!("{t:?}"),
         other => other.csv(),
     }
-}
-
-/// Store a point.
-pub fn write(dir: &Path, p: &StoredPoint) -> Result<(), CliError> {
-    let path = point_path(dir, &p.key)?;
-    let text = serde_json::to_string_pretty(p).map_err(|e| CliError::output(&path, e))?;
-    write_atomic(&path, text.as_bytes())
 }
 
 /// `--shard K/N`: K in 0..N selects points K, K+N, K+2N, …

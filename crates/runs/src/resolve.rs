@@ -775,7 +775,6 @@ pub fn with_defaults(loaded: &Loaded) -> RunFile {
     s.tolerance.get_or_insert(convergence_defaults::TOLERANCE);
     s.max_shells.get_or_insert(convergence_defaults::MAX_SHELLS);
     s.min_safety.get_or_insert(convergence_defaults::MIN_SAFETY);
-    run.output.plots.get_or_insert(true);
     run.output.figure.get_or_insert(FigureKind::DeltaC);
     run
 }

@@ -24,7 +24,9 @@ use crate::lock::{Lock, Purpose};
 use crate::output::{self, Record};
 use crate::points::{self, Found, Shard, StoredPoint};
 use crate::resolve::{self, Loaded, Overrides, Point, Tables};
+use crate::results::{JSON_POINTS, Results};
 use crate::schema::{FigureKind, Provenance, RunFile};
+use crate::store::{Appender, Store};
 use crate::sweep::{Sweep, SweepError};
 use crate::{convergence, figures, plot, progress, schedule, traces};
 
@@ -46,6 +48,9 @@ pub struct RunOptions {
     /// `--max-cost`: the most estimated CPU seconds of shell runs a run may start (default
     /// [`schedule::DEFAULT_MAX_COST`]); bounds the run, changes no point.
     pub max_cost: Option<f64>,
+    /// Write `results.json` whatever `output.json` and the size say (`deltac.run` in Python
+    /// returns its points).
+    pub json: bool,
 }
 
 /// What a run did.
@@ -174,6 +179,11 @@ impl Plan {
         format!("{:016x}", self.entries[j].1)
     }
 
+    /// The key of point `j` as a number.
+    fn hash(&self, j: usize) -> u64 {
+        self.entries[j].1
+    }
+
     /// Point `j`, resolved.
     ///
     /// # Errors
@@ -237,7 +247,6 @@ fn identity(file: &Path) -> String {
         .into_owned()
 }
 
-/// `resolved.toml`: the run with its defaults, provenance and every point's key and inputs.
 /// The comment that opens `resolved.toml`: what it is, and the units a reader cannot guess.
 const RESOLVED_HEADER: &str = "\
 # Written by deltac: the run file with every default made explicit, and its points.
@@ -247,6 +256,8 @@ const RESOLVED_HEADER: &str = "\
 
 ";
 
+/// `resolved.toml`: the run with its defaults (`output.plots` and `output.json` false above
+/// [`JSON_POINTS`] points unless set), its provenance and its point count and run id.
 fn resolved_text(
     loaded: &Loaded,
     dir: &Path,
@@ -268,6 +279,9 @@ fn resolved_text(
         points: Some(plan.len() as u64),
     });
     run.points = None;
+    let bulk = plan.len() > JSON_POINTS;
+    run.output.plots.get_or_insert(!bulk);
+    run.output.json.get_or_insert(!bulk);
     let mut text = String::from(RESOLVED_HEADER);
     text += &toml::to_string(&run).map_err(|e| CliError::output(&path, e))?;
     Ok(text)
@@ -292,6 +306,7 @@ const RUN_DIRECTORY_MARKS: &[&str] = &[
     "shards",
     "results.csv",
     "results.json",
+    "results.parquet",
 ];
 
 /// Refuse an output directory that is a file, or an existing directory with other files and
@@ -355,7 +370,11 @@ const INCOMPLETE: &str = "results.incomplete";
 
 /// The files of a results set of run files named `stems`.
 fn results_files(dir: &Path, stems: &[String]) -> Vec<PathBuf> {
-    let mut files = vec![dir.join("results.json"), dir.join("results.csv")];
+    let mut files = vec![
+        dir.join("results.json"),
+        dir.join("results.csv"),
+        dir.join("results.parquet"),
+    ];
     for s in stems {
         for ext in ["png", "svg", "csv"] {
             files.push(dir.join(format!("{s}.{ext}")));
@@ -528,7 +547,7 @@ pub fn run_loaded_with(
     // shards share the directory: only whole runs keep the lock until their results are in
     let lock = if whole { Some(lock) } else { None };
     let figure = loaded.run.output.figure.unwrap_or(FigureKind::DeltaC);
-    let with_traces = traces::needed(figure) && loaded.run.output.plots.unwrap_or(true);
+    let with_traces = traces::needed(figure) && plots(loaded, plan.len());
     let ctx = Context {
         file: loaded.file.clone(),
         max_cost: opts.max_cost.unwrap_or(schedule::DEFAULT_MAX_COST),
@@ -546,9 +565,11 @@ pub fn run_loaded_with(
         ),
         None => None,
     };
+    let store = Store::open(&dir)?;
     let (todo, recomputed) = in_pool(pool.as_ref(), || {
-        jobs(&plan, Some(&dir), opts.shard, with_traces, eval)
+        jobs(&plan, Some(&store), opts.shard, with_traces, eval)
     })?;
+    drop(store);
     let threads = opts
         .threads
         .unwrap_or_else(rayon::current_num_threads)
@@ -566,19 +587,21 @@ pub fn run_loaded_with(
     let record_shells = loaded.run.output.record_shells.clone();
     let started = Instant::now();
     let bar = progress::bar(todo.len(), &stem(file), opts.quiet);
+    let appender = Appender::new(&dir);
     let work = || -> Vec<Result<(), CliError>> {
         schedule::costliest_first(
             &todo,
             |j| j.cost,
             |j| {
-                let stored = if j.primary {
-                    let kind = with_traces.then_some(figure);
-                    let shells = record_shells.as_deref();
-                    evaluate_point(eval, &ctx, j.index, &j.planned, kind, shells)
-                } else {
-                    evaluate_companion(eval, &ctx, j.index, &j.planned)
+                let stored = match &j.companion {
+                    None => plan.planned(j.index).and_then(|p| {
+                        let kind = with_traces.then_some(figure);
+                        let shells = record_shells.as_deref();
+                        evaluate_point(eval, &ctx, j.index, &p, kind, shells)
+                    }),
+                    Some(c) => evaluate_companion(eval, &ctx, j.index, c),
                 };
-                let result = stored.and_then(|stored| points::write(&dir, &stored));
+                let result = stored.and_then(|stored| appender.append(&stored));
                 bar.inc(1);
                 result
             },
@@ -586,6 +609,7 @@ pub fn run_loaded_with(
     };
     let results = in_pool(pool.as_ref(), work);
     bar.finish_and_clear();
+    appender.finish()?;
     let elapsed = started.elapsed();
     // failures in plan order (the jobs' order), whatever order they ran in
     let failures: Vec<CliError> = results.into_iter().filter_map(Result::err).collect();
@@ -600,10 +624,12 @@ pub fn run_loaded_with(
             first
         });
     }
-    let evaluated = todo.iter().filter(|j| j.primary).count();
+    let evaluated = todo.iter().filter(|j| j.companion.is_none()).count();
     let companions = todo.len() - evaluated;
     let figures = if whole {
-        assemble(&dir, &resolved, &plan, !opts.no_plots)?
+        let figures = assemble(&dir, &resolved, &plan, !opts.no_plots, opts.json)?;
+        Store::open(&dir)?.compact()?;
+        figures
     } else {
         Vec::new()
     };
@@ -636,10 +662,10 @@ pub fn estimate(
 ) -> Result<(usize, f64), CliError> {
     let plan = Plan::new(loaded, opts.overrides)?;
     let figure = loaded.run.output.figure.unwrap_or(FigureKind::DeltaC);
-    let with_traces = traces::needed(figure) && loaded.run.output.plots.unwrap_or(true);
+    let with_traces = traces::needed(figure) && plots(loaded, plan.len());
     let dir = out_dir(loaded, &opts.out);
-    let stored = reuse.then_some(dir.as_path());
-    let (todo, _) = jobs(&plan, stored, opts.shard, with_traces, eval)?;
+    let store = reuse.then(|| Store::open(&dir)).transpose()?;
+    let (todo, _) = jobs(&plan, store.as_ref(), opts.shard, with_traces, eval)?;
     let runs = todo.iter().filter(|j| j.cost > 0.0).count();
     Ok((runs, todo.iter().map(|j| j.cost).sum()))
 }
@@ -652,15 +678,20 @@ fn in_pool<R: Send>(pool: Option<&rayon::ThreadPool>, f: impl FnOnce() -> R + Se
     }
 }
 
-/// A point to evaluate: a planned point of the run, or a companion of one.
+/// Whether a run draws its figure: `output.plots`, by default for runs of at most
+/// [`JSON_POINTS`] points.
+fn plots(loaded: &Loaded, points: usize) -> bool {
+    loaded.run.output.plots.unwrap_or(points <= JSON_POINTS)
+}
+
+/// A point to evaluate: a planned point of the run (resolved again when it runs, so that a
+/// sweep of 10⁶ points holds no 10⁶ resolved points), or a companion of one.
 #[derive(Debug)]
 struct Job {
     /// The plan position of the point (of the primary point, for a companion).
     index: usize,
-    /// The point.
-    planned: Planned,
-    /// A point of the plan (not a companion): it gets the figure's curves.
-    primary: bool,
+    /// The companion; `None` for the plan's point `index`, which gets the figure's curves.
+    companion: Option<Box<Planned>>,
     /// Expected CPU seconds of its shell runs (0 where none runs).
     cost: f64,
 }
@@ -710,45 +741,72 @@ fn cost_profile(eval: &Evaluator, point: &Point) -> Option<(CostProfile, bool)> 
     Some((cost, !context.no_crossing(cost.central_ratio)))
 }
 
+/// A point of a shard, looked up in the store.
+struct Owned {
+    /// Its plan position.
+    index: usize,
+    /// The point, kept where its shell runs need a cost or companions.
+    planned: Option<Box<Planned>>,
+    /// Whether a valid stored point serves it.
+    stored: bool,
+    /// Whether its shell code runs.
+    run: Option<ShellPlan>,
+    /// Whether a stored point failed validation.
+    invalid: bool,
+}
+
 /// What `shard` has to evaluate, with the number of stored points that failed validation:
-/// its points without a valid file (and those stored without the curves the figure needs),
-/// and the missing companions of its shell points (`convergence = "estimate"`), each with
-/// its expected cost; every key once.
+/// its points without a valid stored row (and those stored without the curves the figure
+/// needs), and the missing companions of its shell points (`convergence = "estimate"`),
+/// each with its expected cost; every key once. The store is read in parallel chunks.
 fn jobs(
     plan: &Plan,
-    dir: Option<&Path>,
+    store: Option<&Store>,
     shard: Shard,
     with_traces: bool,
     eval: &Evaluator,
 ) -> Result<(Vec<Job>, usize), CliError> {
-    let mut recomputed = 0;
-    let mut owned = Vec::new();
-    for j in (0..plan.len()).filter(|&j| shard.owns(j)) {
-        let p = plan.planned(j)?;
-        let stored = match stored_point(dir, &p, &mut recomputed)? {
-            // a stored point is reused unless the figure needs curves it was stored without
-            Some(s) if !with_traces || !s.traces.is_empty() || p.point.final_.is_none() => {
-                Some(s.record)
-            }
-            _ => None,
-        };
-        owned.push((j, p, stored));
-    }
-    // which points run the shell code (a ν solve for peaks: in parallel)
-    let runs: Vec<Option<ShellPlan>> = owned
-        .par_iter()
-        .map(|(_, p, stored)| shell_run(eval, &p.point, stored.as_ref()))
+    let mine: Vec<usize> = (0..plan.len()).filter(|&j| shard.owns(j)).collect();
+    let looked: Vec<Result<Vec<Owned>, CliError>> = mine
+        .par_chunks(PLAN_CHUNK)
+        .map(|chunk| {
+            chunk
+                .iter()
+                .map(|&index| {
+                    let p = plan.planned(index)?;
+                    let (found, invalid) = stored_point(store, &p)?;
+                    // a stored point is reused unless the figure needs curves it lacks
+                    let stored = found.filter(|s| {
+                        !with_traces || !s.traces.is_empty() || p.point.final_.is_none()
+                    });
+                    let run = shell_run(eval, &p.point, stored.as_ref().map(|s| &s.record));
+                    Ok(Owned {
+                        index,
+                        planned: run.is_some().then(|| Box::new(p)),
+                        stored: stored.is_some(),
+                        run,
+                        invalid,
+                    })
+                })
+                .collect()
+        })
         .collect();
-    let mut seen = HashSet::new();
+    let mut owned = Vec::with_capacity(mine.len());
+    for chunk in looked {
+        owned.extend(chunk?);
+    }
+    drop(mine);
+    let mut recomputed = owned.iter().filter(|o| o.invalid).count();
+    // a companion that is a point of this shard is evaluated once, as that point
+    let mut seen: HashSet<u64> = owned.iter().map(|o| plan.hash(o.index)).collect();
     let mut jobs = Vec::new();
-    for ((j, p, stored), run) in owned.into_iter().zip(runs) {
-        seen.insert(p.key.clone());
-        let planned = match run {
+    for o in owned {
+        let planned = match o.run {
             Some(ShellPlan::Planned(profile, crosses)) => Some((profile, crosses)),
             _ => None,
         };
         let cost = |point: &Point| {
-            let known = match run {
+            let known = match o.run {
                 Some(ShellPlan::Stored) => cost_profile(eval, point),
                 _ => planned,
             };
@@ -759,11 +817,17 @@ fn jobs(
                 _ => 0.0,
             }
         };
-        let companions = match run {
-            Some(_) => convergence::companions(&p.point),
-            None => None,
+        let Some(p) = o.planned else {
+            if !o.stored {
+                jobs.push(Job {
+                    index: o.index,
+                    companion: None,
+                    cost: 0.0,
+                });
+            }
+            continue;
         };
-        if stored.is_none() {
+        if !o.stored {
             let refine = p
                 .point
                 .convergence
@@ -772,56 +836,47 @@ fn jobs(
             // max_shells and min_safety) are not estimated (docs/cli.md)
             let factor = if refine { 2.0 } else { 1.0 };
             jobs.push(Job {
-                index: j,
+                index: o.index,
+                companion: None,
                 cost: factor * cost(&p.point),
-                planned: p,
-                primary: true,
             });
         }
-        for point in companions.into_iter().flatten() {
+        for point in convergence::companions(&p.point).into_iter().flatten() {
             let c = Planned::of(point);
-            if !seen.insert(c.key.clone()) {
+            let key = u64::from_str_radix(&c.key, 16).unwrap_or_default();
+            if !seen.insert(key) {
                 continue;
             }
-            if stored_point(dir, &c, &mut recomputed)?.is_some() {
+            let (found, invalid) = stored_point(store, &c)?;
+            recomputed += usize::from(invalid);
+            if found.is_some() {
                 continue;
             }
             jobs.push(Job {
-                index: j,
+                index: o.index,
                 cost: cost(&c.point),
-                planned: c,
-                primary: false,
+                companion: Some(Box::new(c)),
             });
         }
     }
-    // a companion may be a later point of the plan: evaluate it once, as that point
-    let primaries: HashSet<String> = jobs
-        .iter()
-        .filter(|j| j.primary)
-        .map(|j| j.planned.key.clone())
-        .collect();
-    jobs.retain(|j| j.primary || !primaries.contains(&j.planned.key));
     Ok((jobs, recomputed))
 }
 
-/// The valid point file of `p` in `dir` (none without a directory); a file that fails
-/// validation is reported, counted in `recomputed` and treated as absent.
+/// The valid stored point of `p` (none without a store), and whether a stored row of it
+/// failed validation (reported: it is recomputed).
 fn stored_point(
-    dir: Option<&Path>,
+    store: Option<&Store>,
     p: &Planned,
-    recomputed: &mut usize,
-) -> Result<Option<StoredPoint>, CliError> {
-    let Some(dir) = dir else { return Ok(None) };
-    Ok(match points::read(dir, &p.key, &p.inputs)? {
-        Found::Valid(s) => Some(s),
-        Found::Absent => None,
+) -> Result<(Option<StoredPoint>, bool), CliError> {
+    let Some(store) = store else {
+        return Ok((None, false));
+    };
+    Ok(match store.read(&p.key, &p.inputs)? {
+        Found::Valid(s) => (Some(s), false),
+        Found::Absent => (None, false),
         Found::Invalid(why) => {
-            eprintln!(
-                "deltac: warning: {}: {why}; recomputing it",
-                points::point_path(dir, &p.key)?.display()
-            );
-            *recomputed += 1;
-            None
+            eprintln!("deltac: warning: {why}; recomputing it");
+            (None, true)
         }
     })
 }
@@ -919,12 +974,12 @@ pub(crate) fn evaluate_point(
         Some(kind) => traces::traces(eval, ctx, index, &point, &out, kind)?,
         None => traces::Traces::new(),
     };
-    Ok(StoredPoint::new(
-        planned.key.clone(),
+    Ok(StoredPoint {
+        key: planned.key.clone(),
         record,
         traces,
         seconds,
-    ))
+    })
 }
 
 /// Evaluates a companion point of point `index` (no curves, and no energy warning: its
@@ -937,12 +992,12 @@ fn evaluate_companion(
 ) -> Result<StoredPoint, CliError> {
     let (_, record, seconds) =
         evaluate::evaluate(eval, ctx, index, &planned.point, planned.inputs.clone())?;
-    Ok(StoredPoint::new(
-        planned.key.clone(),
+    Ok(StoredPoint {
+        key: planned.key.clone(),
         record,
-        traces::Traces::new(),
+        traces: traces::Traces::new(),
         seconds,
-    ))
+    })
 }
 
 /// The command-line overrides a `resolved.toml` was written with.
@@ -981,7 +1036,7 @@ fn ranges(positions: &[usize]) -> String {
 /// The directory is locked; its old results are removed first; every shard marker must carry
 /// the run id of `resolved.toml`; the points are planned again from `resolved.toml` and must
 /// give its listed keys (else a data file or the physics changed since the run); every point
-/// file must pass validation. Only files under `DIR/points/` named by a key are read.
+/// stored point must pass validation. The store's finished segments are then merged.
 pub fn collect(dir: &Path, plots: bool) -> Result<Vec<PathBuf>, CliError> {
     let _lock = Lock::acquire(dir)?;
     let path = dir.join("resolved.toml");
@@ -1039,59 +1094,117 @@ pub fn collect(dir: &Path, plots: bool) -> Result<Vec<PathBuf>, CliError> {
              deltac changed since the run (or resolved.toml was edited); rerun the run file",
         ));
     }
-    assemble(dir, &loaded, &plan, plots)
+    let figures = assemble(dir, &loaded, &plan, plots, false)?;
+    Store::open(dir)?.compact()?;
+    Ok(figures)
 }
 
-/// Read every point file of `plan` (validated) and write the results set of `loaded` (the
-/// run's `resolved.toml`) under the `results.incomplete` marker.
+/// Points read from the store at once, in parallel, by [`assemble`].
+const ASSEMBLY_BATCH: usize = 4096;
+
+/// A point of the plan as the store holds it.
+enum Stored {
+    /// Its results record (with its estimate columns) and curves.
+    Found(Record, traces::Traces),
+    /// It (or a companion it needs) has no row.
+    Missing,
+    /// It (or a companion) failed validation: why.
+    Invalid(String),
+}
+
+/// Point `j` of `plan` from `store`, with its estimate from its companions.
+///
+/// # Errors
+/// An OS error reading the store, a data file changed since planning, or companions that do
+/// not fit the point.
+fn stored_result(
+    store: &Store,
+    loaded: &Loaded,
+    plan: &Plan,
+    j: usize,
+) -> Result<Stored, CliError> {
+    let p = plan.planned(j)?;
+    let mut s = match store.read(&p.key, &p.inputs)? {
+        Found::Valid(s) => s,
+        Found::Absent => return Ok(Stored::Missing),
+        Found::Invalid(why) => return Ok(Stored::Invalid(why)),
+    };
+    let companions = match s.record.get("method").csv().as_str() {
+        "shells" => convergence::companions(&p.point),
+        _ => None,
+    };
+    let needed = companions.is_some();
+    let mut found = Vec::new();
+    for c in companions.into_iter().flatten().map(Planned::of) {
+        match store.read(&c.key, &c.inputs)? {
+            Found::Valid(c) => found.push(c.record),
+            Found::Absent => return Ok(Stored::Missing),
+            Found::Invalid(why) => return Ok(Stored::Invalid(format!("companion: {why}"))),
+        }
+    }
+    let companions: Option<[Record; 2]> = found.try_into().ok();
+    if needed && companions.is_none() {
+        return Ok(Stored::Missing);
+    }
+    with_estimate(
+        &loaded.file,
+        j,
+        &p.point,
+        &mut s.record,
+        companions.as_ref(),
+    )?;
+    Ok(Stored::Found(s.record, s.traces))
+}
+
+/// Read every stored point of `plan` (validated) and write the results set of `loaded` (the
+/// run's `resolved.toml`): the results files are streamed into temporaries while the points
+/// are read, and moved into place under the `results.incomplete` marker once every point was
+/// found. Only a figure keeps the records in memory. `json` writes `results.json` whatever
+/// `output.json` says.
 fn assemble(
     dir: &Path,
     loaded: &Loaded,
     plan: &Plan,
     plots: bool,
+    json: bool,
 ) -> Result<Vec<PathBuf>, CliError> {
-    let mut records = Vec::with_capacity(plan.len());
-    let mut curves = Vec::with_capacity(plan.len());
+    let store = Store::open(dir)?;
+    let mut run = loaded.run.clone();
+    run.points = None;
+    let run_json = serde_json::to_value(&run).map_err(|e| CliError::output(dir, e))?;
+    let json = json || run.output.json.unwrap_or(plan.len() <= JSON_POINTS);
+    let table = run.output.figure == Some(FigureKind::Table);
+    let draw = plots && self::plots(loaded, plan.len());
+    let keep = table || draw;
+    let mut results = Some(Results::create(dir, &run_json, json)?);
+    let mut records = Vec::new();
+    let mut curves = Vec::new();
     let (mut missing, mut invalid) = (Vec::new(), Vec::new());
-    for j in 0..plan.len() {
-        let p = plan.planned(j)?;
-        let mut s = match points::read(dir, &p.key, &p.inputs)? {
-            Found::Valid(s) => s,
-            Found::Absent => {
-                missing.push(j);
-                continue;
-            }
-            Found::Invalid(why) => {
-                invalid.push((j, p.key, why));
-                continue;
-            }
-        };
-        let companions = match s.record.get("method").csv().as_str() {
-            "shells" => convergence::companions(&p.point),
-            _ => None,
-        };
-        let needed = companions.is_some();
-        let mut found = Vec::new();
-        for c in companions.into_iter().flatten().map(Planned::of) {
-            match points::read(dir, &c.key, &c.inputs)? {
-                Found::Valid(c) => found.push(c.record),
-                Found::Absent => missing.push(j),
-                Found::Invalid(why) => invalid.push((j, c.key, format!("companion: {why}"))),
+    for start in (0..plan.len()).step_by(ASSEMBLY_BATCH) {
+        let end = plan.len().min(start + ASSEMBLY_BATCH);
+        let batch: Vec<Result<Stored, CliError>> = (start..end)
+            .into_par_iter()
+            .map(|j| stored_result(&store, loaded, plan, j))
+            .collect();
+        for (j, found) in (start..end).zip(batch) {
+            match found? {
+                Stored::Missing => missing.push(j),
+                Stored::Invalid(why) => invalid.push((j, why)),
+                Stored::Found(_, _) if !missing.is_empty() || !invalid.is_empty() => {
+                    // the results will not be written: only the scan for the message goes on
+                    results = None;
+                }
+                Stored::Found(record, traces) => {
+                    if let Some(r) = results.as_mut() {
+                        r.push(&record)?;
+                    }
+                    if keep {
+                        records.push(record);
+                        curves.push(traces);
+                    }
+                }
             }
         }
-        let companions: Option<[Record; 2]> = found.try_into().ok();
-        if needed && companions.is_none() {
-            continue;
-        }
-        with_estimate(
-            &loaded.file,
-            j,
-            &p.point,
-            &mut s.record,
-            companions.as_ref(),
-        )?;
-        records.push(s.record);
-        curves.push(s.traces);
     }
     missing.dedup();
     if !missing.is_empty() || !invalid.is_empty() {
@@ -1105,12 +1218,12 @@ fn assemble(
                 ranges(&missing)
             );
         }
-        if let Some((j, key, why)) = invalid.first() {
+        if let Some((j, why)) = invalid.first() {
             let sep = if msg.is_empty() { "" } else { "; " };
-            let positions: Vec<usize> = invalid.iter().map(|(j, _, _)| *j).collect();
+            let positions: Vec<usize> = invalid.iter().map(|(j, _)| *j).collect();
             let _ = write!(
                 msg,
-                "{sep}{} point file(s) invalid: point(s) {} (point {j}, {key}.json, {why})",
+                "{sep}{} stored point(s) invalid: point(s) {} (point {j}: {why})",
                 invalid.len(),
                 ranges(&positions)
             );
@@ -1119,10 +1232,9 @@ fn assemble(
         return Err(CliError::output(dir.join("points"), msg));
     }
     write_atomic(&dir.join(INCOMPLETE), b"results are being written\n")?;
-    let mut run = loaded.run.clone();
-    run.points = None;
-    let run_json = serde_json::to_value(&run).map_err(|e| CliError::output(dir, e))?;
-    output::write_results(dir, &run_json, &records)?;
+    if let Some(r) = results {
+        r.finish()?;
+    }
     let name = run
         .deltac
         .as_ref()
@@ -1131,7 +1243,7 @@ fn assemble(
         let path = dir.join(format!("{name}.csv"));
         write_atomic(&path, table.as_bytes())?;
         vec![path]
-    } else if !(plots && run.output.plots.unwrap_or(true)) {
+    } else if !draw {
         Vec::new()
     } else if let Some(panels) = figures::panels(loaded, &records, &curves)? {
         let title = run.output.title.clone().unwrap_or_default();

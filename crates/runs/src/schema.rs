@@ -342,8 +342,11 @@ pub use deltac::ConvergenceMode;
 pub struct OutputSection {
     /// Output directory (`--out` overrides it).
     pub dir: Option<String>,
-    /// Draw the run's figure (PNG and SVG).
+    /// Draw the run's figure (PNG and SVG); default: for runs of at most 100 000 points.
     pub plots: Option<bool>,
+    /// Write `results.json` beside `results.csv` and `results.parquet`; default: for runs of
+    /// at most 100 000 points.
+    pub json: Option<bool>,
     /// Which figure: see `plot::FigureKind`.
     pub figure: Option<FigureKind>,
     /// The swept key (flat output name, e.g. `beta`) on the figure's x axis.

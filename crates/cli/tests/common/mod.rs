@@ -130,3 +130,60 @@ pub fn evaluated(msg: &str) -> usize {
     };
     after(" evaluated") + after(" companion run(s)")
 }
+
+/// The stored rows of run directory `out`: every line after the header of each segment of
+/// its point store, with the segment's path (`crates/runs/src/store.rs`).
+pub fn stored_rows(out: &Path) -> Vec<(PathBuf, String)> {
+    let mut segments: Vec<PathBuf> = std::fs::read_dir(out.join("points"))
+        .map(|d| d.map(|e| e.unwrap().path()).collect())
+        .unwrap_or_default();
+    segments.retain(|p| p.extension().is_some_and(|e| e == "csv"));
+    segments.sort();
+    let mut rows = Vec::new();
+    for s in segments {
+        let text = std::fs::read_to_string(&s).unwrap();
+        rows.extend(text.lines().skip(1).map(|l| (s.clone(), l.to_string())));
+    }
+    rows
+}
+
+/// The points with an intact row in the store of `out` (a torn row is not one).
+pub fn stored_points(out: &Path) -> usize {
+    deltac_runs::store::Store::open(out).map_or(0, |s| s.len())
+}
+
+/// Rewrite the store of `out` as one segment holding `rows` (lines without their newline).
+pub fn rewrite_store(out: &Path, rows: &[String]) {
+    let points = out.join("points");
+    let header = std::fs::read_dir(&points)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find_map(|p| {
+            std::fs::read_to_string(p)
+                .ok()
+                .and_then(|t| t.lines().next().map(str::to_string))
+        })
+        .expect("a segment");
+    std::fs::remove_dir_all(&points).unwrap();
+    std::fs::create_dir_all(&points).unwrap();
+    let mut text = header + "\n";
+    for r in rows {
+        text += r;
+        text.push('\n');
+    }
+    std::fs::write(points.join("edited.csv"), text).unwrap();
+}
+
+/// A row with `body` (everything after the checksum) sealed with its checksum, as a forger
+/// who knows the format would write it.
+pub fn sealed(body: &str) -> String {
+    format!(
+        "{:016x},{body}",
+        deltac_runs::hash::fnv1a64(body.as_bytes())
+    )
+}
+
+/// The key of a stored row.
+pub fn row_key(row: &str) -> &str {
+    &row[17..33]
+}
