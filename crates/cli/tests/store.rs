@@ -692,3 +692,80 @@ fn shards_of_one_run_write_one_directory_at_the_same_time() {
         assert!(!shared.join(".lock").exists());
     }
 }
+
+/// The files of a directory tree whose names mark a leftover of a failed writer: a
+/// temporary or a lock.
+fn temporaries(dir: &Path) -> Vec<String> {
+    let mut found = Vec::new();
+    for sub in [dir.to_path_buf(), dir.join("points"), dir.join("shards")] {
+        for e in std::fs::read_dir(&sub).into_iter().flatten() {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            if name.contains(".tmp.") || name == ".lock" {
+                found.push(name);
+            }
+        }
+    }
+    found
+}
+
+#[test]
+fn a_full_disk_at_any_moment_leaves_a_state_the_next_run_recovers_from() {
+    // A file-size limit (RLIMIT_FSIZE through `ulimit -f`, in KiB, with SIGXFSZ ignored so
+    // that a write past it fails with EFBIG as a write to a full disk fails with ENOSPC)
+    // stops the run at a different moment for each limit: in the store's segment, in
+    // results.csv, results.parquet or results.json (12 points: about 6 kB of store, 6 kB of
+    // CSV, 35 kB of JSON). Each failed run must say which file failed and leave no lock and
+    // no temporary; the next run, without a limit, must give the bytes of a run that never
+    // failed.
+    let dir = scratch("store-full");
+    let file = write(&dir, "small.toml", SMALL);
+    let reference = dir.join("reference");
+    ok(&["run", s(&file), "--out", s(&reference), "--quiet"]);
+    let results = |out: &Path| -> Vec<Vec<u8>> {
+        let json = std::fs::read_to_string(out.join("results.json")).unwrap();
+        vec![
+            common::read_bytes(&out.join("results.csv")),
+            common::read_bytes(&out.join("results.parquet")),
+            json.replace(s(out), "OUT").into_bytes(),
+        ]
+    };
+    let want = results(&reference);
+    let mut failed = Vec::new();
+    for kib in [1, 2, 3, 4, 6, 8, 12, 16, 24, 32] {
+        let out = dir.join(format!("full-{kib}"));
+        let o = std::process::Command::new("bash")
+            .arg("-c")
+            .arg(format!("trap '' XFSZ; ulimit -f {kib}; exec \"$0\" \"$@\""))
+            .arg(env!("CARGO_BIN_EXE_deltac"))
+            .args([
+                "run",
+                s(&file),
+                "--out",
+                s(&out),
+                "--quiet",
+                "--threads",
+                "1",
+            ])
+            .env("DELTAC_CALIBRATION", "1")
+            .output()
+            .unwrap();
+        let msg = String::from_utf8_lossy(&o.stderr).into_owned();
+        if !o.status.success() {
+            assert_eq!(o.status.code(), Some(1), "{kib} KiB: {msg}");
+            assert!(
+                msg.contains(s(&out)),
+                "{kib} KiB: the failed file is named: {msg}"
+            );
+            assert!(msg.contains("File too large"), "{kib} KiB: {msg}");
+            failed.push(kib);
+        }
+        assert_eq!(temporaries(&out), Vec::<String>::new(), "{kib} KiB: {msg}");
+        ok(&["run", s(&file), "--out", s(&out), "--quiet"]);
+        assert_eq!(results(&out), want, "{kib} KiB: recovered to other bytes");
+        assert!(!out.join("results.incomplete").exists());
+    }
+    assert!(
+        failed.len() >= 6,
+        "the limits stop runs at several moments, not only at the end: {failed:?}"
+    );
+}

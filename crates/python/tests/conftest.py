@@ -49,11 +49,11 @@ def same_bits(a, b) -> bool:
 
 
 def assert_same_points(got, want) -> None:
-    """Two lists of results.json points: the same keys (results.json writes them sorted,
-    the package in the output contract's order), values bit for bit."""
+    """Two lists of results.json points: the same keys in the same order (the output
+    contract's), values bit for bit."""
     assert len(got) == len(want)
     for i, (g, w) in enumerate(zip(got, want)):
-        assert sorted(g) == sorted(w), f"point {i}: columns differ"
+        assert list(g) == list(w), f"point {i}: columns differ"
         bad = [(k, g[k], w[k]) for k in w if not same_bits(g[k], w[k])]
         assert not bad, f"point {i}: {bad}"
 

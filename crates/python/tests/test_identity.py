@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import deltac
-from conftest import assert_same_points, csv_bytes, run_cli, same_bits, toml_text
+from conftest import assert_same_points, csv_bytes, require, run_cli, same_bits, toml_text
 
 #: Reduced shell resolution of the CLI's end-to-end tests (crates/cli/tests/common).
 SHELL_KEYS = {"count": 300, "safety": 3e-3}
@@ -67,10 +67,30 @@ def test_run_with_out_writes_the_cli_run_directory(mixed, tmp_path):
     f, points = mixed
     got = deltac.run(MIXED, out=tmp_path / "py")
     assert_same_points(got, points)
-    for name in ("resolved.toml", "results.json", "results.csv"):
+    for name in ("resolved.toml", "results.json", "results.csv", "results.parquet"):
         assert (tmp_path / "py" / name).is_file(), name
-    # The CSV is the CLI's byte for byte (its run section names no directory).
-    assert csv_bytes(tmp_path / "py" / "results.csv") == csv_bytes(f.parent / "cli" / "results.csv")
+    # The CSV and the Parquet table are the CLI's byte for byte (they name no directory).
+    for name in ("results.csv", "results.parquet"):
+        assert csv_bytes(tmp_path / "py" / name) == csv_bytes(f.parent / "cli" / name), name
+
+
+def test_results_parquet_reads_in_pandas_as_results_json(mixed):
+    """results.parquet is results.json's table with typed columns: every number bit for bit,
+    every name, every null where the JSON has null (concentration too: no relation here)."""
+    f, points = mixed
+    pd, _ = require("pandas", "pyarrow")
+    frame = pd.read_parquet(f.parent / "cli" / "results.parquet")
+    assert list(frame.columns) == list(points[0])
+    assert len(frame) == len(points)
+    for i, p in enumerate(points):
+        for k, v in p.items():
+            cell = frame[k].iloc[i]
+            if v is None:
+                assert pd.isna(cell), (i, k, cell)
+            elif isinstance(v, float):
+                assert float(cell).hex() == v.hex(), (i, k, cell, v)
+            else:
+                assert cell == v, (i, k, cell, v)
 
 
 def _objects(p):

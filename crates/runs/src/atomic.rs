@@ -128,7 +128,11 @@ impl Staged {
     pub fn commit(mut self) -> Result<(), CliError> {
         use std::io::Write as _;
         let mut file = self.file.take().expect("committed once");
-        file.flush().map_err(|e| self.error(&e))?;
+        if let Err(e) = file.flush() {
+            drop(file);
+            let _ = std::fs::remove_file(&self.tmp);
+            return Err(self.error(&e));
+        }
         drop(file);
         std::fs::rename(&self.tmp, &self.path).map_err(|e| {
             let _ = std::fs::remove_file(&self.tmp);

@@ -23,7 +23,7 @@ use crate::error::CliError;
 use crate::output::{self, INPUT_COLUMNS, Kind, OUTPUT_COLUMNS, Record, Scalar};
 
 /// Runs up to this many points write `results.json` unless `output.json = false`; larger
-/// ones only where `output.json = true` (its text is about 2.5 kB a point).
+/// ones only where `output.json = true` (its text is about 2.9 kB a point).
 pub const JSON_POINTS: usize = 100_000;
 
 /// Rows of `results.parquet` per row group.
