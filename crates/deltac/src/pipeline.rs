@@ -363,7 +363,8 @@ impl Evaluator {
 
     /// The expected cost of the shell run `request` makes at `context`
     /// (`shellsim::expected_cost`: steps, crossings and CPU seconds of one core of the
-    /// development machine, for the order of magnitude), `None` where it runs none. The
+    /// development machine, for the order of magnitude), from the start the run will take
+    /// (`shellsim::start_kind`), `None` where it runs none. The
     /// initial profile is resolved (for a peak: the ν solve) and remembered.
     ///
     /// # Errors
@@ -380,11 +381,16 @@ impl Evaluator {
             return Ok(None);
         }
         let cost_profile = shellsim::CostProfile::of(profile.as_ref(), context.max_central_ratio());
-        let start = if crosses {
-            shellsim::StartKind::Bounce
-        } else {
-            shellsim::StartKind::Early
-        };
+        // the start the run will take (`auto` falls back to the costly early start where the
+        // paper's t₀ does not exist for this N and inner sphere); a start that fails fails
+        // the run too, and is priced as the early one
+        let start = shellsim::start_kind(
+            context.cosmology(),
+            profile.as_ref(),
+            context.seed().value(),
+            &request.shells,
+        )
+        .unwrap_or(shellsim::StartKind::Early);
         Ok(Some(shellsim::expected_cost(
             &request.shells,
             &cost_profile,

@@ -226,3 +226,63 @@ proptest::proptest! {
         proptest::prop_assert_eq!(bits(&b), bits(&fresh));
     }
 }
+
+#[test]
+fn the_cost_estimate_prices_the_start_the_run_takes() {
+    // `auto` starts at the paper's t₀ where it exists for the run's N and inner sphere, and
+    // falls back to the early start (a = 10⁻³) elsewhere (issue 22: at N = 10⁵ with the
+    // default inner sphere it falls back for crossing profiles too). The estimate must price
+    // the start the run takes: the prediction is the run's own start decision
+    // (shellsim::start_kind), checked here against runs, and at N = 10⁵ against the explicit
+    // early start.
+    use deltac::StartRule;
+    use deltac::convergence::{CostProfile, StartKind, expected_cost};
+    let eval = Evaluator::new();
+    let cosmo = Cosmology::wmap7();
+    let context = eval.context(&cosmo, 0.0, SeedChoice::Exact).unwrap();
+    let request = |ratio: f64, count: usize, start: StartRule| Request {
+        method: Method::Shells,
+        stage: Stage::Turnaround,
+        shells: ShellConfig {
+            start,
+            ..ShellConfig::with_resolution(count, 1e-2)
+        },
+        ..Request::new(
+            power_law(1.0, CentralRatio::Value(ratio)),
+            FinalSpec::Nfw { concentration: 5.0 },
+        )
+    };
+    let cost = |r: &Request| eval.shell_cost(&context, r).unwrap().expect("a shell run");
+    let early = StartRule::ScaleFactor(1e-3);
+    // 1.2 does not cross before turn-around (below the limit 1.4795): early; 3 crosses: t₀
+    for (ratio, want, explicit) in [(1.2, "early", early), (3.0, "bounce", StartRule::Paper)] {
+        let r = request(ratio, 200, StartRule::default());
+        let run = eval.collapse(&context, &r).unwrap();
+        assert_eq!(
+            run.shells.expect("a shell run").start_name(),
+            want,
+            "ratio {ratio}"
+        );
+        assert_eq!(
+            cost(&r),
+            cost(&request(ratio, 200, explicit)),
+            "ratio {ratio}"
+        );
+    }
+    // N = 10⁵, ratio 3: the innermost shell (x = 10⁻⁵ of the mass) turns around inside the
+    // default inner sphere, so there is no t₀: `auto` is priced as the early start, several
+    // times what the t₀ start would cost
+    let auto = request(3.0, 100_000, StartRule::default());
+    assert_eq!(cost(&auto), cost(&request(3.0, 100_000, early)));
+    let profile = eval.profile(&context, &auto.initial).unwrap();
+    let from_t0 = expected_cost(
+        &auto.shells,
+        &CostProfile::of(profile.as_ref(), context.max_central_ratio()),
+        StartKind::Bounce,
+    );
+    assert!(
+        cost(&auto).steps > 2.0 * from_t0.steps,
+        "{:?} against {from_t0:?}",
+        cost(&auto)
+    );
+}

@@ -20,7 +20,9 @@ use crate::hash::FnvBuild;
 use deltac::{CentralRatio, FinalSpec, InitialSpec, ShellConfig, Smoothing, SpectrumChoice};
 
 use crate::resolve::{Loaded, Point};
-use crate::schema::{ConvergenceMode, FigureKind, Method, Preset, SeedChoice, Stage, StepScheme};
+use crate::schema::{
+    ConvergenceMode, FigureKind, Method, Preset, SeedChoice, ShellStart, Stage, StepScheme,
+};
 
 /// Input columns, in order (see the output contract, docs/cli.md).
 pub const INPUT_COLUMNS: &[&str] = &[
@@ -60,6 +62,7 @@ pub const INPUT_COLUMNS: &[&str] = &[
     "epsilon",
     "energy_tolerance",
     "step_scheme",
+    "start_rule",
     "convergence",
     "tolerance",
     "max_shells",
@@ -153,6 +156,7 @@ const NAME_COLUMNS: &[&str] = &[
     "final_profile",
     "final_file",
     "step_scheme",
+    "start_rule",
     "convergence",
     "method",
     "shell_start",
@@ -487,6 +491,10 @@ pub fn inputs(p: &Point) -> Record {
     r.set(
         "step_scheme",
         s.map_or(Scalar::Null, |s| name::<StepScheme>(&s.steps)),
+    );
+    r.set(
+        "start_rule",
+        s.map_or(Scalar::Null, |s| name(&ShellStart::of(s.start))),
     );
     // Only `refine`'s points depend on the policy (see `convergence::add_policy`).
     if let Some(c) = p.convergence.filter(|c| c.mode == ConvergenceMode::Refine) {

@@ -19,7 +19,7 @@ use profiles::{InitialProfile, TabulatedFinal, TabulatedInitial};
 use crate::error::CliError;
 use crate::schema::{
     CentralRatio, Concentration, ConvergenceMode, FigureKind, FinalKind, InitialKind, Key, Method,
-    OneOrMany, Preset, RunFile, SeedChoice, Stage,
+    OneOrMany, Preset, RunFile, SeedChoice, ShellStart, Stage,
 };
 
 /// Defaults of the `[shells]` section: the paper's configuration (App. C).
@@ -617,6 +617,7 @@ fn resolve_shells(cx: &Ctx, run: &RunFile, ov: Overrides) -> Result<ShellConfig,
         epsilon: one(&s.epsilon).unwrap_or(d.epsilon),
         energy_tolerance: one(&s.energy_tolerance).unwrap_or(d.energy_tolerance),
         steps: one(&s.steps).unwrap_or(d.steps),
+        start: one(&s.start).unwrap_or_default().rule(),
         ..d
     };
     // The ranges are the shell code's own (`ShellConfig::validate`), named by run-file key:
@@ -771,6 +772,7 @@ pub fn with_defaults(loaded: &Loaded) -> RunFile {
     fill(&mut s.epsilon, d.epsilon);
     fill(&mut s.energy_tolerance, d.energy_tolerance);
     fill(&mut s.steps, d.steps);
+    fill(&mut s.start, ShellStart::Auto);
     s.convergence.get_or_insert(ConvergenceMode::default());
     s.tolerance.get_or_insert(convergence_defaults::TOLERANCE);
     s.max_shells.get_or_insert(convergence_defaults::MAX_SHELLS);

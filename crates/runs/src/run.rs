@@ -15,7 +15,6 @@ use std::time::{Duration, Instant};
 use rayon::prelude::*;
 
 use deltac::Evaluator;
-use deltac::convergence::CostProfile;
 
 use crate::atomic::{clean_temporaries, create_new, write_atomic};
 use crate::error::CliError;
@@ -588,6 +587,7 @@ pub fn run_loaded_with(
     let started = Instant::now();
     let bar = progress::bar(todo.len(), &stem(file), opts.quiet);
     let appender = Appender::new(&dir);
+    let early = std::sync::atomic::AtomicUsize::new(0);
     let work = || -> Vec<Result<(), CliError>> {
         schedule::costliest_first(
             &todo,
@@ -601,6 +601,12 @@ pub fn run_loaded_with(
                     }),
                     Some(c) => evaluate_companion(eval, &ctx, j.index, c),
                 };
+                if let Ok(p) = &stored
+                    && j.companion.is_none()
+                    && started_early_under_auto(&p.record)
+                {
+                    early.fetch_add(1, Ordering::Relaxed);
+                }
                 let result = stored.and_then(|stored| appender.append(&stored));
                 bar.inc(1);
                 result
@@ -623,6 +629,16 @@ pub fn run_loaded_with(
         } else {
             first
         });
+    }
+    let early = early.into_inner();
+    if early > 0 {
+        eprintln!(
+            "deltac: note: {early} shell point(s) started early (a = 10⁻³) under shells.start = \
+             \"auto\": at their shells.count and shells.inner_radius the paper's t₀ does not \
+             exist (the innermost shell does not reach the inner sphere before the outer \
+             turn-around, or turns around inside it); the early start costs more steps (the estimate counted them; column \
+             shell_start). Set shells.start = \"t0\" to refuse such points instead"
+        );
     }
     let evaluated = todo.iter().filter(|j| j.companion.is_none()).count();
     let companions = todo.len() - evaluated;
@@ -678,6 +694,11 @@ fn in_pool<R: Send>(pool: Option<&rayon::ThreadPool>, f: impl FnOnce() -> R + Se
     }
 }
 
+/// Whether a shell point's record says `auto` took the early start.
+fn started_early_under_auto(rec: &Record) -> bool {
+    rec.get("start_rule").csv() == "auto" && rec.get("shell_start").csv() == "early"
+}
+
 /// Whether a run draws its figure: `output.plots`, by default for runs of at most
 /// [`JSON_POINTS`] points.
 fn plots(loaded: &Loaded, points: usize) -> bool {
@@ -708,9 +729,8 @@ impl Planned {
 /// Whether the shell code will run for a point, as far as its cost is concerned.
 #[derive(Debug, Clone, Copy)]
 enum ShellPlan {
-    /// It will: the profile as the cost fit needs it, and whether shells cross before
-    /// turn-around (the run starts at the paper's t₀; else at the early start).
-    Planned(CostProfile, bool),
+    /// It will, for these expected CPU seconds on this machine.
+    Planned(f64),
     /// It did: the point is stored, its profile is made (a ν solve for peaks) only if a
     /// companion still has to run.
     Stored,
@@ -725,20 +745,20 @@ fn shell_run(eval: &Evaluator, point: &Point, stored: Option<&Record>) -> Option
     if let Some(rec) = stored {
         return (rec.get("method").csv() == "shells").then_some(ShellPlan::Stored);
     }
-    let (profile, crosses) = cost_profile(eval, point)?;
-    (point.method.turnaround_solver(point.stage, crosses) == Some(deltac::Solver::Shells))
-        .then_some(ShellPlan::Planned(profile, crosses))
+    shell_seconds(eval, point).map(ShellPlan::Planned)
 }
 
-/// The profile of `point` as the cost fit needs it ([`CostProfile::of`] against the
-/// no-crossing limit at z_c) and whether its shells cross before turn-around; `None` where
-/// the profile cannot be made.
-fn cost_profile(eval: &Evaluator, point: &Point) -> Option<(CostProfile, bool)> {
+/// The expected CPU seconds on this machine of `point`'s shell run, from the start it will
+/// take (`Evaluator::shell_cost`: `auto` at N shells may fall back to the costly early
+/// start); `None` where none runs or the profile cannot be made.
+fn shell_seconds(eval: &Evaluator, point: &Point) -> Option<f64> {
+    point.shells.as_ref()?;
     let cosmology = cosmo::Cosmology::new(point.cosmology).ok()?;
     let context = eval.context(&cosmology, point.z_c, point.seed).ok()?;
-    let profile = eval.profile(&context, &point.initial).ok()?;
-    let cost = CostProfile::of(profile.as_ref(), context.max_central_ratio());
-    Some((cost, !context.no_crossing(cost.central_ratio)))
+    let estimate = eval
+        .shell_cost(&context, &evaluate::request(point))
+        .ok()??;
+    Some(schedule::seconds(&estimate))
 }
 
 /// A point of a shard, looked up in the store.
@@ -801,22 +821,7 @@ fn jobs(
     let mut seen: HashSet<u64> = owned.iter().map(|o| plan.hash(o.index)).collect();
     let mut jobs = Vec::new();
     for o in owned {
-        let planned = match o.run {
-            Some(ShellPlan::Planned(profile, crosses)) => Some((profile, crosses)),
-            _ => None,
-        };
-        let cost = |point: &Point| {
-            let known = match o.run {
-                Some(ShellPlan::Stored) => cost_profile(eval, point),
-                _ => planned,
-            };
-            match (known, &point.shells) {
-                (Some((profile, crosses)), Some(config)) => {
-                    schedule::shell_seconds(config, &profile, crosses)
-                }
-                _ => 0.0,
-            }
-        };
+        let cost = |point: &Point| shell_seconds(eval, point).unwrap_or(0.0);
         let Some(p) = o.planned else {
             if !o.stored {
                 jobs.push(Job {
@@ -835,10 +840,14 @@ fn jobs(
             // a refined point runs its first companions itself; its further rounds (up to
             // max_shells and min_safety) are not estimated (docs/cli.md)
             let factor = if refine { 2.0 } else { 1.0 };
+            let own = match o.run {
+                Some(ShellPlan::Planned(seconds)) => seconds,
+                _ => 0.0,
+            };
             jobs.push(Job {
                 index: o.index,
                 companion: None,
-                cost: factor * cost(&p.point),
+                cost: factor * own,
             });
         }
         for point in convergence::companions(&p.point).into_iter().flatten() {

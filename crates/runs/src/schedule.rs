@@ -1,8 +1,9 @@
 //! What a run will cost and in which order its points run (issues 12 and 13).
 //!
-//! Each shell run's cost is `deltac::convergence::expected_cost` (fits of steps ∝ 1/c and crossings ∝ N²
-//! for the config's step scheme, in the profile's central ratio and, for block steps, its
-//! crossing fraction; CPU seconds of the 2-core development machine). A run whose
+//! Each shell run's cost is `deltac::Evaluator::shell_cost` (fits of steps ∝ 1/c and
+//! crossings ∝ N² for the config's step scheme and the start the run will take, in the
+//! profile's central ratio and, for block steps, its crossing fraction), priced in CPU
+//! seconds by this machine's calibration. A run whose
 //! shell runs add up to more than its cap (`--max-cost`, default [`DEFAULT_MAX_COST`]) is
 //! refused before any of them starts; a long one prints its estimate first. The points then
 //! run costliest first, each worker taking the next point when it is free, so that no long
@@ -12,8 +13,8 @@ use std::path::Path;
 use std::sync::Mutex;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use deltac::ShellConfig;
-use deltac::convergence::{Calibration, CostProfile, StartKind};
+use deltac::CostEstimate;
+use deltac::convergence::Calibration;
 
 use crate::error::CliError;
 
@@ -23,16 +24,10 @@ pub const DEFAULT_MAX_COST: f64 = 3600.0;
 /// Estimated CPU seconds above which a run prints its estimate before it starts.
 pub const ANNOUNCE_COST: f64 = 60.0;
 
-/// The expected CPU seconds of a shell run with `config` of `profile` (`crosses`: shells
-/// cross before turn-around, so the run starts at the paper's t₀; else at the early start):
-/// the shell code's work estimate priced by this machine's [`Calibration`].
-pub fn shell_seconds(config: &ShellConfig, profile: &CostProfile, crosses: bool) -> f64 {
-    let start = if crosses {
-        StartKind::Bounce
-    } else {
-        StartKind::Early
-    };
-    Calibration::this_machine().seconds(&deltac::convergence::expected_cost(config, profile, start))
+/// The CPU seconds on this machine of a shell run's expected work (steps, crossings:
+/// `Evaluator::shell_cost`), by this machine's calibration.
+pub fn seconds(estimate: &CostEstimate) -> f64 {
+    Calibration::this_machine().seconds(estimate)
 }
 
 /// How the estimate was priced, for messages: this machine's factor over the development

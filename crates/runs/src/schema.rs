@@ -320,6 +320,8 @@ pub struct ShellsSection {
     pub energy_tolerance: Option<OneOrMany<f64>>,
     /// `global` or `block`.
     pub steps: Option<OneOrMany<StepScheme>>,
+    /// When a shell run starts: `auto`, `t0` or `early`.
+    pub start: Option<OneOrMany<ShellStart>>,
     /// `estimate` (default), `refine` or `off`: the convergence estimate of shell points
     /// (one policy per run: never swept).
     pub convergence: Option<ConvergenceMode>,
@@ -329,6 +331,45 @@ pub struct ShellsSection {
     pub max_shells: Option<u64>,
     /// The smallest safety factor `refine` may use.
     pub min_safety: Option<f64>,
+}
+
+/// `[shells] start`: when a shell run starts (App. C).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Deserialize, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShellStart {
+    /// The paper's t₀ (the innermost shell reaches the inner sphere, eq:t0_in = eq:t0_out)
+    /// where it exists for the run's N and inner sphere, else the early start; the
+    /// `shell_start` column and a note say which it took.
+    #[default]
+    Auto,
+    /// The paper's t₀ only: a point without one is an error.
+    T0,
+    /// At the background scale factor a = 10⁻³, whatever the profile (costlier: the step
+    /// criteria resolve the whole early expansion).
+    Early,
+}
+
+impl ShellStart {
+    /// The library's rule.
+    pub fn rule(self) -> deltac::StartRule {
+        match (self, deltac::StartRule::default()) {
+            (ShellStart::Auto, auto) => auto,
+            (ShellStart::T0, _) => deltac::StartRule::Paper,
+            (ShellStart::Early, deltac::StartRule::Auto { early_scale_factor }) => {
+                deltac::StartRule::ScaleFactor(early_scale_factor)
+            }
+            (ShellStart::Early, other) => other,
+        }
+    }
+
+    /// The run-file name of a library rule (an explicit time or scale factor is early).
+    pub fn of(rule: deltac::StartRule) -> ShellStart {
+        match rule {
+            deltac::StartRule::Auto { .. } => ShellStart::Auto,
+            deltac::StartRule::Paper => ShellStart::T0,
+            deltac::StartRule::ScaleFactor(_) | deltac::StartRule::Time(_) => ShellStart::Early,
+        }
+    }
 }
 
 /// What a run does about the convergence of its shell points (`shells.convergence`): the

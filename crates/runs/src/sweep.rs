@@ -72,6 +72,7 @@ impl RunFile {
             ("shells.epsilon", &mut s.epsilon),
             ("shells.energy_tolerance", &mut s.energy_tolerance),
             ("shells.steps", &mut s.steps),
+            ("shells.start", &mut s.start),
             ("collapse.z_c", &mut k.z_c),
         ]
     }

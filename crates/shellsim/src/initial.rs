@@ -32,7 +32,7 @@ use profiles::InitialProfile;
 use rayon::prelude::*;
 use std::cell::Cell;
 
-use crate::{ShellError, StartRule};
+use crate::{ShellConfig, ShellError, StartRule};
 
 /// Which start the run used.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -188,15 +188,31 @@ fn bounce_time(
     Ok((t0, x0))
 }
 
-/// Builds the initial state for `count` shells (see the module documentation).
-pub(crate) fn initial_state(
+/// Where a run starts.
+struct Start {
+    kind: StartKind,
+    /// H₀t₀.
+    t0: f64,
+    /// The outer shell's radius X₀ at t₀.
+    x0: f64,
+    /// The outer shell's turn-around time H₀t_ta.
+    t_ta: f64,
+    /// The outer shell's turn-around radius 𝔛_ta.
+    x_ta: f64,
+    /// The inner sphere's radius R_in = f·𝔛_c.
+    sphere: f64,
+}
+
+/// Where a run of `count` shells with an inner sphere of `inner_fraction`·𝔛_c starts under
+/// `rule` (see the module documentation). Cheap: two orbits and a root, no shell states.
+fn start(
     cosmo: &Cosmology,
     profile: &dyn InitialProfile,
     seed: f64,
     count: usize,
     inner_fraction: f64,
     rule: StartRule,
-) -> Result<InitialState, ShellError> {
+) -> Result<Start, ShellError> {
     let outer = ShellOrbit::new(cosmo, seed)?;
     let t_ta = outer.turnaround_time();
     let sphere = inner_fraction * collapse_radius(cosmo, profile, seed, &outer)?;
@@ -230,6 +246,56 @@ pub(crate) fn initial_state(
         StartRule::ScaleFactor(a) => early(cosmo.age(a)?)?,
         StartRule::Time(t) => early(t)?,
     };
+    Ok(Start {
+        kind,
+        t0,
+        x0,
+        t_ta,
+        x_ta: outer.turnaround_radius(),
+        sphere,
+    })
+}
+
+/// How a run of `config` on `profile` starts: at the paper's t₀ ([`StartKind::Bounce`]) or
+/// early, as [`StartRule::Auto`] decides it (the early start costs far more steps: the cost
+/// estimate needs to know).
+///
+/// # Errors
+/// As the run's start: no t₀ under [`StartRule::Paper`], an invalid start time.
+pub fn start_kind(
+    cosmo: &Cosmology,
+    profile: &dyn InitialProfile,
+    seed: f64,
+    config: &ShellConfig,
+) -> Result<StartKind, ShellError> {
+    start(
+        cosmo,
+        profile,
+        seed,
+        config.count,
+        config.inner_radius,
+        config.start,
+    )
+    .map(|s| s.kind)
+}
+
+/// Builds the initial state for `count` shells (see the module documentation).
+pub(crate) fn initial_state(
+    cosmo: &Cosmology,
+    profile: &dyn InitialProfile,
+    seed: f64,
+    count: usize,
+    inner_fraction: f64,
+    rule: StartRule,
+) -> Result<InitialState, ShellError> {
+    let Start {
+        kind,
+        t0,
+        x0,
+        t_ta,
+        x_ta,
+        sphere,
+    } = start(cosmo, profile, seed, count, inner_fraction, rule)?;
     let states: Vec<(f64, f64)> = (0..count)
         .into_par_iter()
         .map(|j| -> Result<(f64, f64), ShellError> {
@@ -286,7 +352,7 @@ pub(crate) fn initial_state(
             time: t0,
             outer_radius: x0,
             turnaround_time: t_ta,
-            turnaround_radius: outer.turnaround_radius(),
+            turnaround_radius: x_ta,
             inner_radius,
         },
     })

@@ -47,7 +47,7 @@ pub use convergence::{
 };
 pub use cost::{CostEstimate, CostProfile, SPHERE_EXPONENT, expected_cost};
 pub use error::ShellError;
-pub use initial::{StartKind, StartState};
+pub use initial::{StartKind, StartState, start_kind};
 pub use profiles::TurnaroundEnergies;
 pub use run::{
     EnergySample, FinalShells, ShellRun, ShellTrack, TrackPoint, simulate, simulate_cancellable,
