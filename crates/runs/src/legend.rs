@@ -20,6 +20,7 @@ pub fn flat_name(dotted: &str) -> String {
         "final.file" => "final_file".into(),
         "shells.count" => "shell_count".into(),
         "shells.steps" => "step_scheme".into(),
+        "shells.start" => "start_rule".into(),
         "shells.safety" => "safety_dyn".into(),
         other => other.rsplit('.').next().unwrap_or(other).to_string(),
     }
