@@ -1,5 +1,12 @@
 //! The validated background cosmology [`Cosmology`], its presets, E(z) and the density
-//! parameters Ω_m(z), Ω_Λ(z), Ω_k(z).
+//! parameters Ω_m(z), Ω_Λ(z), Ω_k(z), and the turn-around condition of a shell in it: the
+//! smallest positive root of the cubic eq:cubic_ta ([`turnaround_radius`]) and the critical
+//! seed eq:di_ai_cr below which it has none ([`critical_seed`]).
+//!
+//! The cubic lives here, not with the orbit, because the background is itself its zero-seed
+//! case: [`Cosmology::new`] rejects a bounce and [`Cosmology::recollapse_scale_factor`] finds
+//! a_max through it, so every module above (orbit, seed, age, growth) depends on this one and
+//! none of them back (the module graph is checked acyclic in tests/module_cycles.rs).
 //!
 //! ```
 //! use cosmo::Cosmology;
@@ -8,8 +15,9 @@
 //! assert!(c.omega_k().abs() < 1e-12);
 //! ```
 
+use std::f64::consts::PI;
+
 use crate::error::CosmoError;
-use crate::orbit::turnaround_radius;
 
 /// |Ω_k| below which a cosmology counts as flat ([`Cosmology::is_flat`]): the round-off of
 /// 1 − Ω_m − Ω_Λ for decimal inputs is ~1e-16, and no fit used here distinguishes curvature
@@ -25,6 +33,9 @@ const WMAP7_OMEGA_M: f64 = 0.27;
 const WMAP7_SIGMA8: f64 = 0.81;
 /// WMAP7 scalar spectral index, the paper's value.
 const WMAP7_N_S: f64 = 0.97;
+/// Newton iterations for the turn-around root (safeguarded; linear convergence only at a
+/// double root, where 60 halvings reach round-off).
+const MAX_ROOT_STEPS: usize = 200;
 
 /// The six input parameters of a [`Cosmology`]; Ω_k = 1 − Ω_m − Ω_Λ is derived, never stored.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -337,6 +348,96 @@ impl Cosmology {
     pub fn omega_k_at(&self, z: f64) -> f64 {
         self.fractions(scale_factor_of_z(z)).map_or(0.0, |f| f.2)
     }
+}
+
+/// The critical seed (δ̄_i/a_i)_cr = (3/(10Ω_m))[2Ω_k + 3(2Ω_ΛΩ_m²)^{1/3}] (eq:di_ai_cr):
+/// shells with a seed at or below it never turn around (eq:cubic_ta has no positive root).
+///
+/// E-dS: 0. Negative for closed universes without Λ (every shell, even an underdense one,
+/// recollapses with the background).
+#[doc(alias = "di_ai_cr")]
+pub fn critical_seed(cosmo: &Cosmology) -> f64 {
+    let (om, ol, ok) = (cosmo.omega_m(), cosmo.omega_lambda(), cosmo.omega_k());
+    0.3 / om * (2.0 * ok + 3.0 * (2.0 * ol * om * om).cbrt())
+}
+
+/// 𝔵_TA(d): the smallest positive root of eq:cubic_ta,
+/// Ω_Λ𝔵³ + (Ω_k − 5dΩ_m/3)𝔵 + Ω_m = 0, the turn-around radius of a shell with seed d.
+///
+/// Solved robustly: with c = Ω_k − 5dΩ_m/3 < 0 the cubic decreases on [0, λ_min],
+/// λ_min = √(−c/3Ω_Λ), and has a root there iff P(λ_min) = Ω_m + (2/3)cλ_min < 0 (the same
+/// condition as d > eq:di_ai_cr); the trigonometric closed form is then polished by
+/// Newton steps kept inside that bracket. E-dS: 𝔵_TA = (5d/3)⁻¹ (eq:xta_eds). Existence is
+/// decided by the same inequality as eq:di_ai_cr rather than by a discriminant, and no
+/// allocation is needed; the general [`numerics::smallest_positive_root`] is the
+/// independent path in the tests (agreement ~1e-14, ~1e-11 within 1e-10 of the critical seed,
+/// where the root is ill-conditioned).
+///
+/// # Errors
+/// [`CosmoError::InvalidParameter`] for a non-finite seed, [`CosmoError::NoTurnaround`] when
+/// there is no positive root.
+#[doc(alias = "x_ta")]
+pub fn turnaround_radius(cosmo: &Cosmology, d: f64) -> Result<f64, CosmoError> {
+    if !d.is_finite() {
+        return Err(CosmoError::InvalidParameter {
+            name: "seed",
+            value: d,
+            allowed: "finite",
+        });
+    }
+    let (om, ol) = (cosmo.omega_m(), cosmo.omega_lambda());
+    let c = cosmo.omega_k() - 5.0 / 3.0 * d * om;
+    let none = || CosmoError::NoTurnaround {
+        seed: d,
+        critical: critical_seed(cosmo),
+    };
+    if c.is_nan() || c >= 0.0 {
+        return Err(none());
+    }
+    if ol == 0.0 {
+        return Ok(om / -c);
+    }
+    let lam_min = (-c / (3.0 * ol)).sqrt();
+    if om + 2.0 / 3.0 * c * lam_min >= 0.0 {
+        return Err(none());
+    }
+    // Trigonometric root of λ³ + pλ + q (p = c/Ω_Λ, q = Ω_m/Ω_Λ): the smallest positive one
+    // is 2λ_min cos(θ/3 − 2π/3), cos θ = (3q/2p)√(−3/p).
+    let (p, q) = (c / ol, om / ol);
+    let arg = (1.5 * q / p * (-3.0 / p).sqrt()).clamp(-1.0, 1.0);
+    let theta = arg.acos();
+    let mut x = 2.0 * lam_min * (theta / 3.0 - 2.0 * PI / 3.0).cos();
+    let (mut lo, mut hi) = (0.0, lam_min);
+    if !(x > lo && x < hi) {
+        x = om / -c;
+    }
+    for _ in 0..MAX_ROOT_STEPS {
+        let f = (ol * x * x + c) * x + om;
+        if f == 0.0 {
+            return Ok(x);
+        }
+        if f > 0.0 {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let df = 3.0 * ol * x * x + c;
+        let mut next = x - f / df;
+        if !(next > lo && next < hi) {
+            next = 0.5 * (lo + hi);
+        }
+        if (next - x).abs() <= 2.0 * f64::EPSILON * x {
+            return Ok(next);
+        }
+        x = next;
+    }
+    // Every step is a Newton step inside the bracket or halves it; Newton converges
+    // quadratically at this simple root, so this is reached only if the bracket had to be
+    // halved ~MAX_ROOT_STEPS times: for a root below 2^{-200}·λ_min (a seed ≳ 1e60).
+    Err(CosmoError::NoConvergence {
+        what: "turn-around radius (eq:cubic_ta)",
+        detail: format!("seed {d}: bracket [{lo:e}, {hi:e}] after {MAX_ROOT_STEPS} steps"),
+    })
 }
 
 /// a = 1/(1+z); NaN for z ≤ −1 or NaN (rejected by the callers), 0 for z = ∞.

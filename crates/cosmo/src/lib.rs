@@ -11,7 +11,7 @@ pub mod growth;
 pub mod orbit;
 pub mod seed;
 
-pub use cosmology::{Cosmology, CosmologyParams, FLAT_TOLERANCE};
+pub use cosmology::{Cosmology, CosmologyParams, FLAT_TOLERANCE, critical_seed, turnaround_radius};
 pub use error::CosmoError;
-pub use orbit::{ShellOrbit, collapse_time_integral, turnaround_radius};
-pub use seed::{critical_seed, linear_collapse_threshold, seed_exact, seed_fit};
+pub use orbit::{ShellOrbit, collapse_time_integral};
+pub use seed::{linear_collapse_threshold, seed_exact, seed_fit};

@@ -23,9 +23,11 @@
 
 use std::f64::consts::PI;
 
-use crate::cosmology::Cosmology;
+// eq:cubic_ta lives in `cosmology` (which checks its zero-seed root for a bounce); re-exported
+// so `cosmo::orbit::turnaround_radius` stays a path.
+pub use crate::cosmology::turnaround_radius;
+use crate::cosmology::{Cosmology, critical_seed};
 use crate::error::CosmoError;
-use crate::seed::critical_seed;
 use numerics::gauss::{GaussLegendre, NODES, rule20 as rule};
 
 /// Most geometric panels towards ψ = π: π/4²⁶ ≈ 7e-16 resolves η (the distance of the branch
@@ -39,9 +41,6 @@ const MAX_INVERSE_STEPS: usize = 100;
 /// Relative size of a Newton step in [`ShellOrbit::angle_at_time`] after which the next
 /// iterate is at round-off (quadratic convergence).
 const NEWTON_FINAL_STEP: f64 = 1e-8;
-/// Newton iterations for the turn-around root (safeguarded; linear convergence only at a
-/// double root, where 60 halvings reach round-off).
-const MAX_ROOT_STEPS: usize = 200;
 /// Relative slack allowed when an upper limit u exceeds 𝔵_TA by round-off.
 const ROOT_SLACK: f64 = 1e-12;
 
@@ -474,85 +473,6 @@ impl ShellOrbit {
         let g = self.g_ta + self.omega_lambda * d * (radius + 2.0 * x);
         d * g / radius
     }
-}
-
-/// 𝔵_TA(d): the smallest positive root of eq:cubic_ta,
-/// Ω_Λ𝔵³ + (Ω_k − 5dΩ_m/3)𝔵 + Ω_m = 0, the turn-around radius of a shell with seed d.
-///
-/// Solved robustly: with c = Ω_k − 5dΩ_m/3 < 0 the cubic decreases on [0, λ_min],
-/// λ_min = √(−c/3Ω_Λ), and has a root there iff P(λ_min) = Ω_m + (2/3)cλ_min < 0 (the same
-/// condition as d > eq:di_ai_cr); the trigonometric closed form is then polished by
-/// Newton steps kept inside that bracket. E-dS: 𝔵_TA = (5d/3)⁻¹ (eq:xta_eds). Existence is
-/// decided by the same inequality as eq:di_ai_cr rather than by a discriminant, and no
-/// allocation is needed; the general [`numerics::smallest_positive_root`] is the
-/// independent path in the tests (agreement ~1e-14, ~1e-11 within 1e-10 of the critical seed,
-/// where the root is ill-conditioned).
-///
-/// # Errors
-/// [`CosmoError::InvalidParameter`] for a non-finite seed, [`CosmoError::NoTurnaround`] when
-/// there is no positive root.
-#[doc(alias = "x_ta")]
-pub fn turnaround_radius(cosmo: &Cosmology, d: f64) -> Result<f64, CosmoError> {
-    if !d.is_finite() {
-        return Err(CosmoError::InvalidParameter {
-            name: "seed",
-            value: d,
-            allowed: "finite",
-        });
-    }
-    let (om, ol) = (cosmo.omega_m(), cosmo.omega_lambda());
-    let c = cosmo.omega_k() - 5.0 / 3.0 * d * om;
-    let none = || CosmoError::NoTurnaround {
-        seed: d,
-        critical: critical_seed(cosmo),
-    };
-    if c.is_nan() || c >= 0.0 {
-        return Err(none());
-    }
-    if ol == 0.0 {
-        return Ok(om / -c);
-    }
-    let lam_min = (-c / (3.0 * ol)).sqrt();
-    if om + 2.0 / 3.0 * c * lam_min >= 0.0 {
-        return Err(none());
-    }
-    // Trigonometric root of λ³ + pλ + q (p = c/Ω_Λ, q = Ω_m/Ω_Λ): the smallest positive one
-    // is 2λ_min cos(θ/3 − 2π/3), cos θ = (3q/2p)√(−3/p).
-    let (p, q) = (c / ol, om / ol);
-    let arg = (1.5 * q / p * (-3.0 / p).sqrt()).clamp(-1.0, 1.0);
-    let theta = arg.acos();
-    let mut x = 2.0 * lam_min * (theta / 3.0 - 2.0 * PI / 3.0).cos();
-    let (mut lo, mut hi) = (0.0, lam_min);
-    if !(x > lo && x < hi) {
-        x = om / -c;
-    }
-    for _ in 0..MAX_ROOT_STEPS {
-        let f = (ol * x * x + c) * x + om;
-        if f == 0.0 {
-            return Ok(x);
-        }
-        if f > 0.0 {
-            lo = x;
-        } else {
-            hi = x;
-        }
-        let df = 3.0 * ol * x * x + c;
-        let mut next = x - f / df;
-        if !(next > lo && next < hi) {
-            next = 0.5 * (lo + hi);
-        }
-        if (next - x).abs() <= 2.0 * f64::EPSILON * x {
-            return Ok(next);
-        }
-        x = next;
-    }
-    // Every step is a Newton step inside the bracket or halves it; Newton converges
-    // quadratically at this simple root, so this is reached only if the bracket had to be
-    // halved ~MAX_ROOT_STEPS times: for a root below 2^{-200}·λ_min (a seed ≳ 1e60).
-    Err(CosmoError::NoConvergence {
-        what: "turn-around radius (eq:cubic_ta)",
-        detail: format!("seed {d}: bracket [{lo:e}, {hi:e}] after {MAX_ROOT_STEPS} steps"),
-    })
 }
 
 /// The collapse-time integral 𝓘(l, u, d) = ∫_l^u dλ [1 + Ω_m(1/λ − 1 − 5d/3) + Ω_Λ(λ² − 1)]^{-1/2}

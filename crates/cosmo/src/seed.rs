@@ -10,6 +10,9 @@
 //! assert!((s / exact - 1.0).abs() < 1e-12);
 //! ```
 
+// eq:di_ai_cr lives in `cosmology` beside eq:cubic_ta, whose errors report it; re-exported so
+// `cosmo::seed::critical_seed` stays a path.
+pub use crate::cosmology::critical_seed;
 use crate::cosmology::{Cosmology, check_redshift};
 use crate::error::CosmoError;
 use crate::growth::cpt_braces;
@@ -20,17 +23,6 @@ use crate::orbit::ShellOrbit;
 const MAX_BRACKET_STEPS: usize = 200;
 /// Brent iterations in [`seed_exact`].
 const MAX_BRENT_STEPS: usize = 200;
-
-/// The critical seed (δ̄_i/a_i)_cr = (3/(10Ω_m))[2Ω_k + 3(2Ω_ΛΩ_m²)^{1/3}] (eq:di_ai_cr):
-/// shells with a seed at or below it never turn around (eq:cubic_ta has no positive root).
-///
-/// E-dS: 0. Negative for closed universes without Λ (every shell, even an underdense one,
-/// recollapses with the background).
-#[doc(alias = "di_ai_cr")]
-pub fn critical_seed(cosmo: &Cosmology) -> f64 {
-    let (om, ol, ok) = (cosmo.omega_m(), cosmo.omega_lambda(), cosmo.omega_k());
-    0.3 / om * (2.0 * ok + 3.0 * (2.0 * ol * om * om).cbrt())
-}
 
 /// The exact seed δ̄_i(R_i)/a_i of a perturbation collapsing at redshift z_c: the root of
 /// 2𝓘(0, 𝔵_ta(d), d) = H0·t(a_c) (eq:collapse_time = eq:friedmann), a_c = 1/(1 + z_c).
