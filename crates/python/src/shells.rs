@@ -7,6 +7,16 @@ use pyo3::types::{PyDict, PyType};
 use deltac::{ShellConfig, Shortest, StepScheme};
 
 use crate::helpers::{choice, number};
+use deltac_runs::schema::ShellStart;
+
+/// The run-file name of a config's start rule.
+fn start_name(c: &ShellConfig) -> &'static str {
+    match ShellStart::of(c.start) {
+        ShellStart::Auto => "auto",
+        ShellStart::T0 => "t0",
+        ShellStart::Early => "early",
+    }
+}
 
 /// Settings of the Lagrangian shell code (App. C); the defaults are the paper's.
 ///
@@ -17,8 +27,11 @@ use crate::helpers::{choice, number};
 /// ``steps="global"``); ``crossing_steps`` steps per overlap of crossing softened shells
 /// (16); ``epsilon`` the floor of |ṽ| and |ã| in the step criteria (1e-10); ``energy_tolerance``
 /// the largest tolerated relative energy drift (1e-3); ``steps`` ``"global"`` (the paper's)
-/// or ``"block"`` (hierarchical block steps, faster for concentrated profiles). All
-/// dimensionless. Immutable, compared by value, picklable.
+/// or ``"block"`` (hierarchical block steps, faster for concentrated profiles); ``start``
+/// ``"auto"`` (the paper's t₀ where it exists, else the early start at a = 10⁻³: the
+/// result's ``shell_start`` says which), ``"t0"`` (t₀ only: an error without one) or
+/// ``"early"``, as the run files' ``shells.start``. All dimensionless. Immutable, compared by
+/// value, picklable.
 #[pyclass(frozen, eq, module = "deltac", name = "Shells")]
 #[derive(Debug, Clone, PartialEq, Default)]
 pub(crate) struct PyShells {
@@ -40,7 +53,7 @@ impl PyShells {
 #[pymethods]
 impl PyShells {
     #[new]
-    #[pyo3(signature = (*, count=None, safety=None, safety_dyn=None, safety_v=None, safety_a=None, inner_radius=None, softening=None, crossing_steps=None, epsilon=None, energy_tolerance=None, steps=None))]
+    #[pyo3(signature = (*, count=None, safety=None, safety_dyn=None, safety_v=None, safety_a=None, inner_radius=None, softening=None, crossing_steps=None, epsilon=None, energy_tolerance=None, steps=None, start=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         count: Option<&Bound<'_, PyAny>>,
@@ -54,6 +67,7 @@ impl PyShells {
         epsilon: Option<&Bound<'_, PyAny>>,
         energy_tolerance: Option<&Bound<'_, PyAny>>,
         steps: Option<&Bound<'_, PyAny>>,
+        start: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
         let d = ShellConfig::default();
         let num = |name: &str, v: Option<&Bound<'_, PyAny>>, default: f64| match v {
@@ -81,6 +95,14 @@ impl PyShells {
             },
             _ => d.steps,
         };
+        let start = match start {
+            Some(s) if !s.is_none() => match choice("start", s, &["auto", "t0", "early"])? {
+                "t0" => ShellStart::T0,
+                "early" => ShellStart::Early,
+                _ => ShellStart::Auto,
+            },
+            _ => ShellStart::Auto,
+        };
         let config = ShellConfig {
             count,
             safety_dyn: num("safety_dyn", safety_dyn, common)?,
@@ -92,6 +114,7 @@ impl PyShells {
             epsilon: num("epsilon", epsilon, d.epsilon)?,
             energy_tolerance: num("energy_tolerance", energy_tolerance, d.energy_tolerance)?,
             steps,
+            start: start.rule(),
             ..d
         };
         match config.validate() {
@@ -138,7 +161,7 @@ impl PyShells {
         let c = &self.config;
         let s = |v: f64| Shortest(v).to_string();
         format!(
-            "Shells(count={}, safety_dyn={}, safety_v={}, safety_a={}, inner_radius={}, softening={}, crossing_steps={}, epsilon={}, energy_tolerance={}, steps='{}')",
+            "Shells(count={}, safety_dyn={}, safety_v={}, safety_a={}, inner_radius={}, softening={}, crossing_steps={}, epsilon={}, energy_tolerance={}, steps='{}', start='{}')",
             c.count,
             s(c.safety_dyn),
             s(c.safety_v),
@@ -151,7 +174,8 @@ impl PyShells {
             match c.steps {
                 StepScheme::Global => "global",
                 StepScheme::Block => "block",
-            }
+            },
+            start_name(c)
         )
     }
 
@@ -175,6 +199,7 @@ impl PyShells {
                 StepScheme::Block => "block",
             },
         )?;
+        kw.set_item("start", start_name(c))?;
         let rebuild = py.import("deltac")?.getattr("_rebuild")?;
         Ok((rebuild, (slf.get_type(), kw)))
     }

@@ -82,6 +82,7 @@ VALUE_ERRORS = [
     (shells(energy_tolerance=0.0), "energy_tolerance = 0: allowed 0 < tolerance ≤ 1"),
     (shells(epsilon=1e300), "epsilon = 1e300: allowed 0 < ε ≤ 1e-3"),
     (shells(steps="leapfrog"), 'steps = "leapfrog": one of "global", "block"'),
+    (shells(start="late"), 'start = "late": one of "auto", "t0", "early"'),
     # the shell code's bound on the central ratio depends on the method: checked by the call
     (dc(initial=deltac.PowerLaw(1.0, [3.0, 150.0]), method="shells"), "central_ratio[1] = 150: the shell code runs central ratios ≤ 100"),
     # a call whose shell runs are estimated above the cap is refused before any runs

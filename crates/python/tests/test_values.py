@@ -33,6 +33,7 @@ VALUES = [
     deltac.TopHatHalo(),
     deltac.TableHalo(np.geomspace(1e-3, 1, 30), 1 / np.geomspace(1e-3, 1, 30) ** 2),
     deltac.Shells(count=300, safety=3e-3),
+    deltac.Shells(count=300, safety=3e-3, start="early"),
 ]
 
 
@@ -130,7 +131,12 @@ def test_collapse_columns_are_typed_and_convert():
     s = deltac.collapse(W, 0.0, deltac.PowerLaw(1.0, 3.0), deltac.NFW(5.0), method="shells",
                         shells=deltac.Shells(count=100, safety=3e-3))
     assert isinstance(s.energy_ok, bool) and isinstance(s.steps, int) and s.steps > 0
-    assert s.shell_start in ("bounce", "early")
+    # a crossing profile at 100 shells has the paper's t₀: auto takes it, "early" does not,
+    # and the CLI's shells.start gives the same run (test_identity compares whole runs)
+    assert s.shell_start == "bounce"
+    e = deltac.collapse(W, 0.0, deltac.PowerLaw(1.0, 3.0), method="shells", stage="turnaround",
+                        shells=deltac.Shells(count=100, safety=3e-3, start="early"))
+    assert e.shell_start == "early" and e.steps > 5 * s.steps
     # the identity's Δ_c beside the shells': their difference is the run's own error, split
     # exactly into the mass bins' and the time step's (issue 19)
     assert abs(s.delta_c / s.delta_c_identity - 1) < 0.05

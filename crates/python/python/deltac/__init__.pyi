@@ -131,6 +131,7 @@ class Shells:
         epsilon: Optional[float] = ...,
         energy_tolerance: Optional[float] = ...,
         steps: Optional[Literal["global", "block"]] = ...,
+        start: Optional[Literal["auto", "t0", "early"]] = ...,
     ) -> None: ...
     @classmethod
     def paper(cls) -> Shells: ...
