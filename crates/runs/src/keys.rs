@@ -303,6 +303,19 @@ pub static KEYS: &[Key] = &[
     },
     Key {
         section: "shells",
+        keys: "`start`",
+        type_default: "`\"auto\"` \\| `\"t0\"` \\| `\"early\"`, `\"auto\"`",
+        meaning: "when the run starts (App. C). t0: the paper's t₀, when the innermost shell \
+            reaches the inner sphere (eq:t0_in = eq:t0_out); a point without one (no crossing \
+            before turn-around, or at large N an innermost shell that turns around inside the \
+            sphere) is an error. early: at a = 10⁻³, whatever the profile (at 400 shells and \
+            central ratio 3: 75 878 steps against 3 675 from t₀). auto: t₀ where it exists, \
+            else early; the run prints a note counting the points that fell back, the \
+            `shell_start` column says which start each took, and the cost estimate prices the \
+            start each will take",
+    },
+    Key {
+        section: "shells",
         keys: "`convergence`",
         type_default: "`\"estimate\"` \\| `\"refine\"` \\| `\"off\"`, `\"estimate\"`",
         meaning: "never swept. `estimate`: every shell point gets two *companion points*, the \
