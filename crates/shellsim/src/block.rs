@@ -6,10 +6,11 @@
 //! to the event, the radius order is restored, and the shells whose step ends there get
 //! their closing and next opening half kick. Ours adds two lazy tiers: the slow outer shells
 //! are drifted only when one of them is due or the fast ones could reach them. A base step
-//! is [`BlockSystem::block_step`]: [`BlockSystem::own_steps`], [`BlockSystem::base_step`],
-//! [`BlockSystem::open_kicks`], [`BlockSystem::census`] and [`BlockSystem::choose_tiers`],
-//! then the events (drifts by tier, [`BlockSystem::restore_order`],
-//! [`BlockSystem::kick_pass`]). The details:
+//! is [`BlockSystem::block_step`]: its set-up passes [`BlockSystem::own_steps`],
+//! [`BlockSystem::base_step`], [`BlockSystem::open_kicks`], [`BlockSystem::census`] and
+//! [`BlockSystem::tiers`], then one event per finest step ([`next_event`]):
+//! [`BlockSystem::drift_to_event`] (the drifts by tier and [`BlockSystem::restore_order`]),
+//! [`BlockSystem::kick_pass`] and [`BlockSystem::raise_splits`]. The details:
 //!
 //! Each base step Δ is split into 2^40 ticks. Shell i takes steps τ_i = Δ/2^{k_i}, with k_i
 //! the smallest level whose step is within its own criteria min{Δt̃_dyn,i, Δt̃_v,i, Δt̃_a,i}
@@ -132,6 +133,40 @@ struct KickPass {
     finest: u8,
     /// Shells kicked.
     kicked: u64,
+}
+
+/// The lazy tiers of one base step: tier t holds the ranks from split[t] up to the next
+/// tier's split, all on levels ≤ coarse[t]; it is drifted only at events where one of its
+/// shells may be due, or when the shells below it might reach it.
+#[derive(Debug, Clone, Copy)]
+struct Tiers {
+    /// The coarsest level of each tier.
+    coarse: [u8; TIERS],
+    /// The rank where each tier starts.
+    split: [usize; TIERS],
+    /// The tick each tier was last drifted to.
+    drifted_to: [u64; TIERS],
+    /// max |u| over each tier's ranks and all above.
+    speed: [f64; TIERS],
+}
+
+impl Tiers {
+    /// One past the last rank of tier `t` of `n` shells.
+    #[inline(always)]
+    fn end(&self, t: usize, n: usize) -> usize {
+        self.split.get(t + 1).copied().unwrap_or(n)
+    }
+}
+
+/// The next event after tick `now`, the next end of a step of level `finest` (a level that
+/// just emptied may leave `now` off the grid of the new finest level), and the coarsest
+/// level due there: the shells with k ≥ 40 − trailing_zeros(tick).
+#[inline(always)]
+fn next_event(now: u64, finest: u8) -> (u64, u8) {
+    let stride = 1u64 << (TICK_BITS - u32::from(finest));
+    let next = (now / stride + 1) * stride;
+    let due = (TICK_BITS - next.trailing_zeros().min(TICK_BITS)) as u8;
+    (next, due)
 }
 
 impl BlockSystem {
@@ -300,7 +335,10 @@ impl BlockSystem {
         top_of
     }
 
-    /// One base step: from a synchronised state to the next synchronised state.
+    /// One base step: from a synchronised state to the next synchronised state. Its
+    /// set-up passes (own steps, the base step, opening kicks, the census, the lazy tiers),
+    /// then one event per finest step: drift to it, kick the due shells, move the tiers'
+    /// splits.
     #[inline(always)]
     pub(crate) fn block_step(&mut self) {
         let (smallest, largest) = self.own_steps();
@@ -309,68 +347,96 @@ impl BlockSystem {
         self.open_kicks(base);
         let tick = base / (1u64 << TICK_BITS) as f64;
         let full: u64 = 1 << TICK_BITS;
-        let n = self.radius.len();
         let top_of = self.census();
         let mut finest = self.census.iter().rposition(|&c| c > 0).unwrap_or(0) as u8;
-        // The lazy tiers: tier t holds the ranks from split[t] up to the next tier's split,
-        // all on levels ≤ coarse[t]; it is drifted only at events where one of its shells may
-        // be due, or when the shells below it might reach it.
-        let (coarse, mut split) = self.choose_tiers(finest, &top_of);
-        let bound = |split: &[usize; TIERS], t: usize| split.get(t).copied().unwrap_or(n);
-        // The tick each tier was last drifted to, and max |u| over its ranks and all above.
-        let mut tier_tick = [0u64; TIERS];
-        let mut speed = [0.0f64; TIERS];
-        self.tier_speeds(&split, TIERS, &mut speed);
+        let mut tiers = self.tiers(finest, &top_of);
         let mut now: u64 = 0;
         while now < full {
-            // The next end of a finest step (a level that just emptied may leave `now` off
-            // the grid of the new finest level).
-            let stride = 1u64 << (TICK_BITS - u32::from(finest));
-            let next = (now / stride + 1) * stride;
-            let due = (TICK_BITS - next.trailing_zeros().min(TICK_BITS)) as u8;
-            self.descents.clear();
-            self.drift(0, split[0], (next - now) as f64 * tick);
-            // Ranks below `top` are drifted to `next`, those below `sorted` in radius order.
-            let (mut top, mut sorted, mut t) = (split[0], 0, 0);
-            while t < TIERS {
-                let end = bound(&split, t + 1);
-                if end > top && due > coarse[t] {
-                    self.restore_order(sorted, top);
-                    sorted = top;
-                    // The shells of this tier and above moved at most speed[t] × elapsed
-                    // since they were drifted.
-                    let reach = speed[t] * (next - tier_tick[t]) as f64 * tick;
-                    if self.radius[top - 1] < self.radius[top] - reach {
-                        break;
-                    }
-                }
-                self.drift(top, end, (next - tier_tick[t]) as f64 * tick);
-                tier_tick[t] = next;
-                top = end;
-                t += 1;
-            }
-            self.restore_order(sorted, top);
+            let (next, due) = next_event(now, finest);
+            let (top, drifted) = self.drift_to_event(&mut tiers, now, next, due, tick);
             now = next;
             self.events += 1;
             let pass = self.kick_pass(top, due, now == full);
             self.kicks += pass.kicked;
             finest = pass.finest;
-            if t > 0 {
-                // Shells the kicks refined or the sort moved in the drifted tiers raise their
-                // splits (the tiers above were not touched).
-                for (tier, s) in split.iter_mut().enumerate().take(t) {
-                    *s = (*s)
-                        .max(last_above(&self.level[..top], coarse[tier]) + 1)
-                        .min(n);
-                }
-                self.tier_speeds(&split, t, &mut speed);
-            }
+            self.raise_splits(&mut tiers, top, drifted);
         }
         self.time = if last {
             self.end_time
         } else {
             self.time + base
         };
+    }
+
+    /// The lazy tiers of a base step whose finest level is `finest`
+    /// ([`BlockSystem::choose_tiers`]), all drifted to its start.
+    #[inline(always)]
+    fn tiers(&self, finest: u8, top_of: &[usize; LEVELS]) -> Tiers {
+        let (coarse, split) = self.choose_tiers(finest, top_of);
+        let mut tiers = Tiers {
+            coarse,
+            split,
+            drifted_to: [0; TIERS],
+            speed: [0.0; TIERS],
+        };
+        self.tier_speeds(&tiers.split, TIERS, &mut tiers.speed);
+        tiers
+    }
+
+    /// Drift to the event at tick `next` (the last one was at `now`): the eager ranks below
+    /// split[0] always; then tier by tier, those where one of its levels is `due`, or where
+    /// the shells below could have reached it (the largest speed at and above the tier times
+    /// the time since it was drifted), so that every rank stays exact; the radius order is
+    /// restored over the drifted ranks. Returns the ranks drifted (all below the first) and
+    /// the number of tiers drifted.
+    #[inline(always)]
+    fn drift_to_event(
+        &mut self,
+        tiers: &mut Tiers,
+        now: u64,
+        next: u64,
+        due: u8,
+        tick: f64,
+    ) -> (usize, usize) {
+        let n = self.radius.len();
+        self.descents.clear();
+        self.drift(0, tiers.split[0], (next - now) as f64 * tick);
+        // Ranks below `top` are drifted to `next`, those below `sorted` in radius order.
+        let (mut top, mut sorted, mut t) = (tiers.split[0], 0, 0);
+        while t < TIERS {
+            let end = tiers.end(t, n);
+            if end > top && due > tiers.coarse[t] {
+                self.restore_order(sorted, top);
+                sorted = top;
+                let reach = tiers.speed[t] * (next - tiers.drifted_to[t]) as f64 * tick;
+                if self.radius[top - 1] < self.radius[top] - reach {
+                    break;
+                }
+            }
+            self.drift(top, end, (next - tiers.drifted_to[t]) as f64 * tick);
+            tiers.drifted_to[t] = next;
+            top = end;
+            t += 1;
+        }
+        self.restore_order(sorted, top);
+        (top, t)
+    }
+
+    /// After the kicks of an event that drifted the ranks below `top` and `drifted` tiers:
+    /// shells the kicks refined or the sort moved raise those tiers' splits (the tiers above
+    /// were not touched), and their speeds are taken again.
+    #[inline(always)]
+    fn raise_splits(&self, tiers: &mut Tiers, top: usize, drifted: usize) {
+        if drifted == 0 {
+            return;
+        }
+        let n = self.radius.len();
+        for (tier, s) in tiers.split.iter_mut().enumerate().take(drifted) {
+            *s = (*s)
+                .max(last_above(&self.level[..top], tiers.coarse[tier]) + 1)
+                .min(n);
+        }
+        self.tier_speeds(&tiers.split, drifted, &mut tiers.speed);
     }
 
     /// The coarsest level of each lazy tier and the rank where it starts: every shell at or
