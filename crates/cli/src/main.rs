@@ -113,7 +113,7 @@ enum Command {
         #[command(flatten)]
         common: Common,
     },
-    /// Merge the point files of a (sharded) run directory into results.json/.csv.
+    /// Merge the stored points of a (sharded) run directory into its results files.
     Collect {
         /// The run's output directory (holding resolved.toml and points/).
         dir: PathBuf,
@@ -132,7 +132,7 @@ enum Command {
         /// Only these run files (names without .toml).
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
-        /// Keep point files from an earlier reproduce in the same directory (default: every
+        /// Keep stored points from an earlier reproduce in the same directory (default: every
         /// point is recomputed, so a rebuilt deltac never reuses old numbers).
         #[arg(long)]
         resume: bool,
@@ -140,7 +140,7 @@ enum Command {
         /// prints an estimate of the running time first.
         #[arg(long)]
         paper_resolution: bool,
-        /// Run only points K, K+N, … of the shell-code run files (point files only; 0 ≤ K < N);
+        /// Run only points K, K+N, … of the shell-code run files (stored points only; 0 ≤ K < N);
         /// then `reproduce --collect` with the same flags draws everything.
         #[arg(long, value_name = "K/N", conflicts_with = "collect")]
         shard: Option<String>,

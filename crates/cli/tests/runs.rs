@@ -97,7 +97,7 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 /// Run runs/NAME.toml; its results rows and the panels its figure is drawn from (rebuilt from
-/// the stored point files, as `deltac collect` does).
+/// the point store, as `deltac collect` does).
 fn run_with_panels(name: &str) -> (Vec<HashMap<String, String>>, Vec<Panel>) {
     let out = common::scratch(&format!("{name}-panels"));
     common::run_file(name, &out);

@@ -39,7 +39,10 @@ fn each_start_rule_takes_its_start_and_auto_says_when_it_falls_back() {
     let o = run(&file, &out);
     let msg = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(1), "{msg}");
-    assert!(msg.contains("no start time t0"), "{msg}");
+    assert!(
+        msg.contains("shells.start = \"t0\", central ratio 1.2): no start time t0"),
+        "{msg}"
+    );
     // without t0 on the non-crossing ratio (a new directory: the points the failed run
     // stored would be reused, and the note is of the points a run evaluates)
     std::fs::write(&file, run_file("[1.2, 3]", "[\"auto\", \"early\"]")).unwrap();

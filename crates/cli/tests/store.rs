@@ -1,6 +1,6 @@
 //! The run store keeps its promises (issue 14): a changed data file or physics is a new point;
 //! a rejected run or failed collect leaves no results; a directory belongs to one run file;
-//! point files are validated; sweeps are checked before any point runs; `[output]` names are
+//! stored points are validated; sweeps are checked before any point runs; `[output]` names are
 //! checked; temporaries are cleaned; resources are bounded; a run killed at any moment
 //! resumes to the bytes of an uninterrupted run.
 

@@ -652,10 +652,17 @@ fn turnaround(
                 shellsim::ShellError::Cancelled => Error::Cancelled,
                 e => Error::Physics {
                     step: format!(
-                        "shell simulation (shells.count = {}, shells.safety = {}, shells.inner_radius = {}, central ratio {})",
+                        "shell simulation (shells.count = {}, shells.safety = {}, shells.inner_radius = {}{}, central ratio {})",
                         shells.count,
                         Shortest(shells.safety_dyn),
                         Shortest(shells.inner_radius),
+                        match shells.start {
+                            shellsim::StartRule::Paper => ", shells.start = \"t0\"",
+                            shellsim::StartRule::ScaleFactor(_) | shellsim::StartRule::Time(_) => {
+                                ", shells.start = \"early\""
+                            }
+                            shellsim::StartRule::Auto { .. } => "",
+                        },
                         Shortest(central)
                     ),
                     source: PhysicsError::Shells(e),

@@ -90,7 +90,7 @@ pub(crate) fn records(
         .collect()
 }
 
-/// `deltac run` into the directory `out`: the run's `resolved.toml`, point files, results
+/// `deltac run` into the directory `out`: the run's `resolved.toml`, point store, results
 /// and figure, exactly as the CLI writes them. Returns the directory.
 #[pyfunction]
 pub(crate) fn run_dir(

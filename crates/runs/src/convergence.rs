@@ -4,7 +4,7 @@
 //!
 //! With `convergence = "estimate"` every point that may run the shell code has two companion
 //! points, both at ⌊N/2⌋ shells, one at the point's safety factors and one at twice every
-//! safety factor (`deltac::convergence::companion_configs`), each its own keyed point file (so resumable
+//! safety factor (`deltac::convergence::companion_configs`), each its own keyed stored point (so resumable
 //! and shared with any point of the same settings). When the results are assembled, the
 //! point's record gets a Richardson estimate from the three (`ConvergenceEstimate`:
 //! first order in 1/N from the point and the first companion, second in the safety factor

@@ -111,10 +111,10 @@ fn resolution(loaded: &Loaded, opts: &RunOptions) -> String {
 pub enum ShellRuns {
     /// Whole, like the others.
     Whole,
-    /// Only this shard of each (`opts.shard`, as `deltac run --shard`): point files only; the
+    /// Only this shard of each (`opts.shard`, as `deltac run --shard`): stored points only; the
     /// other run files, the figures and the index wait for [`ShellRuns::Collect`].
     Shard,
-    /// Merge the shards' point files (`deltac collect`), run the other run files, draw
+    /// Merge the shards' stored points (`deltac collect`), run the other run files, draw
     /// everything and write the index.
     Collect,
 }
@@ -124,7 +124,7 @@ pub enum ShellRuns {
 pub struct Reproduce<'a> {
     /// Only these run files (stems; empty: all).
     pub only: &'a [String],
-    /// Keep earlier point files.
+    /// Keep earlier stored points.
     pub resume: bool,
     /// The shell-code run files at the paper's resolution.
     pub paper: bool,
@@ -134,7 +134,7 @@ pub struct Reproduce<'a> {
 
 /// Run every paper run file into `out/<name>/`, copy each figure and table to `out/`, and
 /// write `out/index.html`. Failing runs are listed in the index; the command then fails.
-/// Without `resume`, each run's earlier point files are removed first (never by a shard,
+/// Without `resume`, each run's earlier stored points are removed first (never by a shard,
 /// whose directory other shards share). With `paper`, the shell-code run files run at the
 /// paper's resolution (an estimate of the time is printed first and checked against the
 /// cost cap, once for all of them); every shell-code figure's title says at which
@@ -230,7 +230,7 @@ pub fn reproduce(
         let collect = shell_run && shells == ShellRuns::Collect;
         if !resume && shells == ShellRuns::Whole && points.is_dir() {
             std::fs::remove_dir_all(&points)
-                .map_err(|e| CliError::io(&points, "removing the old point files", &e))?;
+                .map_err(|e| CliError::io(&points, "removing the old point store", &e))?;
         }
         if !shell_run {
             o.shard = Shard::WHOLE;

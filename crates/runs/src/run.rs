@@ -1040,7 +1040,7 @@ fn ranges(positions: &[usize]) -> String {
     out.join(", ")
 }
 
-/// `deltac collect DIR`: merge the point files of `DIR/resolved.toml`'s points into results.
+/// `deltac collect DIR`: merge the stored points of `DIR/resolved.toml`'s plan into results.
 ///
 /// The directory is locked; its old results are removed first; every shard marker must carry
 /// the run id of `resolved.toml`; the points are planned again from `resolved.toml` and must

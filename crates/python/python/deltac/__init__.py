@@ -119,8 +119,9 @@ def run(config: Union[str, "os.PathLike[str]", Mapping[str, Any]],
     ``output``, ``sweep``; lists are sweeps; relative file names are taken from the file's
     directory, or from the current directory for a dict). Returns the points of
     ``results.json``: a list of dicts with its keys and values, bit-identical to the CLI's.
-    With ``out``, also writes the run directory (``resolved.toml``, ``points/``,
-    ``results.json``, ``results.csv``, the figure) as ``deltac run --out OUT`` does. Errors
+    With ``out``, also writes the run directory (``resolved.toml``, the point store
+    ``points/``, ``results.csv``, ``results.parquet``, ``results.json``, the figure) as
+    ``deltac run --out OUT`` does (``results.json`` whatever the run's size). Errors
     are the CLI's, naming run-file keys: ValueError (for a path, exactly what the CLI
     prints, file name first), OSError for files, TypeError for a ``config`` of another
     type."""
