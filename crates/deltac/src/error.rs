@@ -5,6 +5,8 @@
 
 use std::fmt::{self, Display};
 
+use numerics::Shortest;
+
 /// An input of an evaluation, whatever front end it came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 #[non_exhaustive]
@@ -126,7 +128,7 @@ pub enum Error {
     /// A realistic halo outside the model's domain or without a self-consistent
     /// concentration.
     #[error(transparent)]
-    Halo(#[from] crate::halo::HaloError),
+    Halo(#[from] HaloError),
     /// The caller's cancel flag ([`crate::Request::cancel`]) was set while a shell
     /// simulation ran.
     #[error("cancelled")]
@@ -166,4 +168,52 @@ impl Step {
             source: e.into(),
         }
     }
+}
+
+/// Why a realistic halo has no answer.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum HaloError {
+    /// No concentration in the solve's range ([`crate::MIN_CONCENTRATION`],
+    /// [`crate::MAX_CONCENTRATION`]) makes the halo's c_200c the relation's: at the end of
+    /// the range the halo's c_200c is still on one side of the relation's (at c = 100 below
+    /// it: the peak's energy cannot hold a halo as concentrated as the relation's out to its
+    /// whole mass).
+    #[error(
+        "no self-consistent concentration for M = {} M_⊙/h at z = {} with {} ≤ c ≤ {}: at c = {} the halo's c_200c is {} against the {model} relation's {}",
+        Shortest(*mass_msun_h), Shortest(*z), Shortest(*low), Shortest(*high), Shortest(*tried), Shortest(*reached), Shortest(*wanted)
+    )]
+    NoConcentration {
+        /// M, M_⊙/h.
+        mass_msun_h: f64,
+        /// z.
+        z: f64,
+        /// The relation.
+        model: &'static str,
+        /// The solve's range of c.
+        low: f64,
+        /// Its upper end.
+        high: f64,
+        /// The end of the range where the sign was checked.
+        tried: f64,
+        /// The halo's c_200c at that c.
+        reached: f64,
+        /// The relation's c_200c there.
+        wanted: f64,
+    },
+    /// The halo virializes beyond its turn-around radius.
+    #[error(
+        "M = {} M_⊙/h at z = {} virializes beyond its turn-around radius (c = {}, R_vir/R_ta = {}): outside the model's domain",
+        Shortest(*mass_msun_h), Shortest(*z), Shortest(*concentration), Shortest(*radius_ratio)
+    )]
+    OutsideTurnaround {
+        /// M, M_⊙/h.
+        mass_msun_h: f64,
+        /// z.
+        z: f64,
+        /// The self-consistent c.
+        concentration: f64,
+        /// R_vir/R_ta.
+        radius_ratio: f64,
+    },
 }

@@ -21,19 +21,15 @@
 
 use std::cell::RefCell;
 
-use cosmo::Cosmology;
 use numerics::{Brent, Shortest};
 use peaks::SeedChoice;
 use virial::{ConcentrationModel, MassDefinition, VirialEnergies};
 
 use crate::config::Concentration;
-use crate::config::{
-    FinalSpec, InitialSpec, MAX_CONCENTRATION, Method, PeakSpec, Smoothing, SpectrumChoice,
-};
+use crate::config::MAX_CONCENTRATION;
 use crate::context::CollapseContext;
-use crate::error::{Error, Field, Step};
+use crate::error::{Error, HaloError, Step};
 use crate::outcome::{DeltaC, HaloValues, MassFunctionRatio};
-use crate::pipeline::{Evaluator, Request};
 
 /// The smallest concentration the self-consistent solve tries: below it an NFW halo is
 /// flatter than a uniform sphere's energy allows to matter (𝒰_vir within 10 % of the
@@ -119,113 +115,10 @@ impl RealisticHalo {
     }
 }
 
-/// Why a realistic halo has no answer.
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[non_exhaustive]
-pub enum HaloError {
-    /// No concentration in [`MIN_CONCENTRATION`, `MAX_CONCENTRATION`] makes the halo's
-    /// c_200c the relation's: at the end of the range the halo's c_200c is still on one
-    /// side of the relation's (at c = 100 below it: the peak's energy cannot hold a halo as
-    /// concentrated as the relation's out to its whole mass).
-    #[error(
-        "no self-consistent concentration for M = {} M_⊙/h at z = {} with {} ≤ c ≤ {}: at c = {} the halo's c_200c is {} against the {model} relation's {}",
-        Shortest(*mass_msun_h), Shortest(*z), MIN_CONCENTRATION, MAX_CONCENTRATION, Shortest(*tried), Shortest(*reached), Shortest(*wanted)
-    )]
-    NoConcentration {
-        /// M, M_⊙/h.
-        mass_msun_h: f64,
-        /// z.
-        z: f64,
-        /// The relation.
-        model: &'static str,
-        /// The end of the range where the sign was checked.
-        tried: f64,
-        /// The halo's c_200c at that c.
-        reached: f64,
-        /// The relation's c_200c there.
-        wanted: f64,
-    },
-    /// The halo virializes beyond its turn-around radius.
-    #[error(
-        "M = {} M_⊙/h at z = {} virializes beyond its turn-around radius (c = {}, R_vir/R_ta = {}): outside the model's domain",
-        Shortest(*mass_msun_h), Shortest(*z), Shortest(*concentration), Shortest(*radius_ratio)
-    )]
-    OutsideTurnaround {
-        /// M, M_⊙/h.
-        mass_msun_h: f64,
-        /// z.
-        z: f64,
-        /// The self-consistent c.
-        concentration: f64,
-        /// R_vir/R_ta.
-        radius_ratio: f64,
-    },
-}
-
 /// One trial concentration of the solve: the halo's 200c profile.
 struct Trial {
     mass_200c: f64,
     concentration_200c: f64,
-}
-
-impl Evaluator {
-    /// Solves a realistic halo (module docs): the peak of M with M_f/M at z on the
-    /// Eisenstein & Hu spectrum (exact growth), B from the energy identity, then the NFW
-    /// concentration, given or self-consistent. The same evaluation as a run-file point with
-    /// `method = "energy"`, `profile = "peak"` and `[final] profile = "nfw"`.
-    ///
-    /// # Errors
-    /// [`Error::Invalid`] naming `mass_msun_h`, `final.concentration` or the smoothing;
-    /// [`Error::Halo`] where no concentration is self-consistent; [`Error::Physics`] for a
-    /// failing peak solve, relation or conversion.
-    pub fn realistic_halo(
-        &self,
-        cosmology: &Cosmology,
-        request: &HaloRequest,
-    ) -> Result<RealisticHalo, Error> {
-        let m = request.mass_msun_h;
-        if !(m.is_finite() && m > 0.0) {
-            return Err(Error::invalid(Field::Mass, Shortest(m), "allowed M > 0"));
-        }
-        let context = self.context(cosmology, request.z, request.seed)?;
-        let peak = PeakSpec {
-            mass_msun_h: Some(m),
-            smoothing: Smoothing::Ratio(request.smoothing_ratio),
-            spectrum: SpectrumChoice::EisensteinHu,
-            k_max_h_mpc: None,
-            growth: peaks::GrowthChoice::Exact,
-        };
-        let final_profile = match request.concentration {
-            Concentration::Fixed(concentration) => FinalSpec::Nfw { concentration },
-            Concentration::Model(model) => FinalSpec::NfwRelation { model },
-        };
-        let out = self.collapse(
-            &context,
-            &Request {
-                method: Method::Energy,
-                ..Request::new(InitialSpec::Peak(peak), final_profile)
-            },
-        )?;
-        let (Some(delta_c), Some(radius_ratio), Some(halo), Some(peak), Some(binding)) = (
-            out.delta_c,
-            out.radius_ratio,
-            out.halo,
-            out.peak,
-            out.binding,
-        ) else {
-            unreachable!("a peak's NFW halo at stage virial reports all of these")
-        };
-        Ok(RealisticHalo {
-            delta_c,
-            radius_ratio,
-            concentration: halo.concentration,
-            concentration_200c: halo.concentration_200c,
-            mass_200c_msun_h: halo.mass_200c_msun_h,
-            nu: peak.nu,
-            binding,
-            inside_turnaround: halo.inside_turnaround,
-        })
-    }
 }
 
 /// The 200c profile and the domain of a peak's NFW halo (mass M, concentration c at its own
@@ -364,6 +257,8 @@ pub(crate) fn self_consistent(
                 mass_msun_h: mass,
                 z,
                 model: model.name(),
+                low: lo,
+                high: hi,
                 tried: end,
                 reached: t.concentration_200c,
                 wanted: relation(t.mass_200c)?,

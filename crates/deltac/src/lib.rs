@@ -53,12 +53,13 @@ pub use config::{
 };
 pub use context::{CollapseContext, Seed, TopHatValues};
 pub use convergence::{ConvergenceMode, ConvergencePolicy};
+pub use error::HaloError;
 pub use error::{Error, Field, PhysicsError};
 pub use fit::{
     FIT_COEFFICIENTS, FIT_DEGREE, FIT_RANGES, FIT_TERMS, FitRanges, FittedDeltaC, fit_terms,
     fitted_delta_c, peak_height, realistic_delta_c_fit, sigma_slope,
 };
-pub use halo::{DEFAULT_SMOOTHING_RATIO, HaloError, HaloRequest, MIN_CONCENTRATION, RealisticHalo};
+pub use halo::{DEFAULT_SMOOTHING_RATIO, HaloRequest, MIN_CONCENTRATION, RealisticHalo};
 pub use outcome::{
     ContextValues, DeltaC, HaloValues, MassFunctionRatio, Outcome, PeakQuantities,
     ShellDiagnostics, Virialized,

@@ -21,12 +21,12 @@ use shellsim::ShellConfig;
 use virial::VirialEnergies;
 
 use crate::config::{
-    CentralRatio, FinalSpec, InitialSpec, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec,
+    CentralRatio, Concentration, FinalSpec, InitialSpec, MAX_SHELL_CENTRAL_RATIO, Method, PeakSpec,
     RELATION_NEEDS_PEAK, Smoothing, Solver, SpectrumChoice, Stage, shell_central_ratio_error,
 };
 use crate::context::CollapseContext;
 use crate::error::{Error, Field, PhysicsError, Step};
-use crate::halo;
+use crate::halo::{self, HaloRequest, RealisticHalo};
 use crate::memo::Memo;
 use crate::outcome::{
     ContextValues, DeltaC, Outcome, PeakQuantities, ShellDiagnostics, Virialized,
@@ -926,4 +926,65 @@ fn shell_key(c: &ShellConfig) -> Vec<u64> {
     ];
     key.extend(record_shells.iter().map(|&i| i as u64));
     key
+}
+
+/// Realistic halos (the `halo` module): the library's front door to them.
+impl Evaluator {
+    /// Solves a realistic halo (the `halo` module's docs): the peak of M with M_f/M at z on the
+    /// Eisenstein & Hu spectrum (exact growth), B from the energy identity, then the NFW
+    /// concentration, given or self-consistent. The same evaluation as a run-file point with
+    /// `method = "energy"`, `profile = "peak"` and `[final] profile = "nfw"`.
+    ///
+    /// # Errors
+    /// [`Error::Invalid`] naming `mass_msun_h`, `final.concentration` or the smoothing;
+    /// [`Error::Halo`] where no concentration is self-consistent; [`Error::Physics`] for a
+    /// failing peak solve, relation or conversion.
+    pub fn realistic_halo(
+        &self,
+        cosmology: &Cosmology,
+        request: &HaloRequest,
+    ) -> Result<RealisticHalo, Error> {
+        let m = request.mass_msun_h;
+        if !(m.is_finite() && m > 0.0) {
+            return Err(Error::invalid(Field::Mass, Shortest(m), "allowed M > 0"));
+        }
+        let context = self.context(cosmology, request.z, request.seed)?;
+        let peak = PeakSpec {
+            mass_msun_h: Some(m),
+            smoothing: Smoothing::Ratio(request.smoothing_ratio),
+            spectrum: SpectrumChoice::EisensteinHu,
+            k_max_h_mpc: None,
+            growth: peaks::GrowthChoice::Exact,
+        };
+        let final_profile = match request.concentration {
+            Concentration::Fixed(concentration) => FinalSpec::Nfw { concentration },
+            Concentration::Model(model) => FinalSpec::NfwRelation { model },
+        };
+        let out = self.collapse(
+            &context,
+            &Request {
+                method: Method::Energy,
+                ..Request::new(InitialSpec::Peak(peak), final_profile)
+            },
+        )?;
+        let (Some(delta_c), Some(radius_ratio), Some(halo), Some(peak), Some(binding)) = (
+            out.delta_c,
+            out.radius_ratio,
+            out.halo,
+            out.peak,
+            out.binding,
+        ) else {
+            unreachable!("a peak's NFW halo at stage virial reports all of these")
+        };
+        Ok(RealisticHalo {
+            delta_c,
+            radius_ratio,
+            concentration: halo.concentration,
+            concentration_200c: halo.concentration_200c,
+            mass_200c_msun_h: halo.mass_200c_msun_h,
+            nu: peak.nu,
+            binding,
+            inside_turnaround: halo.inside_turnaround,
+        })
+    }
 }

@@ -18,7 +18,7 @@ fn outside(min: f64, max: f64, unit: &str) -> String {
              integrals need at least {} and at most {} {unit}; k_max/k_min must exceed {})",
             Shortest(min),
             Shortest(max),
-            crate::spectrum::RADIUS_HIGH_K_FACTOR / crate::spectrum::RADIUS_LOW_K_FACTOR
+            crate::special::RADIUS_HIGH_K_FACTOR / crate::special::RADIUS_LOW_K_FACTOR
         )
     }
 }

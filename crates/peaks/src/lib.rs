@@ -44,9 +44,10 @@ pub use profile::PeakProfile;
 pub use solve::{
     GrowthChoice, LagrangianRadius, PeakRequest, PeakSolution, PeakSolver, SeedChoice, SolveOptions,
 };
+pub use special::{RADIUS_HIGH_K_FACTOR, RADIUS_LOW_K_FACTOR};
 pub use spectrum::{
-    ANALYTIC_K_RANGE, Bbks, MAX_SIGMA8_CUT, PowerLawSpectrum, PowerSpectrum, RADIUS_HIGH_K_FACTOR,
-    RADIUS_LOW_K_FACTOR, SIGMA8_RADIUS, sigma_top_hat,
+    ANALYTIC_K_RANGE, Bbks, MAX_SIGMA8_CUT, PowerLawSpectrum, PowerSpectrum, SIGMA8_RADIUS,
+    sigma_top_hat,
 };
 pub use statistics::{
     PeakAverages, linear_overdensity_today, peak_averages, peak_number_density, threshold_height,

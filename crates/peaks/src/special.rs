@@ -1,5 +1,11 @@
 //! Spherical Bessel functions and the windows built from them, with small-argument series
-//! where the closed forms cancel.
+//! where the closed forms cancel; and how far the windows reach in k, which sets the radii a
+//! spectrum's k range covers (`PowerSpectrum::radius_range`, and the errors that quote it).
+
+/// k_hi R_f ≥ 8 keeps the Gaussian window e^{−k²R_f²} ≤ e^{−64} at the spectrum's end.
+pub const RADIUS_HIGH_K_FACTOR: f64 = 8.0;
+/// k_lo R ≤ 0.01 keeps the missing low-k part of σ(R)² below ~1e-8 (it scales as (k_lo R)^{n+3}).
+pub const RADIUS_LOW_K_FACTOR: f64 = 0.01;
 
 /// Below this argument the closed forms lose more than ~1 digit; the series are used instead.
 const SERIES_BELOW: f64 = 1.0;

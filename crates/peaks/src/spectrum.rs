@@ -10,7 +10,7 @@
 
 use crate::error::{PeaksError, Result, check};
 use crate::quad::push_panel;
-use crate::special::top_hat_window;
+use crate::special::{RADIUS_HIGH_K_FACTOR, RADIUS_LOW_K_FACTOR, top_hat_window};
 use cosmo::Cosmology;
 use std::f64::consts::PI;
 
@@ -62,11 +62,6 @@ pub trait PowerSpectrum: Send + Sync + std::fmt::Debug {
         (RADIUS_HIGH_K_FACTOR / hi, RADIUS_LOW_K_FACTOR / lo)
     }
 }
-
-/// k_hi R_f ≥ 8 keeps the Gaussian window e^{−k²R_f²} ≤ e^{−64} at the spectrum's end.
-pub const RADIUS_HIGH_K_FACTOR: f64 = 8.0;
-/// k_lo R ≤ 0.01 keeps the missing low-k part of σ(R)² below ~1e-8 (it scales as (k_lo R)^{n+3}).
-pub const RADIUS_LOW_K_FACTOR: f64 = 0.01;
 
 /// Checks that `radius` (Mpc/h) lies in the spectrum's [`PowerSpectrum::radius_range`].
 pub(crate) fn check_radius(

@@ -1,13 +1,14 @@
-//! The modules of this crate form a DAG (code review: "no module cycles inside a crate").
+//! The modules of every crate form a DAG (issue 22: "no module cycles inside a crate").
 //!
-//! Read from the crate's own `src/*.rs`, so an import added against the layering fails here
-//! and names the cycle. A module M depends on N when M's code (comments stripped) names
+//! Read from each crate's own `src/*.rs` (its unit tests, after `#[cfg(test)]`, left out:
+//! a test may use any module), so an import added against the layering fails here and
+//! names the cycle. A module M depends on N when M's code (comments stripped) names
 //! `crate::N` — in a `use crate::N::…`, a grouped `use crate::{N::…, …}` or a qualified path
 //! `crate::N::…` — or calls a method that N adds to a type defined elsewhere (an extension
 //! `impl Cosmology { … }` such as `age` or `growth`), which needs no import to be called.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// A dependency edge with the line of source that makes it (for the failure message).
 type Graph = BTreeMap<String, BTreeMap<String, String>>;
@@ -120,7 +121,11 @@ fn module_graph(src: &Path) -> Graph {
         let name = path.file_stem().unwrap().to_str().unwrap().to_string();
         if path.extension().is_some_and(|e| e == "rs") && name != "lib" && name != "main" {
             let text = std::fs::read_to_string(&path).unwrap();
-            code.insert(name, strip_comments(&text));
+            let mut lines = strip_comments(&text);
+            if let Some(tests) = lines.iter().position(|l| l.trim() == "#[cfg(test)]") {
+                lines.truncate(tests);
+            }
+            code.insert(name, lines);
         }
     }
     let modules: BTreeSet<String> = code.keys().cloned().collect();
@@ -233,11 +238,38 @@ fn describe(cycle: &[String], graph: &Graph) -> String {
     text
 }
 
+/// The `src` directory of every crate of the workspace.
+fn crate_sources() -> Vec<PathBuf> {
+    let crates = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates");
+    let mut dirs: Vec<PathBuf> = std::fs::read_dir(&crates)
+        .unwrap()
+        .map(|e| e.unwrap().path().join("src"))
+        .filter(|src| src.is_dir())
+        .collect();
+    dirs.sort();
+    dirs
+}
+
 #[test]
-fn the_module_graph_has_no_cycle() {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("src");
-    let graph = module_graph(&src);
-    // The reader must see the edges that do exist, or an empty graph would pass.
+fn no_crate_has_a_module_cycle() {
+    let sources = crate_sources();
+    assert!(sources.len() >= 10, "the crates: {sources:?}");
+    let cycles: Vec<String> = sources
+        .iter()
+        .filter_map(|src| {
+            let graph = module_graph(src);
+            let name = src.parent().unwrap().file_name().unwrap().to_string_lossy();
+            find_cycle(&graph).map(|c| format!("{name}: {}", describe(&c, &graph)))
+        })
+        .collect();
+    assert!(cycles.is_empty(), "module cycles:\n{}", cycles.join("\n"));
+}
+
+#[test]
+fn the_reader_sees_the_edges_that_exist() {
+    // An empty graph would pass the search: the reader must see real edges, of every kind.
+    let crates = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates");
+    let cosmo = module_graph(&crates.join("cosmo/src"));
     for (from, to) in [
         ("orbit", "cosmology"),
         ("seed", "orbit"),
@@ -246,13 +278,16 @@ fn the_module_graph_has_no_cycle() {
         ("seed", "age"), // `cosmo.age(a_c)`: a method age.rs adds to `Cosmology`
     ] {
         assert!(
-            graph[from].contains_key(to),
-            "expected the edge {from} -> {to}; graph: {graph:#?}"
+            cosmo[from].contains_key(to),
+            "expected the edge {from} -> {to}; graph: {cosmo:#?}"
         );
     }
-    if let Some(cycle) = find_cycle(&graph) {
-        panic!("module cycle in cosmo: {}", describe(&cycle, &graph));
-    }
+    // the error module depends on no other (deltac's once did, through the halo's error)
+    let deltac = module_graph(&crates.join("deltac/src"));
+    assert!(deltac["halo"].contains_key("error") && deltac["error"].is_empty());
+    // a unit test's imports are not the module's (runs' figures tests use `run`)
+    let runs = module_graph(&crates.join("runs/src"));
+    assert!(runs["run"].contains_key("figures") && !runs["figures"].contains_key("run"));
 }
 
 #[test]
