@@ -3,23 +3,24 @@
 //! turn-around: power law β = 1, central ratio 1.479 (just below the z_c = 0 no-crossing
 //! limit ≈ 1.48, fig:d_max_v_zc), ΛCDM (0.27, 0.73), z_c = 0.
 //!
-//! The long runs of the issue (10⁴ shells, safety 10⁻⁴, from a = 10⁻³: 3·10⁶ steps) are
-//! `#[ignore]`d; run them with `cargo test --release -p deltac-suite --test
-//! shellsim_crosscheck -- --ignored`. Their CI-sized versions run by default (10⁴ shells at
-//! safety 10⁻³ and 5·10⁻⁴, ~40 s in all on the loaded 2-core machine), with tolerances from
-//! the convergence measured on this grid (load average 7, 2 cores, release):
+//! The issue's runs (10⁴ shells, safety 10⁻⁴, from a = 10⁻³: 4.3·10⁴ steps, 3·10⁶ while the
+//! step criteria's length was the start's R₀) run by default, beside a reduced pair (10⁴
+//! shells at safety 2.5·10⁻⁴ and 1.25·10⁻⁴), with tolerances from the convergence measured on
+//! this grid (`deltac run`, the same profile, start and sphere; the idle 2-core machine):
 //!
 //! | run (no crossing, from a = 10⁻³) | steps | Δ𝒰 | Δ𝒦 | Δ𝒰^Λ | drift |
 //! |---|---|---|---|---|---|
-//! | N = 10⁴, c = 10⁻³ | 2.99·10⁵ | 1.8·10⁻⁴ | 1.10·10⁻³ | −9.8·10⁻⁵ | 6.32·10⁻⁵ |
-//! | N = 10⁴, c = 5·10⁻⁴ | 5.98·10⁵ | 1.0·10⁻⁴ | 2.65·10⁻⁴ | 5.3·10⁻⁵ | 1.58·10⁻⁵ |
-//! | N = 10⁴, c = 10⁻⁴ (paper) | 2.99·10⁶ | 7.4·10⁻⁵ | −1.0·10⁻⁶ | 1.0·10⁻⁴ | 6.3·10⁻⁷ |
-//! | N = 5000 / 20000, c = 10⁻³ | | 2.6 / 1.5·10⁻⁴ | 1.08 / 1.10·10⁻³ | 0.05 / −1.5·10⁻⁴ | 6.32·10⁻⁵ |
+//! | N = 10⁴, c = 10⁻³ | 4.27·10³ | 1.7·10⁻³ | 1.61·10⁻² | −2.8·10⁻³ | 9.10·10⁻⁴ |
+//! | N = 10⁴, c = 2.5·10⁻⁴ | 1.70·10⁴ | 1.7·10⁻⁴ | 9.9·10⁻⁴ | −7.9·10⁻⁵ | 5.70·10⁻⁵ |
+//! | N = 10⁴, c = 1.25·10⁻⁴ | 3.40·10⁴ | 9.8·10⁻⁵ | 2.4·10⁻⁴ | 5.8·10⁻⁵ | 1.43·10⁻⁵ |
+//! | N = 10⁴, c = 10⁻⁴ (paper) | 4.25·10⁴ | 8.9·10⁻⁵ | 1.5·10⁻⁴ | 7.4·10⁻⁵ | 9.12·10⁻⁶ |
+//! | N = 5000 / 20000, c = 10⁻⁴ | | 1.6 / 0.52·10⁻⁴ | 1.3 / 1.6·10⁻⁴ | 1.8 / 0.22·10⁻⁴ | 9.12·10⁻⁶ |
 //!
-//! 𝒦 and the drift follow the leapfrog's c² law (×4.14 and ×4.00 per halving of c); 𝒰 and
-//! 𝒰^Λ sit at the mass-binning floor of ~10⁻⁴ at N = 10⁴. Block against global steps on the
-//! crossing case (central ratio 3, from t₀): |Δ𝒦| = 1.5·10⁻², 2.7·10⁻³, 4.1·10⁻⁴ at
-//! N = 2000, 4000, 10⁴ (c = 10⁻³) and 7.6·10⁻⁵ at the paper's resolution; 𝒰 about half that.
+//! 𝒦 and the drift follow the leapfrog's c² law (×4.04 and ×4.00 per halving of c); 𝒰 and
+//! 𝒰^Λ sit at the mass-binning floor of ~10⁻⁴ at N = 10⁴ from c = 2.5·10⁻⁴ on. Block
+//! against global steps on the crossing case (central ratio 3, from t₀): |Δ𝒦| = 1.5·10⁻²,
+//! 2.7·10⁻³, 4.1·10⁻⁴ at N = 2000, 4000, 10⁴ (c = 10⁻³) and 7.6·10⁻⁵ at the paper's
+//! resolution; 𝒰 about half that.
 //! These are mostly the chaotic part of the multistream core: at N = 10⁴, c = 10⁻³ global runs
 //! whose c differs by 1 % differ by 1.1·10⁻³ in 𝒦, while 𝒰 − 𝒦 moves by ~10⁻⁵ (issue 13).
 
@@ -40,8 +41,8 @@ const ENERGY_DRIFT_TOL: f64 = 1e-5;
 /// it at t_ta (1–4 crossings at N = 10⁴); at 10⁻³ none does.
 const SPHERE_FREE: f64 = 1e-3;
 /// The extrapolated value must sit well inside the error band, not just at its edge:
-/// |Q∞ − Q_analytic| ≤ this fraction of the estimated error (seen ≤ 0.37 over the issue-13
-/// grid N ∈ {10³, 10⁴, 10⁵} × c ∈ {10⁻², 10⁻³, 10⁻⁴}; an order assumed wrong by one gives > 1).
+/// |Q∞ − Q_analytic| ≤ this fraction of the estimated error (seen ≤ 0.28 over N ∈ {10³, 10⁴}
+/// × c ∈ {10⁻³, 5·10⁻⁴, 3·10⁻⁴, 2·10⁻⁴, 10⁻⁴}; an order assumed wrong by one gives > 1).
 const BRACKET_SHARPNESS: f64 = 0.5;
 
 fn lcdm() -> (Cosmology, f64) {
@@ -74,10 +75,10 @@ fn differences(e: TurnaroundEnergies, a: TurnaroundEnergies) -> [f64; 3] {
 
 #[test]
 fn shells_match_the_analytic_mapping_and_converge_in_n() {
-    // A late start (a = 0.05) keeps this cheap (≈ 6·10⁴ steps): the difference is then
+    // A late start (a = 0.05) keeps this cheap (≈ 10⁴ steps): the difference is then
     // dominated by the O(1/N) mass bins, and must shrink from N = 10³ to 10⁴.
-    let (coarse, analytic) = no_crossing(1_000, 1e-3, 0.05);
-    let (fine, _) = no_crossing(10_000, 1e-3, 0.05);
+    let (coarse, analytic) = no_crossing(1_000, 2.5e-4, 0.05);
+    let (fine, _) = no_crossing(10_000, 2.5e-4, 0.05);
     assert_eq!(fine.crossings, 0);
     let dc = differences(coarse.energies, analytic);
     let df = differences(fine.energies, analytic);
@@ -88,8 +89,8 @@ fn shells_match_the_analytic_mapping_and_converge_in_n() {
             assert!(f.abs() < 0.5 * c.abs(), "component {k}: {dc:?} → {df:?}");
         }
     }
-    // The Λ and total energies of the same run are conserved to the c² law (6e-7 at c = 10⁻³
-    // from a = 0.05 is seen; ENERGY_DRIFT_TOL holds already).
+    // The Λ and total energies of the same run are conserved to the c² law (6.5·10⁻⁷ at
+    // c = 2.5·10⁻⁴ from a = 0.05 is seen; ENERGY_DRIFT_TOL holds already).
     assert!(
         fine.energy_error < ENERGY_DRIFT_TOL,
         "{:e}",
@@ -98,7 +99,6 @@ fn shells_match_the_analytic_mapping_and_converge_in_n() {
 }
 
 #[test]
-#[ignore = "issue 5 reference run: 3·10⁶ steps of 10⁴ shells (~1 min)"]
 fn paper_resolution_matches_the_analytic_mapping() {
     let (run, analytic) = no_crossing(10_000, 1e-4, 1e-3);
     let d = differences(run.energies, analytic);
@@ -139,19 +139,19 @@ fn crossing_case_block_steps_agree_with_global_steps() {
 /// The mass-binning floor of 𝒰 and 𝒰^Λ at N = 10⁴ (measured ≤ 1.8·10⁻⁴, table above),
 /// with a margin of 1.7.
 const BINNING_FLOOR: f64 = 3e-4;
-/// The leapfrog's c² law: halving c divides the 𝒦 error and the drift by 4 (measured 4.14
+/// The leapfrog's c² law: halving c divides the 𝒦 error and the drift by 4 (measured 4.04
 /// and 4.00); a first-order error would give 2, a third-order one 8.
 const SECOND_ORDER: (f64, f64) = (3.5, 4.7);
 
 #[test]
 fn reduced_resolution_converges_to_the_analytic_mapping_as_c_squared() {
     // The CI version of `paper_resolution_matches_the_analytic_mapping`: the same start and
-    // shells at c = 10⁻³ and 5·10⁻⁴. 𝒰 and 𝒰^Λ are at the binning floor already; 𝒦 and the
+    // shells at c = 2.5·10⁻⁴ and 1.25·10⁻⁴. 𝒰 and 𝒰^Λ are at the binning floor already; 𝒦 and the
     // drift converge as c², so their Richardson extrapolation to c → 0, (4 Δ(c/2) − Δ(c))/3,
     // must meet the analytic value to the floor, and the drift extrapolated to the paper's
     // c = 10⁻⁴ must be within issue 5's 10⁻⁵.
-    let (coarse, analytic) = no_crossing(10_000, 1e-3, 1e-3);
-    let (fine, _) = no_crossing(10_000, 5e-4, 1e-3);
+    let (coarse, analytic) = no_crossing(10_000, 2.5e-4, 1e-3);
+    let (fine, _) = no_crossing(10_000, 1.25e-4, 1e-3);
     assert_eq!((coarse.crossings, fine.crossings), (0, 0));
     let (dc, df) = (
         differences(coarse.energies, analytic),
@@ -180,7 +180,7 @@ fn reduced_resolution_converges_to_the_analytic_mapping_as_c_squared() {
         coarse.energy_error,
         fine.energy_error
     );
-    let drift_at_paper = fine.energy_error * (1e-4f64 / 5e-4).powi(2);
+    let drift_at_paper = fine.energy_error * (1e-4f64 / 1.25e-4).powi(2);
     assert!(drift_at_paper < ENERGY_DRIFT_TOL, "{drift_at_paper:e}");
 }
 
@@ -232,7 +232,7 @@ fn convergence_estimate_brackets_the_true_error_without_crossings() {
     let (cosmo, seed) = lcdm();
     let profile = PowerLaw::new(1.0, 1.479).expect("profile");
     let analytic = collapse::turnaround_energies(&cosmo, &profile, seed).expect("analytic");
-    for (n, c) in [(1_000, 1e-2), (1_000, 1e-3), (10_000, 1e-2), (10_000, 1e-3)] {
+    for (n, c) in [(1_000, 1e-3), (1_000, 3e-4), (10_000, 1e-3), (10_000, 3e-4)] {
         let config = ShellConfig {
             start: StartRule::ScaleFactor(1e-3),
             inner_radius: SPHERE_FREE,
@@ -253,7 +253,9 @@ fn convergence_estimate_brackets_the_true_error_without_crossings() {
                 miss <= BRACKET_SHARPNESS * q.error(),
                 "N = {n}, c = {c}, component {k}: {q:?} vs analytic {truth}"
             );
-            // Not vacuous: the band is no wider than a few times the run's true error.
+            // Not vacuous: the band is no wider than a few times the run's true error (seen
+            // ≤ 2.3 here; it is wider where the binning and step errors cancel in the run,
+            // e.g. 16× for 𝒰^Λ at (10⁴, 2·10⁻⁴), so the grid keeps away from those c).
             assert!(
                 q.error() < 4.0 * (q.value - truth).abs(),
                 "N = {n}, c = {c}, component {k}: {q:?} vs analytic {truth}"

@@ -241,7 +241,9 @@ fn refine_stops_at_its_tolerance_or_its_cap_and_says_which() {
 #[test]
 fn a_run_above_its_cost_cap_is_refused_before_it_starts() {
     let dir = scratch("conv-cap");
-    let text = format!("{NO_CROSSING}[shells]\ncount = 400\nsafety = 1e-2\n");
+    // 3.6·10³ steps of 4000 shells a run (about 0.02 s, from the early start), two z_c with
+    // their companions
+    let text = format!("{NO_CROSSING}[shells]\ncount = 4000\nsafety = 1e-3\n");
     let msg = fails(&dir, "cap", &text, &["--max-cost", "0.01"]);
     assert!(
         msg.contains("estimated cost") && msg.contains("above the cap of 0.01 s"),

@@ -69,9 +69,12 @@ fn each_start_rule_takes_its_start_and_auto_says_when_it_falls_back() {
     for c in ["u_ta", "k_ta", "steps", "crossings", "energy_error"] {
         assert_eq!(row("1.2", "auto")[c], row("1.2", "early")[c], "{c}");
     }
-    // the early start resolves the early expansion: many more steps than from t₀
+    // the early start adds the expansion from a = 10⁻³ to the steps from t₀ (4 405 against
+    // 3 675), and no more: the step criteria's length is 𝔛_c from either start (it was
+    // R₀, 200× smaller from the early start, and took 75 878 steps)
     let steps = |r: &std::collections::HashMap<String, String>| r["steps"].parse::<f64>().unwrap();
-    assert!(steps(row("3.0", "early")) > 5.0 * steps(row("3.0", "auto")));
+    let (early, t0) = (steps(row("3.0", "early")), steps(row("3.0", "auto")));
+    assert!(early > t0 && early < 1.5 * t0, "{early} against {t0}");
     // `t0` where t₀ exists is `auto`'s run
     let crossing = dir.join("crossing.toml");
     std::fs::write(&crossing, run_file("3", "[\"auto\", \"t0\"]")).unwrap();

@@ -214,15 +214,15 @@ mod tests {
         // the probe measures a positive factor (whatever the machine)
         assert!(Calibration::probe().factor > 0.0);
         // Priced, the estimates rank like their runs: power laws at (N, c) = (10³, 10⁻³),
-        // measured 0.07 s (ratio 3, t₀), 0.34 s (ratio 1.3, early start) and 0.84 s (ratio
+        // measured 0.009 s (ratio 1.3, early start), 0.07 s (ratio 3, t₀) and 0.57 s (ratio
         // 10, t₀) on the development machine (shellsim's cost tests check the counts).
         let cosmology = cosmo::Cosmology::wmap7();
         let seed = cosmo::seed_exact(&cosmology, 0.0).unwrap();
         let limit = collapse::max_central_ratio(&cosmology, seed).unwrap();
         let config = shellsim::ShellConfig::with_resolution(1000, 1e-3);
         let priced: Vec<f64> = [
-            (3.0, StartKind::Bounce),
             (1.3, StartKind::Early),
+            (3.0, StartKind::Bounce),
             (10.0, StartKind::Bounce),
         ]
         .into_iter()

@@ -270,8 +270,8 @@ fn the_cost_estimate_prices_the_start_the_run_takes() {
         );
     }
     // N = 10⁵, ratio 3: the innermost shell (x = 10⁻⁵ of the mass) turns around inside the
-    // default inner sphere, so there is no t₀: `auto` is priced as the early start, several
-    // times what the t₀ start would cost
+    // default inner sphere, so there is no t₀: `auto` is priced as the early start, which
+    // adds the expansion from a = 10⁻³ to what the t₀ start would cost
     let auto = request(3.0, 100_000, StartRule::default());
     assert_eq!(cost(&auto), cost(&request(3.0, 100_000, early)));
     let profile = eval.profile(&context, &auto.initial).unwrap();
@@ -281,7 +281,7 @@ fn the_cost_estimate_prices_the_start_the_run_takes() {
         StartKind::Bounce,
     );
     assert!(
-        cost(&auto).steps > 2.0 * from_t0.steps,
+        cost(&auto).steps > from_t0.steps,
         "{:?} against {from_t0:?}",
         cost(&auto)
     );

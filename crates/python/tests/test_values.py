@@ -136,7 +136,9 @@ def test_collapse_columns_are_typed_and_convert():
     assert s.shell_start == "bounce"
     e = deltac.collapse(W, 0.0, deltac.PowerLaw(1.0, 3.0), method="shells", stage="turnaround",
                         shells=deltac.Shells(count=100, safety=3e-3, start="early"))
-    assert e.shell_start == "early" and e.steps > 5 * s.steps
+    # the early start adds the expansion from a = 10⁻³ to the steps from t₀ (shellsim's
+    # the_step_does_not_depend_on_the_start: its step has the same length after t₀)
+    assert e.shell_start == "early" and s.steps < e.steps < 1.5 * s.steps
     # the identity's Δ_c beside the shells': their difference is the run's own error, split
     # exactly into the mass bins' and the time step's (issue 19)
     assert abs(s.delta_c / s.delta_c_identity - 1) < 0.05

@@ -298,8 +298,8 @@ pub static KEYS: &[Key] = &[
             the outer shells and most shells can take much longer steps than the fastest; on \
             the paper's run from t₀ they take ~65 % less CPU time (1.75 s against 4.9 s), on \
             fig_results_realistic's 10¹⁵ M_⊙/h peak at z_c = 0 ~83 % less (11 s against 67 s \
-            for 4.4·10⁶ global steps); from an early start (a = 10⁻³) the run keeps the \
-            global step, where block steps would be 10 % slower",
+            for 4.4·10⁶ global steps); from an early start (a = 10⁻³) as from t₀ once the \
+            core has formed (central ratio 3, 10³ shells, c = 10⁻³: 0.053 s against 0.10 s)",
     },
     Key {
         section: "shells",
@@ -308,8 +308,9 @@ pub static KEYS: &[Key] = &[
         meaning: "when the run starts (App. C). t0: the paper's t₀, when the innermost shell \
             reaches the inner sphere (eq:t0_in = eq:t0_out); a point without one (no crossing \
             before turn-around, or at large N an innermost shell that turns around inside the \
-            sphere) is an error. early: at a = 10⁻³, whatever the profile (at 400 shells and \
-            central ratio 3: 75 878 steps against 3 675 from t₀). auto: t₀ where it exists, \
+            sphere) is an error. early: at a = 10⁻³, whatever the profile (the expansion from \
+            there adds steps: at 400 shells, c = 10⁻² and central ratio 3, 4 405 against 3 675 \
+            from t₀). auto: t₀ where it exists, \
             else early; the run prints a note counting the points that fell back, the \
             `shell_start` column says which start each took, and the cost estimate prices the \
             start each will take",

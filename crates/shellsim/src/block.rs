@@ -42,14 +42,16 @@
 //! 7.1·10⁶ events, 580 shells drifted per event, 3.1·10⁷ crossings), the central-ratio-3 run
 //! from t₀ 1.7–2.4 s against 4.9 s with the global step. The kicks take half of the time
 //! (90 % of them in whole-chunk passes, 31 of 32 shells due), the drift and descent scan 28 %,
-//! the base-step set-up and event loop 10 %, the sort 5 %, the due masks 3 %. From the early
-//! start (a = 10⁻³) of the same run the global step takes 7.6·10⁶ steps (23× those from t₀,
-//! 105 s) and Σ τ_min/τ_i / N stays between 0.15 and 0.5 over its last 70 %: block steps
-//! there took 1.76·10³ kicks and 3.9·10³ drifts per event in 1.7× as many events as
-//! global steps, 5–10 % more time than the global step (20 % with one lazy tier), so
-//! [`BlockRun`] keeps the fused global step wherever Σ τ_min/τ_i / N ≥ [`TO_BLOCK`] (also
-//! where nearly all shells need about the same step, the expanding phase of an early
-//! start).
+//! the base-step set-up and event loop 10 %, the sort 5 %, the due masks 3 %. When the step
+//! criteria's length was R₀ (before issue 22), the early start (a = 10⁻³) of the same run
+//! took 7.6·10⁶ global steps (23× those from t₀, 105 s) with Σ τ_min/τ_i / N between 0.15
+//! and 0.5 over its last 70 %: block steps there took 1.76·10³ kicks and 3.9·10³ drifts per
+//! event in 1.7× as many events as global steps, 5–10 % more time than the global step (20 %
+//! with one lazy tier), so [`BlockRun`] keeps the fused global step wherever
+//! Σ τ_min/τ_i / N ≥ [`TO_BLOCK`] (also where nearly all shells need about the same step,
+//! the expanding phase of an early start). With the length 𝔛_c an early start steps as the
+//! run from t₀ once the core has formed, and block steps pay there as from t₀ (central
+//! ratio 3, N = 10³, c = 10⁻³: 0.053 s against 0.10 s with the global step).
 
 use crate::dynamics::Dynamics;
 use crate::integrator::{EventCounts, StepRule, from_key, magnitude_key, max_abs};
@@ -660,10 +662,10 @@ const CHECK_INTERVAL: u64 = 256;
 /// per-event passes and the power-of-two rounding, 1.5–1.7× more events than global steps)
 /// costs a few fused global shell-steps, so block steps pay only where they skip most
 /// kicks. Measured (issue 13, N = 10⁴, c = 10⁻⁴, central ratio 3): from t₀, where the
-/// fraction is ~0.1, block steps take 2.6× less CPU time than global ones; from a = 10⁻³,
-/// where it stays between 0.15 and 0.5 over the last 70 % of the run, they took 5–10 %
-/// more (1.76·10³ kicks and 3.9·10³ drifts per event, 1.7× as many events as global
-/// steps), so there the global step is kept. The no-crossing run keeps the global step
+/// fraction is ~0.1, block steps take 2.6× less CPU time than global ones; from a = 10⁻³
+/// with the step criteria's old length R₀, where it stayed between 0.15 and 0.5 over the
+/// last 70 % of the run, they took 5–10 % more (1.76·10³ kicks and 3.9·10³ drifts per
+/// event, 1.7× as many events as global steps). The no-crossing run keeps the global step
 /// throughout.
 const TO_BLOCK: f64 = 0.15;
 /// Switch back to global steps above this fraction (twice [`TO_BLOCK`], so that a fraction

@@ -52,9 +52,13 @@ pub struct ShellConfig {
     pub count: usize,
     /// c_dyn, safety factor of the dynamical-time step (paper: 10⁻⁴).
     pub safety_dyn: f64,
-    /// c_v, safety factor of the velocity step (paper: 10⁻⁴).
+    /// c_v, safety factor of the velocity step Δt = c_v ℓ_max/|v| (paper: 10⁻⁴). App. C
+    /// takes ℓ_max = R₀, the outer radius at its start t₀; here ℓ_max = 𝔛_c R_i/a_i, the
+    /// length the inner sphere is fixed in ([`Self::inner_radius`]), so that the step does
+    /// not depend on the start (at a = 10⁻³, R₀ is 200× smaller than 𝔛_c).
     pub safety_v: f64,
-    /// c_a, safety factor of the acceleration step (paper: 10⁻⁴).
+    /// c_a, safety factor of the acceleration step Δt = c_a √(ℓ_max/|a|) (paper: 10⁻⁴; ℓ_max
+    /// as for [`Self::safety_v`]).
     pub safety_a: f64,
     /// ε, the floor added to |ṽ| and |ã| in Δt̃_v and Δt̃_a (paper units; not given in the
     /// paper, 10⁻¹⁰ here: far below every |ṽ|, |ã| of a collapsing sphere).
@@ -67,8 +71,9 @@ pub struct ShellConfig {
     /// on the start and on N; 𝔛_c is what R₀ tends to as the innermost shell nears the centre
     /// (𝔛(t₀) = 𝔛_c within 2 % on the central-ratio-3 power law at N = 10⁴), so the default
     /// reproduces the paper's runs, and the same sphere is used from an early start and for
-    /// every N. The sphere reflects shells that fall onto it; a shell inside it (at an early
-    /// start all shells may be) moves out freely and is turned back where it would move in.
+    /// every N. The sphere reflects shells that fall onto it (the `reflections` count); a
+    /// shell inside it (at an early start all shells may be) moves out freely, and one that
+    /// turns around inside it stays at its turn-around radius (`Dynamics::reflect`).
     ///
     /// Measured (issue 13): Δ_c (NFW, c = 4) moves by < 10⁻⁵ for f from 0.001 to 0.03 on the
     /// central-ratio-3 power law (N = 10⁴, c = 10⁻⁴) and by < 4·10⁻⁴ from 0.003 to 0.03 on a

@@ -10,7 +10,11 @@
 //!   N = 10³ to 10⁴); from the paper's t₀, c·steps = 10.7 (ratio − 1)^{1.5} for power laws
 //!   (within 15 % for ratios 2–20; BBKS peaks of the same ratio take 0.3–0.45× as many, so
 //!   the estimate ranks peaks among themselves but overestimates them); from an early start
-//!   (a = 10⁻³), c·steps = 299 max(1, ratio/1.479)^{0.93} (within 25 %);
+//!   (a = 10⁻³), c·steps = 3.6 for the expansion from a = 10⁻³, plus the t₀ fit where the
+//!   profile crosses (its crossing fraction is above 0): within 0.92–1.02× for ratios
+//!   1.1–1.45, 0.87–1.24× for 2–20 at N = 10³ and 4·10³, c = 10⁻³ (the step criteria's
+//!   length is 𝔛_c whatever the start, so after the core has formed both starts step
+//!   alike);
 //! - the steps scale as (r̃_in/0.01)^{−s} with the inner sphere, where the bouncing shells
 //!   set the step after the core has formed (s = [`SPHERE_EXPONENT`] = 1, measured);
 //! - crossings ≈ κ N² with κ = 0.133 (ratio − 1.479)^{1.31} for power laws above the
@@ -53,12 +57,9 @@
 //! measured so: 7.1–12.0 s against at most 5.5 s for any other run.
 //!
 //! Block steps from an early start without crossings never leave the global step (the kicks
-//! never fall below the switch threshold: c·steps 290–298 for ratios 1.1–1.45 at N = 10³,
-//! c = 10⁻³, the early global fit gives 299), so they get the global estimate; with
-//! crossings from an early start (only by [`StartRule::ScaleFactor`], deltac starts those at
-//! t₀) the events are 1.4–1.8× the global fit's steps (ratios 3 and 10), not fitted.
-//!
-//! [`StartRule::ScaleFactor`]: crate::StartRule::ScaleFactor
+//! never fall below the switch threshold: c·steps 3.5–3.9 for ratios 1.1–1.45 at N = 10³,
+//! c = 10⁻³, as the global steps), so they get the global estimate; with crossings from an
+//! early start the events are 1.3–1.6× the global fit's steps (ratios 2–20), not fitted.
 
 use profiles::InitialProfile;
 
@@ -68,6 +69,11 @@ use crate::{ShellConfig, StartKind, StepScheme};
 /// on the paper's run (central ratio 3, N = 10⁴, c = 10⁻⁴), 3.30·10⁵, 1.07·10⁶ and 3.53·10⁶
 /// steps at r̃_in = 0.01, 0.003 and 0.001 (×3.25 and ×3.29 per factor 3.33).
 pub const SPHERE_EXPONENT: f64 = 1.0;
+
+/// c·steps of the expansion from an early start (a = 10⁻³) to turn-around without crossings,
+/// where the dynamical criterion sets the step: 3.5–3.9 for β = 1 power laws of central
+/// ratio 1.1–1.45 at N = 10³ and 4·10³, c = 10⁻³ (ΛCDM 0.27/0.73, z_c = 0).
+const EARLY_EXPANSION: f64 = 3.6;
 
 /// What the estimate needs to know of the initial profile.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -143,11 +149,13 @@ pub fn expected_cost(
         };
     }
     let excess = (ratio - 1.0).max(0.0);
+    let after_t0 = 10.7 * excess.powf(1.5) * sphere;
     let per_safety = match start {
-        StartKind::Bounce => 10.7 * excess.powf(1.5),
-        StartKind::Early => 299.0 * (ratio / 1.479).max(1.0).powf(0.93),
+        StartKind::Bounce => after_t0,
+        StartKind::Early if profile.crossing_fraction > 0.0 => EARLY_EXPANSION + after_t0,
+        StartKind::Early => EARLY_EXPANSION,
     };
-    let steps = per_safety * sphere / config.safety_dyn;
+    let steps = per_safety / config.safety_dyn;
     let shell_steps = steps * n;
     let crossings = 0.133 * (ratio - 1.479).max(0.0).powf(1.31) * n * n;
     CostEstimate {

@@ -27,19 +27,25 @@ impl Dynamics {
         (self.grav * count * inv * inv, inv)
     }
 
-    /// The drift r̃ → `x` with velocity `u` (sign only) from `r`, with the inner sphere:
-    /// the new radius and velocity and whether the shell was reflected. A shell that would
-    /// end inside r̃_in moving inward is mirrored: about r̃_in when it came from outside (a
-    /// bounce, App. C), about its old radius when it was already inside (an early start puts
-    /// shells there: they move out freely but are never let fall in). Branch-free.
+    /// The drift r̃ → `x` with velocity `u` (sign only) from `r`, with the inner sphere: the
+    /// new radius and velocity and whether the shell bounced off the sphere. The sphere is
+    /// App. C's hard wall, which stands in for the unresolved passage through the centre: a
+    /// shell that would end inside r̃_in moving inward bounces elastically, its speed kept.
+    /// One that comes from outside is mirrored about r̃_in (x → 2r̃_in − x: the drift with a
+    /// bounce at the wall), the only event counted as a reflection. One that is already
+    /// inside (an early start puts shells there, still expanding) and turns inward there
+    /// has turned around inside the wall: it bounces where it is (x → r) and so stays at its
+    /// turn-around radius with its energy, neither falling through the unresolved centre nor
+    /// pushed outward. Branch-free.
     #[inline(always)]
     pub(crate) fn reflect(&self, r: f64, x: f64, u: f64) -> (f64, f64, bool) {
         let rin = self.inner_radius;
-        let hit = x < rin && u < 0.0;
-        let pivot = r.min(rin);
-        let x = if hit { 2.0 * pivot - x } else { x };
-        let u = if hit { -u } else { u };
-        (x, u, hit)
+        let inward = x < rin && u < 0.0;
+        let outside = r >= rin;
+        let bounced = if outside { 2.0 * rin - x } else { r };
+        let x = if inward { bounced } else { x };
+        let u = if inward { -u } else { u };
+        (x, u, inward && outside)
     }
 
     /// Acceleration du/dt̃ of the shell of rank `rank` at radius `r` (eq:eom_appendix).
@@ -54,5 +60,33 @@ impl Dynamics {
     pub(crate) fn density(&self, count: i32, r: f64) -> f64 {
         let (gg, inv) = self.gravity(f64::from(count), r);
         gg * inv
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Dynamics;
+
+    const SPHERE: Dynamics = Dynamics {
+        grav: 1.0,
+        lambda: 0.0,
+        inner_radius: 0.5,
+        shell_mass: 1.0,
+        softening: 0.0,
+    };
+
+    #[test]
+    fn the_sphere_mirrors_shells_from_outside_and_turns_inner_ones_where_they_are() {
+        // from outside, a drift 0.6 → 0.3 is the drift 0.6 → 0.5 → 0.7 with the bounce:
+        // a reflection, the speed kept
+        assert_eq!(SPHERE.reflect(0.6, 0.3, -2.0), (0.7, 2.0, true));
+        // onto the sphere exactly (the paper's t₀ puts the innermost shell there)
+        assert_eq!(SPHERE.reflect(0.5, 0.4, -1.0), (0.6, 1.0, true));
+        // inside, turning inward: it stays where it is, with its speed (so its energy)
+        // kept, and is no reflection
+        assert_eq!(SPHERE.reflect(0.2, 0.1, -1.0), (0.2, 1.0, false));
+        // inside, moving out, and outside, moving anywhere: free
+        assert_eq!(SPHERE.reflect(0.2, 0.3, 1.0), (0.3, 1.0, false));
+        assert_eq!(SPHERE.reflect(0.8, 0.6, -1.0), (0.6, -1.0, false));
     }
 }

@@ -29,11 +29,13 @@ const BLOCK: usize = 128;
 pub(crate) struct StepRule {
     /// c_dyn·π/2: Δt̃_dyn = c_dyn (π/2) / √(max K m̃/r̃³).
     pub dyn_factor: f64,
-    /// c_v: Δt̃_v = c_v / (max|u| + εΩ_m/2).
+    /// c_v ℓ: Δt̃_v = c_v ℓ / (max|u| + εℓΩ_m/2), with ℓ = ℓ_max/R₀ the criteria's length
+    /// in r̃ (𝔛_c/𝔛_0: App. C's ℓ_max = R₀, taken at 𝔛_c so that it does not depend on the
+    /// start).
     pub safety_v: f64,
-    /// c_a: Δt̃_a = c_a / √(max|du/dt̃| + εΩ_m/2).
+    /// c_a √ℓ: Δt̃_a = c_a √ℓ / √(max|du/dt̃| + εℓΩ_m/2).
     pub safety_a: f64,
-    /// εΩ_m/2, the paper's ε in code units.
+    /// εℓΩ_m/2, the paper's ε in code units.
     pub epsilon: f64,
     /// 2w/n_cross: Δt̃_cross = 2w/(n_cross max|Δu|), the overlap time 2w/|Δu| of a crossing
     /// pair split into n_cross steps (0 without softening).

@@ -131,11 +131,15 @@ impl ShellIntegrator {
             // w is in units of 𝔛_c like the sphere's fraction: r̃_in/f = 𝔛_c/𝔛_0.
             softening: config.softening * start.inner_radius / config.inner_radius,
         };
+        // ℓ_max of the velocity and acceleration criteria in r̃: 𝔛_c (r̃_in/f = 𝔛_c/𝔛_0), the
+        // length the inner sphere is fixed in, so the step does not depend on the start
+        // (App. C takes R₀, the outer radius at t₀, within 2–24 % of 𝔛_c there)
+        let length = start.inner_radius / config.inner_radius;
         let rule = StepRule {
             dyn_factor: config.safety_dyn * std::f64::consts::FRAC_PI_2,
-            safety_v: config.safety_v,
-            safety_a: config.safety_a,
-            epsilon: config.epsilon * 0.5 * om,
+            safety_v: config.safety_v * length,
+            safety_a: config.safety_a * length.sqrt(),
+            epsilon: config.epsilon * 0.5 * om * length,
             crossing: if config.softening > 0.0 {
                 2.0 * config.softening * start.inner_radius
                     / (config.inner_radius * config.crossing_steps)

@@ -152,7 +152,7 @@ fn orders_are_first_in_the_shells_and_second_in_the_step() {
     // three shell counts at one safety factor, three safety factors at one shell count.
     let orders = Orders::default();
     let by_n = [1000, 2000, 4000].map(|n| no_crossing(n, 1e-3));
-    let by_c = [1e-2, 5e-3, 2.5e-3].map(|c| no_crossing(1000, c));
+    let by_c = [4e-3, 2e-3, 1e-3].map(|c| no_crossing(1000, c));
     let parts: [fn(&TurnaroundEnergies) -> f64; 2] = [|e| e.potential, |e| e.lambda_potential];
     for part in parts {
         let p = observed_order(part(&by_n[0]), part(&by_n[1]), part(&by_n[2]));
@@ -257,12 +257,12 @@ fn refine_stops_at_its_tolerance_or_its_cap() {
     let profile = PowerLaw::new(1.0, 1.479).expect("profile");
     let config = ShellConfig {
         start: StartRule::ScaleFactor(1e-3),
-        ..ShellConfig::with_resolution(500, 1e-2)
+        ..ShellConfig::with_resolution(500, 4e-3)
     };
     let potential = |e: &TurnaroundEnergies| Ok::<f64, ShellError>(e.potential);
-    // At (500, 10⁻²) the step error of 𝒰 (1.2e-2) dominates its binning error (1.4e-3):
-    // a tolerance of 2·10⁻³ needs the step refined, then the shells.
-    const TOLERANCE: f64 = 2e-3;
+    // At (500, 4·10⁻³) the step error of 𝒰 (3.0·10⁻², relative) dominates its binning error
+    // (1.4·10⁻³): a tolerance of 10⁻³ needs the step refined, then the shells.
+    const TOLERANCE: f64 = 1e-3;
     let options = RefineOptions {
         tolerance: TOLERANCE,
         ..RefineOptions::default()
@@ -284,7 +284,7 @@ fn refine_stops_at_its_tolerance_or_its_cap() {
         .iter()
         .filter(|&&r| r == Resolution::Step)
         .count();
-    assert_eq!(c.safety_dyn, 1e-2 / f64::from(1u32 << halvings));
+    assert_eq!(c.safety_dyn, 4e-3 / f64::from(1u32 << halvings));
     assert_eq!(c.count, 500 << (done.refinements.len() - halvings));
     let fresh =
         simulate_with_estimate(&cosmo, &profile, seed, &c, Orders::default()).expect("fresh");
@@ -297,7 +297,7 @@ fn refine_stops_at_its_tolerance_or_its_cap() {
     };
     assert_eq!(
         capped(RefineOptions {
-            min_safety: 6e-3,
+            min_safety: 2.4e-3,
             ..options
         }),
         RefineStop::SafetyCap
@@ -305,7 +305,7 @@ fn refine_stops_at_its_tolerance_or_its_cap() {
     assert_eq!(
         capped(RefineOptions {
             max_shells: 500,
-            min_safety: 1e-3,
+            min_safety: 4e-4,
             ..options
         }),
         RefineStop::ShellCap

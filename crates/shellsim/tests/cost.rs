@@ -23,7 +23,8 @@ fn expected_cost_matches_measured_runs() {
     let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
     let limit = collapse::max_central_ratio(&cosmo, seed).expect("no-crossing limit");
     for (ratio, start, kind) in [
-        // Measured: 0.07 s, 0.34 s and 0.84 s on the development machine.
+        // Measured: 34 480, 3 601 and 275 004 steps (0.07 s, 0.009 s and 0.57 s on the
+        // development machine).
         (3.0, StartRule::Paper, StartKind::Bounce),
         (1.3, StartRule::ScaleFactor(1e-3), StartKind::Early),
         (10.0, StartRule::Paper, StartKind::Bounce),

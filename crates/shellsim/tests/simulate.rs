@@ -9,9 +9,12 @@ use shellsim::{
     SweepPoint, simulate, simulate_many,
 };
 
-/// Leapfrog radius error at the outer turn-around with c = 10⁻³ from a = 0.1 (~3·10³ steps):
-/// second order, ≈ 4c² seen (4.2e-6 in E-dS); 10⁻⁵ leaves a factor 2.4.
+/// Leapfrog radius error at the outer turn-around with c = [`ORBIT_SAFETY`] from a = 0.1
+/// (3.3·10³ steps, set by the dynamical time): second order, 5.4·10⁻⁶ seen in E-dS (2.1·10⁻⁵
+/// at c = 10⁻³); 10⁻⁵ leaves a factor 1.9.
 const ORBIT_TOL: f64 = 1e-5;
+/// The safety factor of the no-crossing orbit checks.
+const ORBIT_SAFETY: f64 = 5e-4;
 /// Energies from the shells vs the same sums over the exact orbits: sums of smooth functions
 /// of radii that agree to ORBIT_TOL.
 const ENERGY_SUM_TOL: f64 = 1e-5;
@@ -96,7 +99,7 @@ fn eds_power_law_follows_the_parametric_orbits() {
         };
         simulate(&cosmo, &profile, seed, &config).expect("run")
     };
-    let run = run_at(1e-3);
+    let run = run_at(ORBIT_SAFETY);
     assert_eq!(run.start.kind, StartKind::Early);
     assert_eq!(run.crossings, 0);
     assert_eq!(run.reflections, 0);
@@ -115,7 +118,7 @@ fn eds_power_law_follows_the_parametric_orbits() {
     let worst = worst_error(&run);
     assert!(worst < ORBIT_TOL, "worst shell radius error {worst:e}");
     // Second order: doubling c quadruples the error (3.5 … 4.5 allows the step-size rounding).
-    let ratio = worst_error(&run_at(2e-3)) / worst;
+    let ratio = worst_error(&run_at(2.0 * ORBIT_SAFETY)) / worst;
     assert!(
         (3.5..4.5).contains(&ratio),
         "error ratio {ratio} for c → 2c"
@@ -148,7 +151,7 @@ fn lcdm_power_law_matches_exact_orbit_sums() {
     let n = 400;
     let config = ShellConfig {
         start: EARLY,
-        ..ShellConfig::with_resolution(n, 1e-3)
+        ..ShellConfig::with_resolution(n, ORBIT_SAFETY)
     };
     let run = simulate(&cosmo, &profile, seed, &config).expect("run");
     let t_ta = run.start.turnaround_time;
@@ -182,7 +185,7 @@ fn top_hat_gives_the_uniform_sphere() {
         let n = 1000;
         let config = ShellConfig {
             start: EARLY,
-            ..ShellConfig::with_resolution(n, 1e-3)
+            ..ShellConfig::with_resolution(n, ORBIT_SAFETY)
         };
         let run = simulate(&cosmo, &TopHat, seed, &config).expect("run");
         let e = run.energies;
@@ -200,7 +203,7 @@ fn top_hat_gives_the_uniform_sphere() {
         assert!((e.potential - 1.0).abs() < riemann_tol(n), "{e:?}");
         assert!((e.lambda_potential - 1.0).abs() < riemann_tol(n), "{e:?}");
         // 𝒦 ∝ Σ ṽ²: the velocities vanish at t_ta up to the leapfrog error, so 𝒦 is of
-        // order ORBIT_TOL² (seen ~2e-12).
+        // order ORBIT_TOL² (seen 2–3·10⁻¹²; 𝒰^Λ 2.4–3.1·10⁻⁶ off, ~3·10³ steps).
         assert!(e.kinetic.abs() < ORBIT_TOL * ORBIT_TOL, "{e:?}");
     }
 }
@@ -293,20 +296,29 @@ fn crossing_case_starts_at_the_bounce_and_conserves_energy() {
 #[test]
 fn no_crossing_energy_drift_is_second_order() {
     // |ΔE/E| ≤ 10⁻⁵ at c = 10⁻⁴ (issue 5) scales as c² for a second-order leapfrog: at
-    // c = 10⁻³ the bound is 10⁻³; the drift seen is 6e-5, so assert 10⁻⁴.
-    const DRIFT_AT_1E3: f64 = 1e-4;
+    // c = 10⁻³ the bound is 10⁻³ (9.1·10⁻⁴ seen, 4·10³ steps from a = 10⁻³), and halving c
+    // quarters the drift.
+    const DRIFT_AT_1E3: f64 = 1e-3;
     let cosmo = lcdm();
     let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
     let profile = PowerLaw::new(1.0, 1.479).expect("profile");
-    let config = ShellConfig {
-        start: StartRule::ScaleFactor(1e-3),
-        ..ShellConfig::with_resolution(1000, 1e-3)
+    let run_at = |c: f64| {
+        let config = ShellConfig {
+            start: StartRule::ScaleFactor(1e-3),
+            ..ShellConfig::with_resolution(1000, c)
+        };
+        simulate(&cosmo, &profile, seed, &config).expect("run")
     };
-    let run = simulate(&cosmo, &profile, seed, &config).expect("run");
+    let run = run_at(1e-3);
     assert!(
         run.energy_error < DRIFT_AT_1E3,
         "dE = {:e}",
         run.energy_error
+    );
+    let ratio = run.energy_error / run_at(5e-4).energy_error;
+    assert!(
+        (3.5..4.5).contains(&ratio),
+        "drift ratio {ratio} for c → c/2"
     );
     assert_eq!(run.crossings, 0);
     let last = run.energy_history.last().expect("samples");
@@ -531,4 +543,88 @@ fn bad_settings_are_typed_errors() {
         simulate(&cosmo, &profile, seed, &mid),
         Err(ShellError::InvalidStart { .. })
     ));
+}
+
+#[test]
+fn the_step_does_not_depend_on_the_start() {
+    // The velocity and acceleration criteria take their length from 𝔛_c, as the inner sphere
+    // does (ShellConfig::safety_v): an early start adds the steps of its expansion and then
+    // steps as the run from t₀. With App. C's R₀, 213× smaller at a = 10⁻³ than at t₀, the
+    // early start took 22× the steps (760 167 against 34 480 at N = 10³, c = 10⁻³).
+    let cosmo = lcdm();
+    let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
+    let profile = PowerLaw::new(1.0, 3.0).expect("profile");
+    let run = |start: StartRule| {
+        let config = ShellConfig {
+            start,
+            ..ShellConfig::with_resolution(1000, 1e-3)
+        };
+        simulate(&cosmo, &profile, seed, &config).expect("run")
+    };
+    let t0 = run(StartRule::Paper);
+    let early = run(StartRule::ScaleFactor(1e-3));
+    let later = run(StartRule::ScaleFactor(1e-2));
+    assert_eq!(early.start.kind, StartKind::Early);
+    // each earlier start adds steps, and the three differ by less than their expansions:
+    // seen 34 480, 37 488 and 39 103
+    assert!(t0.steps < later.steps && later.steps < early.steps);
+    assert!(
+        (early.steps as f64) < 1.25 * t0.steps as f64,
+        "{} from a = 10⁻³ against {} from t₀",
+        early.steps,
+        t0.steps
+    );
+    // and the three runs agree on 𝒰 − 𝒦, the part of B the shells set, to their step error
+    // at c = 10⁻³ (seen 7·10⁻⁵ from a = 10⁻³ and 8.8·10⁻⁴ from a = 10⁻²; 𝒰 and 𝒦 alone
+    // differ by 1 %, in the chaotic phases of the crossings)
+    let bound = |e: shellsim::TurnaroundEnergies| e.potential - e.kinetic;
+    for other in [&early, &later] {
+        let r = rel(bound(other.energies), bound(t0.energies));
+        assert!(r < 2e-3, "{:?} against {:?}", other.energies, t0.energies);
+    }
+}
+
+#[test]
+fn a_shell_that_turns_around_inside_the_sphere_stays_at_its_turnaround_radius() {
+    // From a = 10⁻³ every shell starts inside a sphere of a tenth of 𝔛_c; in a profile
+    // below the no-crossing limit the innermost shells turn around inside it. Each then
+    // bounces where it turns (Dynamics::reflect) and stays at its orbit's turn-around
+    // radius (cosmo::ShellOrbit, an independent path); only shells falling onto the sphere
+    // from outside count as reflections (820 at c = 10⁻³ when inner turns were counted).
+    let cosmo = lcdm();
+    let seed = cosmo::seed_exact(&cosmo, 0.0).expect("seed");
+    let profile = PowerLaw::new(1.0, 1.3).expect("profile");
+    let n = 1000;
+    let config = ShellConfig {
+        start: StartRule::ScaleFactor(1e-3),
+        inner_radius: 0.1,
+        record_shells: vec![0, 1, 2],
+        ..ShellConfig::with_resolution(n, 1e-4)
+    };
+    let run = simulate(&cosmo, &profile, seed, &config).expect("run");
+    let (x0, r_in) = (run.start.outer_radius, run.start.inner_radius);
+    let mut inside = 0;
+    for (&radius, &shell) in run.shells.radius.iter().zip(&run.shells.shell) {
+        let x = ((shell + 1) as f64 / n as f64).cbrt();
+        let orbit = ShellOrbit::new(&cosmo, profile.shape(x) * seed).expect("orbit");
+        let turnaround = orbit.turnaround_radius() * x / x0;
+        if turnaround < r_in {
+            inside += 1;
+            // the leapfrog's second-order radius error: 8.5·10⁻⁶ seen (8.5·10⁻⁴ at c = 10⁻³);
+            // mirrored about its radius at every turn, as before, a shell crept outward to
+            // 3.4·10⁻⁵ beyond its turn-around (a first-order error, 4·10⁻⁴ at c = 10⁻³)
+            assert!(
+                rel(radius, turnaround) < 2e-5,
+                "shell {shell} at {radius}, turned around at {turnaround}"
+            );
+        }
+    }
+    assert!(inside >= 2, "{inside} shells turn around inside the sphere");
+    for track in &run.tracks[..inside] {
+        // held: its radius never exceeds where it stays
+        let last = track.points.last().expect("points").radius;
+        assert!(track.points.iter().all(|p| p.radius <= last), "{track:?}");
+    }
+    // shell 2 turns around outside the sphere and falls back onto it: the one reflection
+    assert_eq!(run.reflections, 1, "{:?}", run.tracks[2].points.last());
 }
