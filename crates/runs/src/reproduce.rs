@@ -433,3 +433,37 @@ The corrected form has the accuracy the paper claims (~0.25% near z<sub>c</sub> 
 <li><b>fig:density_profiles_gen's lower panels</b> compare the two smoothing scales of the 10<sup>9</sup> M<sub>⊙</sub>/h halo at z<sub>c</sub> = 0 and at z<sub>c</sub> = 10, one panel each; they are a second run file here, fig_density_profiles_gen_lower.</li>
 </ol></section>
 "#;
+
+#[cfg(test)]
+mod tests {
+    use super::ERRATA;
+
+    const BLESS: &str = "DELTAC_BLESS=1 cargo test -p deltac-runs errata";
+
+    /// docs/errata.md: the index's section "Where we differ from the paper" as a page of its
+    /// own (markdown shows its HTML as it is).
+    fn errata_page() -> String {
+        let list = ERRATA
+            .strip_prefix(r#"<section id="errata"><h2>Where we differ from the paper</h2>"#)
+            .and_then(|s| s.strip_suffix("</section>\n"))
+            .expect("ERRATA is one section with its heading");
+        format!(
+            "# Where we differ from the paper\n\n<!-- generated from crates/runs/src/reproduce.rs \
+             (ERRATA, the last section of `deltac reproduce`'s index.html); regenerate with \
+             {BLESS} -->\n\nThe paper's errata and the places where deltac departs from it, each \
+             with the run file or test that shows it.\n{list}"
+        )
+    }
+
+    #[test]
+    fn the_errata_page_is_the_index_section() {
+        let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../docs/errata.md");
+        let want = errata_page();
+        if std::env::var("DELTAC_BLESS").as_deref() == Ok("1") {
+            std::fs::write(path, &want).expect("docs/errata.md written");
+            return;
+        }
+        let have = std::fs::read_to_string(path).unwrap_or_default();
+        assert!(have == want, "docs/errata.md is not ERRATA's; run {BLESS}");
+    }
+}
