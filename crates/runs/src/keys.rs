@@ -298,8 +298,8 @@ pub static KEYS: &[Key] = &[
             the outer shells and most shells can take much longer steps than the fastest; on \
             the paper's run from t₀ they take ~65 % less CPU time (1.75 s against 4.9 s), on \
             fig_results_realistic's 10¹⁵ M_⊙/h peak at z_c = 0 ~83 % less (11 s against 67 s \
-            for 4.4·10⁶ global steps); from an early start (a = 10⁻³) as from t₀ once the \
-            core has formed (central ratio 3, 10³ shells, c = 10⁻³: 0.053 s against 0.10 s)",
+            for 4.4·10⁶ global steps); from an early start (a = 10⁻³) they pay too, once \
+            the core has formed (central ratio 3, 10³ shells, c = 10⁻³: 0.053 s against 0.10 s)",
     },
     Key {
         section: "shells",
