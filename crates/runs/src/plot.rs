@@ -1,25 +1,33 @@
 //! Line charts with plotters, written as PNG and SVG side by side.
 //!
-//! A figure is a row (or 2×2 grid) of [`Panel`]s, each a set of labelled [`Series`]. Log axes
-//! are drawn by plotting log₁₀ of the data, with the axis label saying so. Titles, axis labels
-//! and legends are set by [`markup`](crate::markup) (sub- and superscripts, DejaVu Sans with
-//! STIX General for the glyphs it lacks, both embedded). A panel may have a second x axis on
-//! top ([`TopAxis`]) for the series marked `top`. A series whose points carry absolute errors
-//! is drawn with vertical error bars.
+//! A figure is a row (or 2×2 grid) of [`Panel`]s, each a set of labelled [`Series`], drawn on a
+//! plotters chart: its coordinates (linear, or `log_scale` for log axes), its mesh and tick
+//! labels (a log axis's decades read 10ⁿ), its secondary coordinates for a second x axis on top
+//! ([`TopAxis`]) that the series marked `top` are plotted against, its `ErrorBar`s for the
+//! absolute errors a series' points may carry, and its series labels for the legend, placed
+//! with `SeriesLabelPosition` in the corner of the plot area that no series crosses, else to
+//! the right of it. Titles, axis labels and legend texts are set by [`markup`](crate::markup)
+//! (sub- and superscripts, DejaVu Sans with STIX General for the glyphs it lacks, both
+//! embedded). The SVG is drawn [`SVG_SCALE`] times larger and shown at the PNG's size through
+//! its `viewBox`, so its coordinates have sub-pixel precision.
 //!
-//! Lines are clipped to their plot area, cut where they turn back sharply (plotters' joins
-//! of thick lines overshoot there) and dashed here, in pixels. The SVG is drawn
-//! [`SVG_SCALE`] times larger and shown at the PNG's size through its `viewBox`, so its
-//! coordinates have sub-pixel precision. The legend goes into the corner of the plot area
-//! that no series crosses, else to the right of it.
+//! Kept here, where plotters has nothing for it: clipping lines to the plot area (plotters
+//! draws a series wherever its points map, over the axes too), cutting them where they turn
+//! back sharply (the joins of plotters' thick lines overshoot there) and the compound dash
+//! patterns of the paper's figures (plotters dashes with one dash length and one gap).
 
+use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::Once;
 
+use plotters::chart::DualCoordChartContext;
+use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
+use plotters::element::{DashedPathElement, Drawable, PointCollection};
 use plotters::prelude::*;
-
 use plotters::style::text_anchor::{HPos, Pos, VPos};
+use plotters_backend::{BackendCoord, DrawingErrorKind};
 
 use crate::error::CliError;
 use crate::markup;
@@ -47,7 +55,8 @@ pub enum Dash {
 }
 
 impl Dash {
-    /// On/off lengths in pixels at scale 1 (empty: solid).
+    /// On/off lengths in pixels at scale 1 (empty: solid; one pair: a uniform pattern,
+    /// which plotters draws; more: a compound one, cut here).
     fn pattern(self) -> &'static [f64] {
         match self {
             Self::Solid => &[],
@@ -147,8 +156,8 @@ fn color(i: Option<usize>) -> RGBColor {
     i.map_or(BLACK, |i| PALETTE[i % PALETTE.len()])
 }
 
-/// Write `stem.png` and `stem.svg` holding `panels`.
-pub fn render(stem: &Path, title: &str, panels: &[Panel]) -> Result<Vec<PathBuf>, CliError> {
+/// Register the embedded fonts with plotters (once).
+fn register_fonts() {
     REGISTER.call_once(|| {
         // The embedded fonts are valid TrueType (markup's tests); a failure would only lose
         // the text.
@@ -163,6 +172,11 @@ pub fn render(stem: &Path, title: &str, panels: &[Panel]) -> Result<Vec<PathBuf>
             markup::FALLBACK_FONT,
         );
     });
+}
+
+/// Write `stem.png` and `stem.svg` holding `panels`.
+pub fn render(stem: &Path, title: &str, panels: &[Panel]) -> Result<Vec<PathBuf>, CliError> {
+    register_fonts();
     let (cols, rows) = match panels.len() {
         4 => (2, 2),
         n => (n.max(1), 1),
@@ -215,6 +229,7 @@ fn shown_at(svg: &str, size: (u32, u32)) -> String {
 }
 
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
+type ElementResult<DB> = Result<(), DrawingErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
 fn draw_all<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -237,14 +252,7 @@ fn draw_all<DB: DrawingBackend>(
         }
         let (top, body) = root.split_vertically(40 * scale);
         let at = (w as i32 / 2, 20 * scale as i32);
-        label(
-            &top,
-            title,
-            f64::from(size * scale),
-            at,
-            HPos::Center,
-            false,
-        )?;
+        top.draw(&Markup::new(title, f64::from(size * scale), at, HPos::Center))?;
         body
     };
     for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
@@ -253,56 +261,192 @@ fn draw_all<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Draw the marked-up label `text` at `size` with its anchor `h` (left, centre or right end)
-/// and its vertical middle at `at`; `vertical`: reading upwards (a y-axis label).
-fn label<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    text: &str,
+/// A marked-up label as a plotters element: its anchor `h` (left, centre or right end) and its
+/// vertical middle at its one point; `vertical`: reading upwards (a y-axis label).
+struct Markup<'t> {
+    text: &'t str,
     size: f64,
-    at: (i32, i32),
+    at: BackendCoord,
     h: HPos,
     vertical: bool,
-) -> DrawResult<DB> {
-    /// The baseline lies this fraction of the size below the middle of the capitals.
-    const MIDDLE_TO_BASELINE: f64 = 0.31;
-    let (runs, width) = markup::layout(text, size);
-    let start = match h {
-        HPos::Left => 0.0,
-        HPos::Center => -width / 2.0,
-        HPos::Right => -width,
-    };
-    for r in runs {
-        // the run's top-left in the label's frame (plotters puts the baseline half the size
-        // below a text's top)
-        let (u, v) = (
-            start + r.x,
-            MIDDLE_TO_BASELINE * size + r.baseline - r.size / 2.0,
-        );
-        let (dx, dy) = if vertical { (v, -u) } else { (u, v) };
-        if let Some(len) = r.bar {
-            // a bar from (u, baseline) along the text
-            let y = r.baseline + MIDDLE_TO_BASELINE * size;
-            let at_px = |t: f64| {
-                let (du, dv) = (start + r.x + t, y);
-                let (dx, dy) = if vertical { (dv, -du) } else { (du, dv) };
-                (at.0 + dx.round() as i32, at.1 + dy.round() as i32)
-            };
-            let width = (markup::BAR_THICKNESS * r.size).round().max(1.0) as u32;
-            let style = ShapeStyle::from(BLACK).stroke_width(width);
-            area.draw(&PathElement::new([at_px(0.0), at_px(len)], style))?;
-            continue;
+}
+
+impl<'t> Markup<'t> {
+    /// `text` at `size`, reading to the right.
+    fn new(text: &'t str, size: f64, at: BackendCoord, h: HPos) -> Self {
+        Self {
+            text,
+            size,
+            at,
+            h,
+            vertical: false,
         }
-        let mut style = TextStyle::from((markup::family(r.font), r.size).into_font())
-            .pos(Pos::new(HPos::Left, VPos::Top));
-        if vertical {
-            style = style.transform(FontTransform::Rotate270);
+    }
+
+    /// The same label reading upwards.
+    fn upwards(self) -> Self {
+        Self {
+            vertical: true,
+            ..self
         }
-        let pos = (at.0 + dx.round() as i32, at.1 + dy.round() as i32);
-        area.draw(&Text::new(r.text, pos, style))?;
+    }
+
+    /// Draw the label's runs (and fraction bars) with its anchor at `at` (backend pixels).
+    fn draw_at<DB: DrawingBackend>(&self, at: BackendCoord, backend: &mut DB) -> ElementResult<DB> {
+        /// The baseline lies this fraction of the size below the middle of the capitals.
+        const MIDDLE_TO_BASELINE: f64 = 0.31;
+        let (size, vertical) = (self.size, self.vertical);
+        let (runs, width) = markup::layout(self.text, size);
+        let start = match self.h {
+            HPos::Left => 0.0,
+            HPos::Center => -width / 2.0,
+            HPos::Right => -width,
+        };
+        // (u, v) in the label's frame to backend pixels
+        let px = |u: f64, v: f64| {
+            let (dx, dy) = if vertical { (v, -u) } else { (u, v) };
+            (at.0 + dx.round() as i32, at.1 + dy.round() as i32)
+        };
+        for r in runs {
+            if let Some(len) = r.bar {
+                // a bar from (u, baseline) along the text
+                let v = r.baseline + MIDDLE_TO_BASELINE * size;
+                let width = (markup::BAR_THICKNESS * r.size).round().max(1.0) as u32;
+                let style = ShapeStyle::from(BLACK).stroke_width(width);
+                let (u0, u1) = (start + r.x, start + r.x + len);
+                backend.draw_path([px(u0, v), px(u1, v)], &style)?;
+                continue;
+            }
+            let mut style = TextStyle::from((markup::family(r.font), r.size).into_font())
+                .pos(Pos::new(HPos::Left, VPos::Top));
+            if vertical {
+                style = style.transform(FontTransform::Rotate270);
+            }
+            // the run's top-left (plotters puts the baseline half the size below a text's top)
+            let v = MIDDLE_TO_BASELINE * size + r.baseline - r.size / 2.0;
+            backend.draw_text(&r.text, &style, px(start + r.x, v))?;
+        }
+        Ok(())
+    }
+}
+
+impl<'b> PointCollection<'b, BackendCoord> for &'b Markup<'_> {
+    type Point = &'b BackendCoord;
+    type IntoIter = std::iter::Once<&'b BackendCoord>;
+    fn point_iter(self) -> Self::IntoIter {
+        std::iter::once(&self.at)
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for Markup<'_> {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        mut points: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> ElementResult<DB> {
+        points.next().map_or(Ok(()), |at| self.draw_at(at, backend))
+    }
+}
+
+/// A line in a series' style as a plotters element: its points in any coordinates, drawn in
+/// the backend's pixels by [`stroke`].
+struct Stroke<C> {
+    points: Vec<C>,
+    style: ShapeStyle,
+    dash: Dash,
+    scale: u32,
+}
+
+impl<'b, C: 'b> PointCollection<'b, C> for &'b Stroke<C> {
+    type Point = &'b C;
+    type IntoIter = &'b [C];
+    fn point_iter(self) -> Self::IntoIter {
+        &self.points
+    }
+}
+
+impl<C, DB: DrawingBackend> Drawable<DB> for Stroke<C> {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        points: I,
+        backend: &mut DB,
+        dim: (u32, u32),
+    ) -> ElementResult<DB> {
+        stroke(backend, points, self.style, self.dash, self.scale, dim)
+    }
+}
+
+/// Draw the pixel polyline `points` with `style` in the pattern `dash` at `scale`, cut at sharp
+/// turns ([`pixel_pieces`]): solid as a path, a uniform pattern by plotters'
+/// `DashedPathElement` (what `DashedLineSeries` draws), a compound one by [`dashed`].
+fn stroke<DB: DrawingBackend>(
+    backend: &mut DB,
+    points: impl Iterator<Item = BackendCoord>,
+    style: ShapeStyle,
+    dash: Dash,
+    scale: u32,
+    dim: (u32, u32),
+) -> ElementResult<DB> {
+    let on_off: Vec<f64> = dash
+        .pattern()
+        .iter()
+        .map(|v| v * f64::from(scale))
+        .collect();
+    for piece in pixel_pieces(points) {
+        match on_off[..] {
+            [] => backend.draw_path(piece, &style)?,
+            [on, off] => {
+                let element = DashedPathElement::new(piece.clone(), on as i32, off as i32, style);
+                element.draw(piece.into_iter(), backend, dim)?;
+            }
+            _ => {
+                for part in dashed(&piece, &on_off) {
+                    backend.draw_path(part, &style)?;
+                }
+            }
+        }
     }
     Ok(())
 }
 
+/// A legend entry as a plotters element, at the point plotters' series labels give it (the
+/// left end of the sample line): the sample, then the marked-up text `text_at` to its right.
+struct LegendEntry {
+    at: BackendCoord,
+    text: String,
+    size: f64,
+    line: Stroke<BackendCoord>,
+    text_at: i32,
+}
+
+impl<'b> PointCollection<'b, BackendCoord> for &'b LegendEntry {
+    type Point = &'b BackendCoord;
+    type IntoIter = std::iter::Once<&'b BackendCoord>;
+    fn point_iter(self) -> Self::IntoIter {
+        std::iter::once(&self.at)
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for LegendEntry {
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        mut points: I,
+        backend: &mut DB,
+        dim: (u32, u32),
+    ) -> ElementResult<DB> {
+        let Some(at) = points.next() else {
+            return Ok(());
+        };
+        let l = &self.line;
+        let sample = l.points.iter().map(|p| (at.0 + p.0, at.1 + p.1));
+        stroke(backend, sample, l.style, l.dash, l.scale, dim)?;
+        let text = Markup::new(&self.text, self.size, (0, 0), HPos::Left);
+        text.draw_at((at.0 + self.text_at, at.1), backend)
+    }
+}
+
+/// Plot units (log₁₀ of the value on a log axis), where lines are straight and clipped.
 fn transform(v: f64, log: bool) -> Option<f64> {
     let t = if log {
         (v > 0.0).then(|| v.log10())?
@@ -312,6 +456,7 @@ fn transform(v: f64, log: bool) -> Option<f64> {
     t.is_finite().then_some(t)
 }
 
+/// The padded span of `values` (plot units).
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     let (lo, hi) = values.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
         (a.min(v), b.max(v))
@@ -327,14 +472,88 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// One axis of a chart: plotters' linear coordinates, or its logarithmic ones (`log_scale`).
+enum Axis {
+    Linear(RangedCoordf64),
+    Log(LogCoord<f64>),
+}
+
+impl Axis {
+    /// The axis over `span` in plot units.
+    fn new(span: (f64, f64), log: bool) -> Self {
+        if log {
+            Self::Log((value(span.0, true)..value(span.1, true)).log_scale().into())
+        } else {
+            Self::Linear((span.0..span.1).into())
+        }
+    }
+
+    /// A tick label: a decade of a log axis as 10ⁿ, any other value by [`tick`].
+    fn label(&self, v: f64) -> String {
+        let r = self.range();
+        match self {
+            Self::Log(_) if (v.log10() - v.log10().round()).abs() < 1e-9 => {
+                format!("10{}", superscript(v.log10().round() as i64))
+            }
+            _ => tick(v, r.end - r.start),
+        }
+    }
+}
+
+impl Ranged for Axis {
+    type FormatOption = DefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        match self {
+            Self::Linear(c) => c.map(value, limit),
+            Self::Log(c) => c.map(value, limit),
+        }
+    }
+
+    /// Plotters' key points; on a log axis spanning less than a decade (where plotters' log
+    /// coordinates have at most one), the linear key points of its range.
+    fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
+        match self {
+            Self::Linear(c) => c.key_points(hint),
+            Self::Log(c) => {
+                let max = hint.max_num_points();
+                let points = c.key_points(max);
+                if points.len() > 1 {
+                    points
+                } else {
+                    RangedCoordf64::from(c.range()).key_points(max)
+                }
+            }
+        }
+    }
+
+    fn range(&self) -> Range<f64> {
+        match self {
+            Self::Linear(c) => c.range(),
+            Self::Log(c) => c.range(),
+        }
+    }
+}
+
+/// `e` in Unicode superscript digits (DejaVu Sans has them), a minus as ⁻.
+fn superscript(e: i64) -> String {
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    let digits = e.unsigned_abs().to_string();
+    let sign = (e < 0).then_some('⁻');
+    sign.into_iter()
+        .chain(digits.chars().map(|d| DIGITS[d as usize - '0' as usize]))
+        .collect()
+}
+
 /// An axis-aligned box [x0, x1] × [y0, y1].
 #[derive(Debug, Clone, Copy)]
 struct Rect {
     x: (f64, f64),
     y: (f64, f64),
 }
-
-/// The part of segment a → b inside `r` (Liang–Barsky), as parameters 0 ≤ t0 ≤ t1 ≤ 1.
+/// The part of segment a → b inside `r` (Liang–Barsky), as parameters 0 ≤ t0 ≤ t1 ≤ 1: lines
+/// are clipped here, plotters draws them wherever their points map.
 fn clip_segment(a: (f64, f64), b: (f64, f64), r: Rect) -> Option<(f64, f64)> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
@@ -423,7 +642,9 @@ fn pixel_pieces(points: impl Iterator<Item = (i32, i32)>) -> Vec<Vec<(i32, i32)>
     pieces
 }
 
-/// `piece` cut into its "on" stretches by the pattern `on_off` (pixels, alternating).
+/// `piece` cut into its "on" stretches by the pattern `on_off` (pixels, alternating): for the
+/// compound patterns ([`Dash::DotDashed`], [`Dash::DotDotDotDashed`]) that plotters' dashed
+/// lines, one dash length and one gap, cannot draw.
 fn dashed(piece: &[(i32, i32)], on_off: &[f64]) -> Vec<Vec<(i32, i32)>> {
     if on_off.is_empty() {
         return vec![piece.to_vec()];
@@ -480,68 +701,44 @@ fn tick(v: f64, span: f64) -> String {
     format!("{v:.digits$}")
 }
 
-/// Round values (1, 2 or 5 times a power of ten apart, 4 to 10 of them) in [lo, hi].
-fn nice_ticks(lo: f64, hi: f64) -> Vec<f64> {
-    let span = hi - lo;
-    if !(span > 0.0 && span.is_finite()) {
-        return Vec::new();
+
+/// The value at `u` plot units.
+fn value(u: f64, log: bool) -> f64 {
+    if log {
+        10_f64.powf(u)
+    } else {
+        u
     }
-    let unit = 10_f64.powf((span / 10.0).log10().ceil());
-    let step = [0.1, 0.2, 0.5, 1.0]
-        .into_iter()
-        .map(|f| f * unit)
-        .find(|s| span / s <= 10.0)
-        .unwrap_or(unit);
-    // (an end at rounding distance from a tick keeps it)
-    let first = (lo / step - 1e-9).ceil() as i64;
-    let last = (hi / step + 1e-9).floor() as i64;
-    (first..=last).map(|k| k as f64 * step).collect()
 }
 
-/// A polyline in plot coordinates.
+/// A polyline in plot units.
 type Line = Vec<(f64, f64)>;
 
-/// A series in plot coordinates (log applied), broken where a point has no finite value.
+/// A series in plot units (log₁₀ applied on log axes), broken where a point has no finite value.
 struct Prepared<'a> {
     series: &'a Series,
     /// Runs of consecutive valid points.
-    runs: Vec<Vec<(f64, f64)>>,
+    runs: Vec<Line>,
     /// Upper and lower edge of a band.
     band: Option<(Line, Line)>,
-    /// Error bars (x, lower end, upper end); a lower end below a log axis's zero is −∞.
-    bars: Vec<(f64, f64, f64)>,
+    /// Error bars (x, lower end, y, upper end); a lower end below a log axis's zero is −∞.
+    bars: Vec<(f64, f64, f64, f64)>,
 }
 
 impl Prepared<'_> {
-    /// Every x, y in plot coordinates (the bars' finite ends included).
+    /// Every x, y in plot units (the bars' finite ends included).
     fn values(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
         let band = self.band.iter().flat_map(|(u, l)| u.iter().chain(l));
         let bars = self
             .bars
             .iter()
-            .flat_map(|&(x, lo, hi)| [(x, lo), (x, hi)])
+            .flat_map(|&(x, lo, _, hi)| [(x, lo), (x, hi)])
             .filter(|v| v.1.is_finite());
         self.runs.iter().flatten().chain(band).copied().chain(bars)
     }
-
-    /// Move x from the range `from` of the top axis onto the range `to` of the bottom one.
-    fn onto(&mut self, from: (f64, f64), to: (f64, f64)) {
-        let f = |x: f64| to.0 + (x - from.0) / (from.1 - from.0) * (to.1 - to.0);
-        for p in self.runs.iter_mut().flatten() {
-            p.0 = f(p.0);
-        }
-        if let Some((u, l)) = &mut self.band {
-            for p in u.iter_mut().chain(l.iter_mut()) {
-                p.0 = f(p.0);
-            }
-        }
-        for b in &mut self.bars {
-            b.0 = f(b.0);
-        }
-    }
 }
 
-fn prepare<'a>(s: &'a Series, log_x: bool, log_y: bool) -> Prepared<'a> {
+fn prepare(s: &Series, log_x: bool, log_y: bool) -> Prepared<'_> {
     let t = |&(x, y): &(f64, f64)| Some((transform(x, log_x)?, transform(y, log_y)?));
     let bars = s
         .errors
@@ -552,7 +749,7 @@ fn prepare<'a>(s: &'a Series, log_x: bool, log_y: bool) -> Prepared<'a> {
             let x = transform(x, log_x)?;
             let hi = transform(y + e, log_y)?;
             let lo = transform(y - e, log_y).unwrap_or(f64::NEG_INFINITY);
-            transform(y, log_y).map(|_| (x, lo, hi))
+            transform(y, log_y).map(|y| (x, lo, y, hi))
         })
         .collect();
     let mut runs = vec![Vec::new()];
@@ -580,101 +777,38 @@ fn prepare<'a>(s: &'a Series, log_x: bool, log_y: bool) -> Prepared<'a> {
     }
 }
 
-/// Legend geometry in pixels at the panel's scale.
-struct Legend {
-    rows: Vec<(String, ShapeStyle, Dash)>,
-    width: i32,
-    row_height: i32,
-    sample: i32,
-    pad: i32,
+/// Spacing around the plot area, pixels at scale 1.
+const MARGIN: i32 = 12;
+/// Legend: sample line length, padding, row pitch and text size, pixels at scale 1.
+const SAMPLE: i32 = 30;
+const PAD: i32 = 6;
+const ROW: f64 = 16.0;
+const LEGEND_TEXT: f64 = 12.0;
+/// Clearance between the legend and any series, pixels at scale 1.
+const CLEAR: i32 = 8;
+
+/// A panel's axes in plot units.
+struct Spans {
+    x: (f64, f64),
+    top: Option<(f64, f64)>,
+    y: (f64, f64),
 }
 
-impl Legend {
-    fn height(&self) -> i32 {
-        self.row_height * self.rows.len() as i32 + self.pad
+impl Spans {
+    /// The plot units' box of a series on the top axis (`top`) or the bottom one.
+    fn rect(&self, top: bool) -> Rect {
+        let x = if top { self.top.unwrap_or(self.x) } else { self.x };
+        Rect { x, y: self.y }
     }
 }
 
-fn legend(series: &[Series], font_size: f64, scale: u32) -> Option<Legend> {
-    let rows: Vec<(String, ShapeStyle, Dash)> = series
-        .iter()
-        .filter(|s| !s.label.is_empty())
-        .map(|s| (s.label.clone(), s.stroke(scale), s.dash))
-        .collect();
-    let scale = scale as i32;
-    if rows.is_empty() {
-        return None;
-    }
-    let text_w = rows
-        .iter()
-        .map(|r| markup::width(&r.0, font_size).ceil() as i32)
-        .max()
-        .unwrap_or(0);
-    let (sample, pad) = (30 * scale, 6 * scale);
-    Some(Legend {
-        width: sample + 3 * pad + text_w,
-        row_height: 16 * scale,
-        sample,
-        pad,
-        rows,
-    })
-}
-
-/// Whether any drawn series crosses the pixel box `r`.
-fn crosses(prepared: &[Prepared], to_px: &dyn Fn((f64, f64)) -> (f64, f64), r: Rect) -> bool {
-    let edges = prepared.iter().flat_map(|p| {
-        let band = p.band.iter().flat_map(|(u, l)| [u.clone(), l.clone()]);
-        let bars = p
-            .bars
-            .iter()
-            .map(|&(x, lo, hi)| vec![(x, lo.max(-1e300)), (x, hi)]);
-        p.runs.iter().cloned().chain(band).chain(bars)
-    });
-    for line in edges {
-        let px: Vec<(f64, f64)> = line.into_iter().map(to_px).collect();
-        if px
-            .iter()
-            .any(|&q| q.0 >= r.x.0 && q.0 <= r.x.1 && q.1 >= r.y.0 && q.1 <= r.y.1)
-            || px.windows(2).any(|w| clip_segment(w[0], w[1], r).is_some())
-        {
-            return true;
-        }
-    }
-    false
-}
-
-fn draw_panel<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    p: &Panel,
-    scale: u32,
-) -> DrawResult<DB> {
-    let s = scale as i32;
-    let top_log = p.top_x.as_ref().is_some_and(|t| t.log);
-    let mut prepared: Vec<Prepared> = p
-        .series
-        .iter()
-        .map(|q| prepare(q, if q.top { top_log } else { p.log_x }, p.log_y))
-        .collect();
-    let xs = |top: bool| {
-        let v: Vec<f64> = prepared
-            .iter()
-            .filter(|q| q.series.top == top)
-            .flat_map(|q| q.values().map(|v| v.0).collect::<Vec<_>>())
-            .collect();
-        range(v.into_iter())
-    };
-    let (x0, x1) = xs(false);
-    let top_range = p.top_x.as_ref().map(|_| xs(true));
-    if let Some(t) = top_range {
-        for q in prepared.iter_mut().filter(|q| q.series.top) {
-            q.onto(t, (x0, x1));
-        }
-    }
+/// The y axis's span: the paper's range, else the quantile range, else all values.
+fn y_span(p: &Panel, prepared: &[Prepared]) -> (f64, f64) {
     let ys = || prepared.iter().flat_map(|q| q.values().map(|v| v.1));
     let paper = p
         .y_range
         .and_then(|(lo, hi)| Some((transform(lo, p.log_y)?, transform(hi, p.log_y)?)));
-    let (y0, mut y1) = match (p.clip_quantile, paper) {
+    match (p.clip_quantile, paper) {
         (_, Some(r)) => r,
         (Some(q), None) => {
             let mut v: Vec<f64> = ys().collect();
@@ -686,74 +820,242 @@ fn draw_panel<DB: DrawingBackend>(
             range([at(q), at(1.0 - q)].into_iter().flatten())
         }
         (None, None) => range(ys()),
+    }
+}
+
+/// A panel's chart: the bottom x and the y axis as primary coordinates, the top x axis (the
+/// bottom one again where there is none) and the y axis as secondary ones.
+type Chart<'a, DB> =
+    DualCoordChartContext<'a, DB, Cartesian2d<Axis, Axis>, Cartesian2d<Axis, Axis>>;
+
+/// The chart of `p` over `spans` on `area`, with `right` extra pixels right of it (for a legend).
+fn build_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    p: &Panel,
+    spans: &Spans,
+    right: i32,
+    scale: u32,
+) -> Result<Chart<'a, DB>, DrawingAreaErrorKind<DB::ErrorType>> {
+    let s = scale as i32;
+    let caption = if p.title.is_empty() { 0 } else { 26 * s };
+    let top_area = if p.top_x.is_some() { 44 * s } else { 0 };
+    let chart = ChartBuilder::on(area)
+        .margin(MARGIN * s)
+        .margin_top(MARGIN * s + caption)
+        .margin_right(MARGIN * s + right)
+        .x_label_area_size(44 * s)
+        .y_label_area_size(64 * s)
+        .top_x_label_area_size(top_area)
+        .build_cartesian_2d(Axis::new(spans.x, p.log_x), Axis::new(spans.y, p.log_y))?;
+    let top = match (&p.top_x, spans.top) {
+        (Some(t), Some(span)) => Axis::new(span, t.log),
+        _ => Axis::new(spans.x, p.log_x),
     };
-    let axis_text = |l: &str, log: bool| {
-        if log {
-            format!("log₁₀ {l}")
+    Ok(chart.set_secondary_coord(top, Axis::new(spans.y, p.log_y)))
+}
+
+/// Whether the series of `p` against the top axis (`top`) or the bottom one are on log x, y
+/// axes.
+fn logs(p: &Panel, top: bool) -> (bool, bool) {
+    let top_log = p.top_x.as_ref().is_some_and(|t| t.log);
+    (if top { top_log } else { p.log_x }, p.log_y)
+}
+
+/// Plot units of a series on the top axis (`top`) or the bottom one to pixels of the plot area.
+fn pixel_map<'c, DB: DrawingBackend>(
+    chart: &'c Chart<DB>,
+    p: &'c Panel,
+) -> impl Fn(bool, (f64, f64)) -> (f64, f64) + 'c {
+    let base = chart.plotting_area().get_base_pixel();
+    move |top, (u, v)| {
+        let area = if top {
+            chart.secondary_plotting_area()
         } else {
-            l.to_string()
+            chart.plotting_area()
+        };
+        let (log_x, log_y) = logs(p, top);
+        let q = area.map_coordinate(&(value(u, log_x), value(v, log_y)));
+        (f64::from(q.0 - base.0), f64::from(q.1 - base.1))
+    }
+}
+
+/// Whether any drawn series crosses the pixel box `r` of the plot area.
+fn crosses(prepared: &[Prepared], to_px: &dyn Fn(bool, (f64, f64)) -> (f64, f64), r: Rect) -> bool {
+    prepared.iter().any(|p| {
+        let band = p.band.iter().flat_map(|(u, l)| [u.clone(), l.clone()]);
+        let bars = p
+            .bars
+            .iter()
+            .map(|&(x, lo, _, hi)| vec![(x, lo.max(-1e300)), (x, hi)]);
+        p.runs.iter().cloned().chain(band).chain(bars).any(|line| {
+            let px: Vec<(f64, f64)> = line.into_iter().map(|q| to_px(p.series.top, q)).collect();
+            px.iter()
+                .any(|&q| q.0 >= r.x.0 && q.0 <= r.x.1 && q.1 >= r.y.0 && q.1 <= r.y.1)
+                || px.windows(2).any(|w| clip_segment(w[0], w[1], r).is_some())
+        })
+    })
+}
+
+/// The legend's rows (marked-up text, stroke, pattern) and its box size in pixels.
+struct Legend {
+    rows: Vec<(String, ShapeStyle, Dash)>,
+    size: (i32, i32),
+    /// Space for the sample line, widened where a marked-up text is wider than its plain text.
+    sample_area: i32,
+}
+
+/// The font plotters sizes the legend by: the labels' plain text, transparent, its line pitch
+/// the legend's row height (the marked-up text is drawn over it by [`LegendEntry`]).
+fn legend_font(scale: u32) -> TextStyle<'static> {
+    let size = ROW * f64::from(scale) / 1.25;
+    TextStyle::from((markup::MAIN_FAMILY, size).into_font()).color(&TRANSPARENT)
+}
+
+fn legend(series: &[Series], scale: u32) -> Option<Legend> {
+    let rows: Vec<(String, ShapeStyle, Dash)> = series
+        .iter()
+        .filter(|s| !s.label.is_empty())
+        .map(|s| (s.label.clone(), s.stroke(scale), s.dash))
+        .collect();
+    if rows.is_empty() {
+        return None;
+    }
+    let s = scale as i32;
+    let font = legend_font(scale);
+    let mut plain = MultiLineText::<_, String>::new((0, 0), &font);
+    for r in &rows {
+        plain.push_line(markup::plain(&r.0));
+    }
+    let (w, h) = plain.estimate_dimension().ok()?;
+    let text_size = LEGEND_TEXT * f64::from(scale);
+    let marked = rows
+        .iter()
+        .map(|r| markup::width(&r.0, text_size).ceil() as i32)
+        .max()
+        .unwrap_or(0);
+    let sample_area = (SAMPLE + PAD) * s + (marked - w).max(0);
+    Some(Legend {
+        size: (w + sample_area + 2 * PAD * s, h + 2 * PAD * s),
+        rows,
+        sample_area,
+    })
+}
+
+/// The first corner of the plot area (upper right, upper left, lower right, lower left) where
+/// the legend, with a clearance, crosses no series.
+fn free_corner<DB: DrawingBackend>(
+    chart: &Chart<DB>,
+    p: &Panel,
+    prepared: &[Prepared],
+    l: &Legend,
+    scale: u32,
+) -> Option<SeriesLabelPosition> {
+    use SeriesLabelPosition::{LowerLeft, LowerRight, UpperLeft, UpperRight};
+    let (w, h) = chart.plotting_area().dim_in_pixel();
+    let to_px = pixel_map(chart, p);
+    let clear = f64::from(CLEAR * scale as i32);
+    [UpperRight, UpperLeft, LowerRight, LowerLeft]
+        .into_iter()
+        .find(|corner| {
+            // plotters' placement: 5 pixels from the corner's edges
+            let left = matches!(corner, UpperLeft | LowerLeft);
+            let bottom = matches!(corner, LowerLeft | LowerRight);
+            let x = f64::from(if left { 5 } else { w as i32 - l.size.0 - 5 });
+            let y = f64::from(if bottom { h as i32 - l.size.1 - 5 } else { 5 });
+            let r = Rect {
+                x: (x - clear, x + f64::from(l.size.0) + clear),
+                y: (y - clear, y + f64::from(l.size.1) + clear),
+            };
+            !crosses(prepared, &to_px, r)
+        })
+}
+
+/// Draw `series` on the secondary coordinates (the top axis's) where `top`, else the primary
+/// ones.
+macro_rules! on_axes {
+    ($chart:expr, $top:expr, $series:expr) => {
+        if $top {
+            $chart.draw_secondary_series($series)?;
+        } else {
+            $chart.draw_series($series)?;
         }
     };
-    let legend_size = f64::from(12 * scale);
-    let legend = legend(&p.series, legend_size, scale);
-    // plot area estimate, to place the legend before the chart is built
-    let (margin, x_area, y_area) = (12 * s, 44 * s, 64 * s);
-    let top_area = if p.top_x.is_some() { 44 * s } else { 0 };
-    let caption = if p.title.is_empty() { 0 } else { 26 * s };
-    let (aw, ah) = area.dim_in_pixel();
-    let (pw, ph) = (
-        f64::from(aw as i32 - 2 * margin - y_area),
-        f64::from(ah as i32 - 2 * margin - x_area - caption - top_area),
-    );
-    let inset = f64::from(4 * s);
-    // a margin around the box: the plot-area estimate is not exact
-    let m = f64::from(12 * s);
-    let free_corner = |y1: f64| {
-        let to_est = |(x, y): (f64, f64)| ((x - x0) / (x1 - x0) * pw, (y1 - y) / (y1 - y0) * ph);
-        legend.as_ref().and_then(|l| {
-            // 10% larger than drawn: the estimate of the plot area is not exact
-            let (w, h) = (1.1 * f64::from(l.width), 1.1 * f64::from(l.height()));
-            [(false, false), (true, false), (false, true), (true, true)]
-                .into_iter()
-                .find(|&(left, bottom)| {
-                    let x = if left { inset } else { pw - inset - w };
-                    let y = if bottom { ph - inset - h } else { inset };
-                    let r = Rect {
-                        x: (x - m, x + w + m),
-                        y: (y - m, y + h + m),
-                    };
-                    !crosses(&prepared, &to_est, r)
-                })
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    p: &Panel,
+    scale: u32,
+) -> DrawResult<DB> {
+    let prepared: Vec<Prepared> = p
+        .series
+        .iter()
+        .map(|q| {
+            let (log_x, log_y) = logs(p, q.top);
+            prepare(q, log_x, log_y)
         })
+        .collect();
+    let xs = |top: bool| {
+        range(
+            prepared
+                .iter()
+                .filter(|q| q.series.top == top)
+                .flat_map(|q| q.values().map(|v| v.0)),
+        )
     };
-    let mut corner = free_corner(y1);
-    if let (Some(l), None) = (&legend, corner) {
+    let mut spans = Spans {
+        x: xs(false),
+        top: p.top_x.as_ref().map(|_| xs(true)),
+        y: y_span(p, &prepared),
+    };
+    let legend = legend(&p.series, scale);
+    let mut chart = build_chart(area, p, &spans, 0, scale)?;
+    let mut corner = legend
+        .as_ref()
+        .and_then(|l| free_corner(&chart, p, &prepared, l, scale));
+    if let (Some(l), None) = (&legend, &corner) {
         // no free corner: raise the top of the y axis until the legend fits above the data
         // (when it takes less than half the height), else put it right of the plot area
-        let f = (f64::from(l.height()) + 2.0 * m + inset) / ph;
+        let (_, h) = chart.plotting_area().dim_in_pixel();
+        let f = f64::from(l.size.1 + 2 * (CLEAR + 5) * scale as i32) / f64::from(h);
         if f < 0.5 {
-            y1 = y0 + (y1 - y0) / (1.0 - f);
-            corner = free_corner(y1);
+            spans.y.1 = spans.y.0 + (spans.y.1 - spans.y.0) / (1.0 - f);
+            chart = build_chart(area, p, &spans, 0, scale)?;
+            corner = free_corner(&chart, p, &prepared, l, scale);
         }
     }
-    let data = Rect {
-        x: (x0, x1),
-        y: (y0, y1),
+    let margin = MARGIN * scale as i32;
+    let position = match (&legend, corner) {
+        (Some(l), None) => {
+            chart = build_chart(area, p, &spans, l.size.0 + 3 * margin, scale)?;
+            let (w, _) = chart.plotting_area().dim_in_pixel();
+            Some(SeriesLabelPosition::Coordinate(w as i32 + 2 * margin, 0))
+        }
+        (_, corner) => corner,
     };
-    let right = match (&legend, corner) {
-        (Some(l), None) => l.width + 3 * margin,
-        _ => 0,
-    };
-    let mut chart = ChartBuilder::on(area)
-        .margin(margin)
-        .margin_top(margin + caption + top_area)
-        .margin_right(margin + right)
-        .x_label_area_size(x_area)
-        .y_label_area_size(y_area)
-        .build_cartesian_2d(x0..x1, y0..y1)?;
-    let y_format = |v: &f64| tick(*v, y1 - y0);
-    let x_format = |v: &f64| tick(*v, x1 - x0);
-    let tick_style = ("sans-serif", 13 * scale);
+    draw_axes(area, &mut chart, p, &spans, scale)?;
+    for q in &prepared {
+        draw_series(&mut chart, q, spans.rect(q.series.top), logs(p, q.series.top), scale)?;
+    }
+    if let (Some(l), Some(at)) = (legend, position) {
+        draw_legend(&mut chart, l, at, scale)?;
+    }
+    Ok(())
+}
+
+/// The mesh, tick labels and axes (the top one too), the axis labels and the title.
+fn draw_axes<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    chart: &mut Chart<DB>,
+    p: &Panel,
+    spans: &Spans,
+    scale: u32,
+) -> DrawResult<DB> {
+    let s = scale as i32;
+    let (x_axis, y_axis) = (Axis::new(spans.x, p.log_x), Axis::new(spans.y, p.log_y));
+    let x_format = |v: &f64| x_axis.label(*v);
+    let y_format = |v: &f64| y_axis.label(*v);
+    let tick_style = (markup::MAIN_FAMILY, 13 * scale);
     let axis_style = ShapeStyle::from(BLACK).stroke_width(scale);
     chart
         .configure_mesh()
@@ -762,188 +1064,124 @@ fn draw_panel<DB: DrawingBackend>(
         .label_style(tick_style)
         .axis_style(axis_style)
         .bold_line_style(ShapeStyle::from(BLACK.mix(0.1)).stroke_width(scale))
-        .light_line_style(WHITE.mix(0.0))
+        .light_line_style(TRANSPARENT)
         .draw()?;
-    let plot = chart.plotting_area().strip_coord_spec();
-    let (px, py) = plot.get_pixel_range();
-    let (w, h) = (f64::from(px.end - px.start), f64::from(py.end - py.start));
+    let (px, py) = chart.plotting_area().get_pixel_range();
+    let (w, h) = (px.end - px.start, py.end - py.start);
     // titles and axis labels, in the panel's coordinates
     let panel = area.get_base_pixel();
     let (left, top) = (px.start - panel.0, py.start - panel.1);
-    let mid_x = left + w as i32 / 2;
+    let mid_x = left + w / 2;
     let desc = f64::from(15 * scale);
-    label(
-        area,
-        &axis_text(&p.x_label, p.log_x),
-        desc,
-        (mid_x, top + h as i32 + 34 * s),
-        HPos::Center,
-        false,
-    )?;
-    label(
-        area,
-        &axis_text(&p.y_label, p.log_y),
-        desc,
-        (left - y_area + 10 * s, top + h as i32 / 2),
-        HPos::Center,
-        true,
-    )?;
-    if let (Some(t), Some((a0, a1))) = (&p.top_x, top_range) {
-        // the top axis: its line, outward ticks and their values
-        let (right_x, tick_len) = (left + w as i32, 5 * s);
-        area.draw(&PathElement::new([(left, top), (right_x, top)], axis_style))?;
-        let font =
-            TextStyle::from(tick_style.into_font()).pos(Pos::new(HPos::Center, VPos::Bottom));
-        for v in nice_ticks(a0, a1) {
-            let x = left + ((v - a0) / (a1 - a0) * w).round() as i32;
-            area.draw(&PathElement::new(
-                [(x, top), (x, top - tick_len)],
-                axis_style,
-            ))?;
-            let at = (x, top - tick_len - 2 * s);
-            area.draw(&Text::new(tick(v, a1 - a0), at, font.clone()))?;
-        }
-        label(
-            area,
-            &axis_text(&t.label, t.log),
-            desc,
-            (mid_x, top - 34 * s),
-            HPos::Center,
-            false,
-        )?;
+    let x_label = Markup::new(&p.x_label, desc, (mid_x, top + h + 34 * s), HPos::Center);
+    area.draw(&x_label)?;
+    let y_at = (left - 54 * s, top + h / 2);
+    area.draw(&Markup::new(&p.y_label, desc, y_at, HPos::Center).upwards())?;
+    let mut title_at = top - 16 * s;
+    if let (Some(t), Some(span)) = (&p.top_x, spans.top) {
+        let top_axis = Axis::new(span, t.log);
+        let top_format = |v: &f64| top_axis.label(*v);
+        chart
+            .configure_secondary_axes()
+            .x_label_formatter(&top_format)
+            .label_style(tick_style)
+            .axis_style(axis_style)
+            .draw()?;
+        area.draw(&Markup::new(&t.label, desc, (mid_x, top - 34 * s), HPos::Center))?;
+        title_at -= 44 * s;
     }
     if !p.title.is_empty() {
-        let at = (mid_x, top - top_area - 16 * s);
-        label(
-            area,
-            &p.title,
-            f64::from(18 * scale),
-            at,
-            HPos::Center,
-            false,
-        )?;
-    }
-    let to_px = |(x, y): (f64, f64)| {
-        (
-            ((x - x0) / (x1 - x0) * w).round() as i32,
-            ((y1 - y) / (y1 - y0) * h).round() as i32,
-        )
-    };
-    for q in &prepared {
-        let c = color(q.series.color);
-        if let Some((upper, lower)) = &q.band {
-            let clamp = |v: &(f64, f64)| to_px((v.0.clamp(x0, x1), v.1.clamp(y0, y1)));
-            let outline: Vec<(i32, i32)> =
-                upper.iter().chain(lower.iter().rev()).map(clamp).collect();
-            plot.draw(&Polygon::new(outline, c.mix(0.18).filled()))?;
-            continue;
-        }
-        let style = q.series.stroke(scale);
-        let on_off: Vec<f64> = q
-            .series
-            .dash
-            .pattern()
-            .iter()
-            .map(|v| v * f64::from(scale))
-            .collect();
-        for run in &q.runs {
-            for piece in clip_polyline(run, data) {
-                for part in pixel_pieces(piece.into_iter().map(to_px)) {
-                    for stroke in dashed(&part, &on_off) {
-                        plot.draw(&PathElement::new(stroke, style))?;
-                    }
-                }
-            }
-        }
-        let bar_style = ShapeStyle::from(c).stroke_width(scale);
-        for segment in error_bars(&q.bars, data, &to_px, 3 * s) {
-            plot.draw(&PathElement::new(segment, bar_style))?;
-        }
-    }
-    if let Some(l) = legend {
-        match corner {
-            Some((left, bottom)) => {
-                // the corner of the actual plot area
-                let inset = 4 * s;
-                let x = if left {
-                    inset
-                } else {
-                    w as i32 - inset - l.width
-                };
-                let y = if bottom {
-                    h as i32 - inset - l.height()
-                } else {
-                    inset
-                };
-                draw_legend(&plot, &l, (x, y), legend_size, scale)?;
-            }
-            None => {
-                // right of the plot area, in the panel's own coordinates
-                let at = (left + w as i32 + 2 * margin, top);
-                draw_legend(area, &l, at, legend_size, scale)?;
-            }
-        }
+        let size = f64::from(18 * scale);
+        area.draw(&Markup::new(&p.title, size, (mid_x, title_at), HPos::Center))?;
     }
     Ok(())
 }
 
-/// The pixel segments of error bars (x, lower, upper) inside `data`: the bar, and a cap of
-/// half-width `cap` at each end that lies inside.
-fn error_bars(
-    bars: &[(f64, f64, f64)],
+/// One series clipped to `data` (plot units, log flags `logs`): its band, its line pieces and
+/// its error bars (plotters' `ErrorBar`, the ends that lie beyond the axes cut at them).
+fn draw_series<DB: DrawingBackend>(
+    chart: &mut Chart<DB>,
+    q: &Prepared,
     data: Rect,
-    to_px: &dyn Fn((f64, f64)) -> (i32, i32),
-    cap: i32,
-) -> Vec<Vec<(i32, i32)>> {
-    let mut out = Vec::new();
-    for &(x, lo, hi) in bars {
-        let lo_in = lo.max(data.y.0 - 1.0);
-        let Some((t0, t1)) = clip_segment((x, lo_in), (x, hi), data) else {
-            continue;
-        };
-        let y = |t: f64| lo_in + t * (hi - lo_in);
-        let (a, b) = (to_px((x, y(t0))), to_px((x, y(t1))));
-        out.push(vec![a, b]);
-        for (end, inside) in [(a, t0 == 0.0 && lo.is_finite()), (b, t1 == 1.0)] {
-            if inside {
-                out.push(vec![(end.0 - cap, end.1), (end.0 + cap, end.1)]);
-            }
-        }
+    logs: (bool, bool),
+    scale: u32,
+) -> DrawResult<DB> {
+    let top = q.series.top;
+    let c = color(q.series.color);
+    let to_value = |&(u, v): &(f64, f64)| (value(u, logs.0), value(v, logs.1));
+    if let Some((upper, lower)) = &q.band {
+        let clamp = |&(u, v): &(f64, f64)| (u.clamp(data.x.0, data.x.1), v.clamp(data.y.0, data.y.1));
+        let outline: Vec<(f64, f64)> = upper
+            .iter()
+            .chain(lower.iter().rev())
+            .map(|p| to_value(&clamp(p)))
+            .collect();
+        on_axes!(chart, top, [Polygon::new(outline, c.mix(0.18).filled())]);
+        return Ok(());
     }
-    out
+    let (style, dash) = (q.series.stroke(scale), q.series.dash);
+    let lines = q
+        .runs
+        .iter()
+        .flat_map(|run| clip_polyline(run, data))
+        .map(|piece| Stroke {
+            points: piece.iter().map(to_value).collect(),
+            style,
+            dash,
+            scale,
+        });
+    on_axes!(chart, top, lines);
+    let bar_style = ShapeStyle::from(c).stroke_width(scale);
+    let (y0, y1) = data.y;
+    let bars = q
+        .bars
+        .iter()
+        .filter(|b| (data.x.0..=data.x.1).contains(&b.0) && b.1 <= y1 && b.3 >= y0)
+        .map(|&(x, lo, y, hi)| {
+            let [lo, y, hi] = [lo, y, hi].map(|v| value(v.clamp(y0, y1), logs.1));
+            ErrorBar::new_vertical(value(x, logs.0), lo, y, hi, bar_style, 6 * scale)
+        });
+    on_axes!(chart, top, bars);
+    Ok(())
 }
 
-fn draw_legend<DB: DrawingBackend>(
-    plot: &DrawingArea<DB, Shift>,
-    l: &Legend,
-    (x, y): (i32, i32),
-    font_size: f64,
+/// The legend at `at`, by plotters' series labels: one entry per row, its sample line and
+/// marked-up text drawn by [`LegendEntry`].
+fn draw_legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    l: Legend,
+    at: SeriesLabelPosition,
     scale: u32,
 ) -> DrawResult<DB> {
     let s = scale as i32;
-    plot.draw(&Rectangle::new(
-        [(x, y), (x + l.width, y + l.height())],
-        WHITE.mix(0.9).filled(),
-    ))?;
-    plot.draw(&Rectangle::new(
-        [(x, y), (x + l.width, y + l.height())],
-        ShapeStyle::from(BLACK.mix(0.3)).stroke_width(scale),
-    ))?;
-    for (i, (text, style, dash)) in l.rows.iter().enumerate() {
-        let mid = y + l.pad + l.row_height * i as i32 + l.row_height / 2 - s;
-        let sample = [(x + l.pad, mid), (x + l.pad + l.sample, mid)];
-        let on_off: Vec<f64> = dash
-            .pattern()
-            .iter()
-            .map(|v| v * f64::from(scale))
-            .collect();
-        for stroke in dashed(&sample, &on_off) {
-            plot.draw(&PathElement::new(stroke, *style))?;
-        }
-        let pos = (x + 2 * l.pad + l.sample, mid);
-        label(plot, text, font_size, pos, HPos::Left, false)?;
+    for (text, style, dash) in l.rows {
+        let plain = markup::plain(&text);
+        let entry = move |at: BackendCoord| LegendEntry {
+            at,
+            text: text.clone(),
+            size: LEGEND_TEXT * f64::from(scale),
+            line: Stroke {
+                points: vec![(0, -s), (SAMPLE * s, -s)],
+                style,
+                dash,
+                scale,
+            },
+            text_at: (SAMPLE + PAD) * s,
+        };
+        chart
+            .draw_series(std::iter::empty::<Stroke<(f64, f64)>>())?
+            .label(plain)
+            .legend(entry);
     }
-    Ok(())
+    chart
+        .configure_series_labels()
+        .position(at)
+        .margin(PAD * s)
+        .legend_area_size(l.sample_area)
+        .label_font(legend_font(scale))
+        .background_style(WHITE.mix(0.9).filled())
+        .border_style(ShapeStyle::from(BLACK.mix(0.3)).stroke_width(scale))
+        .draw()
 }
 
 #[cfg(test)]
@@ -956,6 +1194,21 @@ mod tests {
         assert_eq!(tick(3.4e-21, 2e-5), "0.0e0");
         assert_eq!(tick(-2e-6, 2e-5), "-2.0e-6");
         assert_eq!(tick(0.5, 1.0), "0.5");
+    }
+
+    #[test]
+    fn log_ticks_read_as_powers_of_ten_and_a_narrow_log_axis_has_ticks() {
+        let wide = Axis::new((9.0, 15.0), true);
+        assert_eq!(wide.label(1e9), "10⁹");
+        assert_eq!(wide.label(1e-12), "10⁻¹²");
+        let points = wide.key_points(10);
+        assert!(points.iter().all(|v| wide.label(*v).starts_with("10")));
+        assert!(points.len() >= 4, "{points:?}");
+        // 1.5 … 4.5: no decade inside, linear steps instead
+        let narrow = Axis::new((1.5_f64.log10(), 4.5_f64.log10()), true);
+        let points = narrow.key_points(10);
+        assert!(points.len() >= 3, "{points:?}");
+        assert!(points.iter().all(|v| (1.5..=4.5).contains(v)));
     }
 
     const BOX: Rect = Rect {
@@ -976,52 +1229,21 @@ mod tests {
     }
 
     #[test]
-    fn error_bars_are_capped_inside_the_box_and_cut_at_its_edges() {
-        let to_px = |(x, y): (f64, f64)| {
-            (
-                (x * 100.0).round() as i32,
-                ((1.0 - y) * 100.0).round() as i32,
-            )
-        };
-        // 0.2 … 0.6 at x = 0.5: the bar and a cap at each end
-        let s = error_bars(&[(0.5, 0.2, 0.6)], BOX, &to_px, 3);
-        assert_eq!(
-            s,
-            vec![
-                vec![(50, 80), (50, 40)],
-                vec![(47, 80), (53, 80)],
-                vec![(47, 40), (53, 40)]
-            ]
-        );
-        // from −∞ (y − error ≤ 0 on a log axis) through the top: cut at both edges, no caps
-        let s = error_bars(&[(0.5, f64::NEG_INFINITY, 1.5)], BOX, &to_px, 3);
-        assert_eq!(s, vec![vec![(50, 100), (50, 0)]]);
-        // a log axis: y ± e with y − e ≤ 0 has its lower end at −∞
+    fn a_line_wholly_outside_is_not_drawn() {
+        assert!(clip_polyline(&[(2.0, 0.0), (3.0, 1.0)], BOX).is_empty());
+        assert!(clip_polyline(&[(-1.0, 2.0), (2.0, 2.0)], BOX).is_empty());
+    }
+
+    #[test]
+    fn a_bar_reaching_zero_on_a_log_axis_runs_from_minus_infinity() {
         let series = Series {
             points: vec![(1.0, 10.0), (2.0, 1.0)],
             errors: Some(vec![Some(2.0), Some(2.0)]),
             ..Series::default()
         };
         let bars = prepare(&series, false, true).bars;
-        assert_eq!(bars[0], (1.0, 8_f64.log10(), 12_f64.log10()));
-        assert_eq!(bars[1], (2.0, f64::NEG_INFINITY, 3_f64.log10()));
-    }
-
-    #[test]
-    fn nice_ticks_are_round_and_inside() {
-        assert_eq!(nice_ticks(0.3, 20.7), vec![5.0, 10.0, 15.0, 20.0]);
-        // a span of 0.4: steps of 0.05 (eight ticks), not 0.01
-        let t: Vec<i64> = nice_ticks(-0.05, 0.35)
-            .iter()
-            .map(|v| (v * 100.0).round() as i64)
-            .collect();
-        assert_eq!(t, vec![-5, 0, 5, 10, 15, 20, 25, 30, 35]);
-    }
-
-    #[test]
-    fn a_line_wholly_outside_is_not_drawn() {
-        assert!(clip_polyline(&[(2.0, 0.0), (3.0, 1.0)], BOX).is_empty());
-        assert!(clip_polyline(&[(-1.0, 2.0), (2.0, 2.0)], BOX).is_empty());
+        assert_eq!(bars[0], (1.0, 8_f64.log10(), 1.0, 12_f64.log10()));
+        assert_eq!(bars[1], (2.0, f64::NEG_INFINITY, 0.0, 3_f64.log10()));
     }
 
     #[test]
@@ -1042,6 +1264,110 @@ mod tests {
         assert_eq!(strokes.len(), 5);
         let on: i32 = strokes.iter().map(|s| s[s.len() - 1].0 - s[0].0).sum();
         assert_eq!(on, 50);
+    }
+
+    const SIZE: (u32, u32) = (800, 440);
+
+    /// `panel` drawn at scale 1 as RGB pixels.
+    fn pixels(panel: Panel) -> Vec<u8> {
+        register_fonts();
+        let mut buf = vec![0; (SIZE.0 * SIZE.1 * 3) as usize];
+        {
+            let root = BitMapBackend::with_buffer(&mut buf, SIZE).into_drawing_area();
+            draw_all(&root, "", &[panel], 1, 1, 1).unwrap();
+            root.present().unwrap();
+        }
+        buf
+    }
+
+    /// Whether pixel (x, y) has exactly colour `c`.
+    fn is(buf: &[u8], (x, y): (u32, u32), c: RGBColor) -> bool {
+        let i = ((y * SIZE.0 + x) * 3) as usize;
+        buf[i..i + 3] == [c.0, c.1, c.2]
+    }
+
+    /// The pixels of colour `c`.
+    fn of_color(buf: &[u8], c: RGBColor) -> Vec<(u32, u32)> {
+        (0..SIZE.1)
+            .flat_map(|y| (0..SIZE.0).map(move |x| (x, y)))
+            .filter(|&p| is(buf, p, c))
+            .collect()
+    }
+
+    /// A panel of one unlabelled line through `points` in palette colour 0, y over 0 … 2.
+    fn line_panel(points: Vec<(f64, f64)>, dash: Dash, errors: Option<Errors>) -> Panel {
+        Panel {
+            y_range: Some((0.0, 2.0)),
+            series: vec![Series {
+                points,
+                color: Some(0),
+                dash,
+                errors,
+                ..Series::default()
+            }],
+            ..Panel::default()
+        }
+    }
+
+    /// The fraction of the columns between the first and last that the line's colour covers.
+    fn on_fraction(dash: Dash) -> f64 {
+        let buf = pixels(line_panel(vec![(0.0, 1.0), (1.0, 1.0)], dash, None));
+        let mut columns: Vec<u32> = of_color(&buf, PALETTE[0]).iter().map(|p| p.0).collect();
+        columns.dedup();
+        let span = columns[columns.len() - 1] - columns[0] + 1;
+        columns.len() as f64 / f64::from(span)
+    }
+
+    #[test]
+    fn a_dashed_line_has_gaps_at_its_patterns_on_fraction() {
+        assert!(on_fraction(Dash::Solid) > 0.99);
+        for dash in [Dash::Dashed, Dash::Dotted, Dash::DotDashed] {
+            let on = dash.pattern().iter().step_by(2).sum::<f64>();
+            let expected = on / dash.pattern().iter().sum::<f64>();
+            let f = on_fraction(dash);
+            // the round caps of 2-pixel strokes add about a pixel to each dash
+            assert!((f - expected).abs() < 0.12, "{dash:?}: {f} against {expected}");
+        }
+    }
+
+    /// The rows of the line's colour in column `x`.
+    fn rows_at(buf: &[u8], x: u32) -> (u32, u32) {
+        let rows: Vec<u32> = (0..SIZE.1).filter(|&y| is(buf, (x, y), PALETTE[0])).collect();
+        (rows[0], rows[rows.len() - 1])
+    }
+
+    #[test]
+    fn error_bars_span_y_plus_minus_error() {
+        // y = 1 ± 0.5 on a 0 … 2 axis: the bar reaches a quarter of the height either side
+        let points = vec![(0.0, 1.0), (0.5, 1.0), (1.0, 1.0)];
+        let errors = Some(vec![None, Some(0.5), None]);
+        let buf = pixels(line_panel(points, Dash::Solid, errors));
+        let columns: Vec<u32> = of_color(&buf, PALETTE[0]).iter().map(|p| p.0).collect();
+        let (first, last) = (columns[0], *columns.iter().max().unwrap());
+        let (line_top, _) = rows_at(&buf, first);
+        let (bar_top, bar_bottom) = rows_at(&buf, (first + last) / 2);
+        let (up, down) = (line_top - bar_top, bar_bottom - line_top);
+        assert!(up > 60 && up.abs_diff(down) <= 2, "{bar_top} {line_top} {bar_bottom}");
+        // no bar where a point has no error
+        assert_eq!(rows_at(&buf, first + 20).1 - rows_at(&buf, first + 20).0, 1);
+    }
+
+    #[test]
+    fn the_legend_goes_where_no_curve_is() {
+        // a rising diagonal leaves the upper left and lower right corners free
+        let mut panel = line_panel(vec![(0.0, 0.0), (1.0, 2.0)], Dash::Solid, None);
+        panel.series[0].label = "a rising line".into();
+        let buf = pixels(panel);
+        let border = of_color(&buf, RGBColor(178, 178, 178));
+        assert!(!border.is_empty(), "no legend box");
+        let x = (border.iter().map(|p| p.0).min().unwrap(), border.iter().map(|p| p.0).max().unwrap());
+        let y = (border.iter().map(|p| p.1).min().unwrap(), border.iter().map(|p| p.1).max().unwrap());
+        // inside the box only the sample line has the curve's colour
+        let sample_end = x.0 + (PAD + SAMPLE + 2) as u32;
+        for p in of_color(&buf, PALETTE[0]) {
+            let inside = (x.0..=x.1).contains(&p.0) && (y.0..=y.1).contains(&p.1);
+            assert!(!inside || p.0 <= sample_end, "curve at {p:?} in the legend {x:?} × {y:?}");
+        }
     }
 
     #[test]
