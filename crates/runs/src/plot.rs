@@ -488,11 +488,20 @@ impl Axis {
         }
     }
 
-    /// A tick label: a decade of a log axis as 10ⁿ, any other value by [`tick`].
+    /// Plotters' log coordinates where they span two decades or more (their key points are
+    /// decades then), else none (they would have a tick or two: the axis takes linear ones).
+    fn decades(&self) -> Option<&LogCoord<f64>> {
+        match self {
+            Self::Log(c) if c.range().end / c.range().start >= 100.0 => Some(c),
+            _ => None,
+        }
+    }
+
+    /// A tick label: a decade as 10ⁿ, any other value by [`tick`].
     fn label(&self, v: f64) -> String {
         let r = self.range();
-        match self {
-            Self::Log(_) if (v.log10() - v.log10().round()).abs() < 1e-9 => {
+        match self.decades() {
+            Some(_) if (v.log10() - v.log10().round()).abs() < 1e-9 => {
                 format!("10{}", superscript(v.log10().round() as i64))
             }
             _ => tick(v, r.end - r.start),
@@ -511,20 +520,13 @@ impl Ranged for Axis {
         }
     }
 
-    /// Plotters' key points; on a log axis spanning less than a decade (where plotters' log
-    /// coordinates have at most one), the linear key points of its range.
+    /// Plotters' key points: a log axis's decades, or linear ones on its range where it spans
+    /// less than two decades.
     fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
-        match self {
-            Self::Linear(c) => c.key_points(hint),
-            Self::Log(c) => {
-                let max = hint.max_num_points();
-                let points = c.key_points(max);
-                if points.len() > 1 {
-                    points
-                } else {
-                    RangedCoordf64::from(c.range()).key_points(max)
-                }
-            }
+        match (self, self.decades()) {
+            (_, Some(c)) => c.key_points(hint),
+            (Self::Linear(c), None) => c.key_points(hint),
+            (Self::Log(c), None) => RangedCoordf64::from(c.range()).key_points(hint),
         }
     }
 
@@ -1204,11 +1206,12 @@ mod tests {
         let points = wide.key_points(10);
         assert!(points.iter().all(|v| wide.label(*v).starts_with("10")));
         assert!(points.len() >= 4, "{points:?}");
-        // 1.5 … 4.5: no decade inside, linear steps instead
-        let narrow = Axis::new((1.5_f64.log10(), 4.5_f64.log10()), true);
+        // 1.5 … 45, less than two decades: linear steps, 10 read as 10
+        let narrow = Axis::new((1.5_f64.log10(), 45_f64.log10()), true);
         let points = narrow.key_points(10);
         assert!(points.len() >= 3, "{points:?}");
-        assert!(points.iter().all(|v| (1.5..=4.5).contains(v)));
+        assert!(points.iter().all(|v| (1.5..=45.0).contains(v)));
+        assert_eq!(narrow.label(10.0), "10");
     }
 
     const BOX: Rect = Rect {
