@@ -21,9 +21,9 @@ use std::path::{Path, PathBuf};
 use std::sync::Once;
 
 use plotters::chart::DualCoordChartContext;
+use plotters::coord::Shift;
 use plotters::coord::ranged1d::{DefaultFormatting, KeyPointHint};
 use plotters::coord::types::RangedCoordf64;
-use plotters::coord::Shift;
 use plotters::element::{DashedPathElement, Drawable, PointCollection};
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
@@ -252,7 +252,12 @@ fn draw_all<DB: DrawingBackend>(
         }
         let (top, body) = root.split_vertically(40 * scale);
         let at = (w as i32 / 2, 20 * scale as i32);
-        top.draw(&Markup::new(title, f64::from(size * scale), at, HPos::Center))?;
+        top.draw(&Markup::new(
+            title,
+            f64::from(size * scale),
+            at,
+            HPos::Center,
+        ))?;
         body
     };
     for (area, panel) in body.split_evenly((rows, cols)).iter().zip(panels) {
@@ -482,7 +487,11 @@ impl Axis {
     /// The axis over `span` in plot units.
     fn new(span: (f64, f64), log: bool) -> Self {
         if log {
-            Self::Log((value(span.0, true)..value(span.1, true)).log_scale().into())
+            Self::Log(
+                (value(span.0, true)..value(span.1, true))
+                    .log_scale()
+                    .into(),
+            )
         } else {
             Self::Linear((span.0..span.1).into())
         }
@@ -703,14 +712,9 @@ fn tick(v: f64, span: f64) -> String {
     format!("{v:.digits$}")
 }
 
-
 /// The value at `u` plot units.
 fn value(u: f64, log: bool) -> f64 {
-    if log {
-        10_f64.powf(u)
-    } else {
-        u
-    }
+    if log { 10_f64.powf(u) } else { u }
 }
 
 /// A polyline in plot units.
@@ -799,7 +803,11 @@ struct Spans {
 impl Spans {
     /// The plot units' box of a series on the top axis (`top`) or the bottom one.
     fn rect(&self, top: bool) -> Rect {
-        let x = if top { self.top.unwrap_or(self.x) } else { self.x };
+        let x = if top {
+            self.top.unwrap_or(self.x)
+        } else {
+            self.x
+        };
         Rect { x, y: self.y }
     }
 }
@@ -1037,7 +1045,13 @@ fn draw_panel<DB: DrawingBackend>(
     };
     draw_axes(area, &mut chart, p, &spans, scale)?;
     for q in &prepared {
-        draw_series(&mut chart, q, spans.rect(q.series.top), logs(p, q.series.top), scale)?;
+        draw_series(
+            &mut chart,
+            q,
+            spans.rect(q.series.top),
+            logs(p, q.series.top),
+            scale,
+        )?;
     }
     if let (Some(l), Some(at)) = (legend, position) {
         draw_legend(&mut chart, l, at, scale)?;
@@ -1089,12 +1103,22 @@ fn draw_axes<DB: DrawingBackend>(
             .label_style(tick_style)
             .axis_style(axis_style)
             .draw()?;
-        area.draw(&Markup::new(&t.label, desc, (mid_x, top - 34 * s), HPos::Center))?;
+        area.draw(&Markup::new(
+            &t.label,
+            desc,
+            (mid_x, top - 34 * s),
+            HPos::Center,
+        ))?;
         title_at -= 44 * s;
     }
     if !p.title.is_empty() {
         let size = f64::from(18 * scale);
-        area.draw(&Markup::new(&p.title, size, (mid_x, title_at), HPos::Center))?;
+        area.draw(&Markup::new(
+            &p.title,
+            size,
+            (mid_x, title_at),
+            HPos::Center,
+        ))?;
     }
     Ok(())
 }
@@ -1112,7 +1136,8 @@ fn draw_series<DB: DrawingBackend>(
     let c = color(q.series.color);
     let to_value = |&(u, v): &(f64, f64)| (value(u, logs.0), value(v, logs.1));
     if let Some((upper, lower)) = &q.band {
-        let clamp = |&(u, v): &(f64, f64)| (u.clamp(data.x.0, data.x.1), v.clamp(data.y.0, data.y.1));
+        let clamp =
+            |&(u, v): &(f64, f64)| (u.clamp(data.x.0, data.x.1), v.clamp(data.y.0, data.y.1));
         let outline: Vec<(f64, f64)> = upper
             .iter()
             .chain(lower.iter().rev())
@@ -1283,18 +1308,28 @@ mod tests {
         buf
     }
 
-    /// Whether pixel (x, y) has exactly colour `c`.
-    fn is(buf: &[u8], (x, y): (u32, u32), c: RGBColor) -> bool {
+    /// The colour of pixel (x, y).
+    fn at(buf: &[u8], (x, y): (u32, u32)) -> [u8; 3] {
         let i = ((y * SIZE.0 + x) * 3) as usize;
-        buf[i..i + 3] == [c.0, c.1, c.2]
+        [buf[i], buf[i + 1], buf[i + 2]]
+    }
+
+    /// Whether pixel (x, y) has exactly colour `c`.
+    fn is(buf: &[u8], p: (u32, u32), c: RGBColor) -> bool {
+        at(buf, p) == [c.0, c.1, c.2]
+    }
+
+    /// The pixels whose colour passes `test`.
+    fn where_(buf: &[u8], test: impl Fn([u8; 3]) -> bool) -> Vec<(u32, u32)> {
+        (0..SIZE.1)
+            .flat_map(|y| (0..SIZE.0).map(move |x| (x, y)))
+            .filter(|&p| test(at(buf, p)))
+            .collect()
     }
 
     /// The pixels of colour `c`.
     fn of_color(buf: &[u8], c: RGBColor) -> Vec<(u32, u32)> {
-        (0..SIZE.1)
-            .flat_map(|y| (0..SIZE.0).map(move |x| (x, y)))
-            .filter(|&p| is(buf, p, c))
-            .collect()
+        where_(buf, |q| q == [c.0, c.1, c.2])
     }
 
     /// A panel of one unlabelled line through `points` in palette colour 0, y over 0 … 2.
@@ -1316,6 +1351,7 @@ mod tests {
     fn on_fraction(dash: Dash) -> f64 {
         let buf = pixels(line_panel(vec![(0.0, 1.0), (1.0, 1.0)], dash, None));
         let mut columns: Vec<u32> = of_color(&buf, PALETTE[0]).iter().map(|p| p.0).collect();
+        columns.sort_unstable();
         columns.dedup();
         let span = columns[columns.len() - 1] - columns[0] + 1;
         columns.len() as f64 / f64::from(span)
@@ -1324,18 +1360,27 @@ mod tests {
     #[test]
     fn a_dashed_line_has_gaps_at_its_patterns_on_fraction() {
         assert!(on_fraction(Dash::Solid) > 0.99);
-        for dash in [Dash::Dashed, Dash::Dotted, Dash::DotDashed] {
+        for dash in [
+            Dash::Dashed,
+            Dash::Dotted,
+            Dash::DotDashed,
+            Dash::DotDotDotDashed,
+        ] {
+            // the on lengths, up to a pixel more each (the caps of 2-pixel strokes)
+            let period = dash.pattern().iter().sum::<f64>();
             let on = dash.pattern().iter().step_by(2).sum::<f64>();
-            let expected = on / dash.pattern().iter().sum::<f64>();
+            let caps = dash.pattern().len() as f64 / 2.0;
+            let (lo, hi) = (on / period - 0.02, (on + caps) / period + 0.02);
             let f = on_fraction(dash);
-            // the round caps of 2-pixel strokes add about a pixel to each dash
-            assert!((f - expected).abs() < 0.12, "{dash:?}: {f} against {expected}");
+            assert!((lo..hi).contains(&f), "{dash:?}: {f} outside {lo} … {hi}");
         }
     }
 
     /// The rows of the line's colour in column `x`.
     fn rows_at(buf: &[u8], x: u32) -> (u32, u32) {
-        let rows: Vec<u32> = (0..SIZE.1).filter(|&y| is(buf, (x, y), PALETTE[0])).collect();
+        let rows: Vec<u32> = (0..SIZE.1)
+            .filter(|&y| is(buf, (x, y), PALETTE[0]))
+            .collect();
         (rows[0], rows[rows.len() - 1])
     }
 
@@ -1345,14 +1390,18 @@ mod tests {
         let points = vec![(0.0, 1.0), (0.5, 1.0), (1.0, 1.0)];
         let errors = Some(vec![None, Some(0.5), None]);
         let buf = pixels(line_panel(points, Dash::Solid, errors));
-        let columns: Vec<u32> = of_color(&buf, PALETTE[0]).iter().map(|p| p.0).collect();
-        let (first, last) = (columns[0], *columns.iter().max().unwrap());
+        let columns = || of_color(&buf, PALETTE[0]).into_iter().map(|p| p.0);
+        let (first, last) = (columns().min().unwrap(), columns().max().unwrap());
         let (line_top, _) = rows_at(&buf, first);
         let (bar_top, bar_bottom) = rows_at(&buf, (first + last) / 2);
         let (up, down) = (line_top - bar_top, bar_bottom - line_top);
-        assert!(up > 60 && up.abs_diff(down) <= 2, "{bar_top} {line_top} {bar_bottom}");
-        // no bar where a point has no error
-        assert_eq!(rows_at(&buf, first + 20).1 - rows_at(&buf, first + 20).0, 1);
+        assert!(
+            up > 60 && up.abs_diff(down) <= 2,
+            "{bar_top} {line_top} {bar_bottom}"
+        );
+        // no bar where a point has no error: the line's width only
+        let (a, b) = rows_at(&buf, first + 20);
+        assert!(b - a < 4, "{a} … {b}");
     }
 
     #[test]
@@ -1361,15 +1410,29 @@ mod tests {
         let mut panel = line_panel(vec![(0.0, 0.0), (1.0, 2.0)], Dash::Solid, None);
         panel.series[0].label = "a rising line".into();
         let buf = pixels(panel);
-        let border = of_color(&buf, RGBColor(178, 178, 178));
-        assert!(!border.is_empty(), "no legend box");
-        let x = (border.iter().map(|p| p.0).min().unwrap(), border.iter().map(|p| p.0).max().unwrap());
-        let y = (border.iter().map(|p| p.1).min().unwrap(), border.iter().map(|p| p.1).max().unwrap());
+        // the box: its top edge is the row with the most of its border's grey, its left edge
+        // the first column of that row's grey
+        let grey = where_(&buf, |[r, g, b]| {
+            r == g && g == b && (170..190).contains(&r)
+        });
+        let count = |row: u32| grey.iter().filter(|p| p.1 == row).count();
+        let top = (0..SIZE.1).max_by_key(|&row| count(row)).unwrap();
+        let row: Vec<u32> = grey.iter().filter(|p| p.1 == top).map(|p| p.0).collect();
+        let x = (row[0], row[row.len() - 1]);
+        let column = grey.iter().filter(|p| p.0 == x.0).map(|p| p.1);
+        let y = (top, column.max().unwrap());
+        assert!(
+            x.1 - x.0 > 60 && y.1 - y.0 > 15,
+            "no legend box: {x:?} × {y:?}"
+        );
         // inside the box only the sample line has the curve's colour
         let sample_end = x.0 + (PAD + SAMPLE + 2) as u32;
         for p in of_color(&buf, PALETTE[0]) {
             let inside = (x.0..=x.1).contains(&p.0) && (y.0..=y.1).contains(&p.1);
-            assert!(!inside || p.0 <= sample_end, "curve at {p:?} in the legend {x:?} × {y:?}");
+            assert!(
+                !inside || p.0 <= sample_end,
+                "curve at {p:?} in the legend {x:?} × {y:?}"
+            );
         }
     }
 
