@@ -152,6 +152,7 @@ const PALETTE: [RGBColor; 10] = [
     RGBColor(188, 189, 34),
 ];
 
+/// Palette colour `i`, black for none.
 fn color(i: Option<usize>) -> RGBColor {
     i.map_or(BLACK, |i| PALETTE[i % PALETTE.len()])
 }
@@ -231,6 +232,7 @@ fn shown_at(svg: &str, size: (u32, u32)) -> String {
 type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::ErrorType>>;
 type ElementResult<DB> = Result<(), DrawingErrorKind<<DB as DrawingBackend>::ErrorType>>;
 
+/// Draw the figure on `root`: its title, then the panels in `rows` × `cols`.
 fn draw_all<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     title: &str,
@@ -529,13 +531,21 @@ impl Ranged for Axis {
         }
     }
 
-    /// Plotters' key points: a log axis's decades, or linear ones on its range where it spans
-    /// less than two decades.
+    /// Plotters' key points: a log axis's decades; on a log axis spanning less than two
+    /// decades the values 1, 2, 5 × 10ᵏ where there are three or more, else plotters' linear
+    /// key points of its range.
     fn key_points<H: KeyPointHint>(&self, hint: H) -> Vec<f64> {
         match (self, self.decades()) {
             (_, Some(c)) => c.key_points(hint),
             (Self::Linear(c), None) => c.key_points(hint),
-            (Self::Log(c), None) => RangedCoordf64::from(c.range()).key_points(hint),
+            (Self::Log(c), None) => {
+                let round = one_two_five(c.range());
+                if round.len() >= 3 {
+                    round
+                } else {
+                    RangedCoordf64::from(c.range()).key_points(hint)
+                }
+            }
         }
     }
 
@@ -545,6 +555,15 @@ impl Ranged for Axis {
             Self::Log(c) => c.range(),
         }
     }
+}
+
+/// The values 1, 2, 5 × 10ᵏ in `r` (ticks of a log axis too short for plotters' decades).
+fn one_two_five(r: Range<f64>) -> Vec<f64> {
+    let (first, last) = (r.start.log10().floor() as i32, r.end.log10().ceil() as i32);
+    (first..=last)
+        .flat_map(|k| [1.0, 2.0, 5.0].map(|m| m * 10_f64.powi(k)))
+        .filter(|v| r.contains(v))
+        .collect()
 }
 
 /// `e` in Unicode superscript digits (DejaVu Sans has them), a minus as ⁻.
@@ -744,6 +763,7 @@ impl Prepared<'_> {
     }
 }
 
+/// `s` in plot units on axes log in x (`log_x`) and y (`log_y`).
 fn prepare(s: &Series, log_x: bool, log_y: bool) -> Prepared<'_> {
     let t = |&(x, y): &(f64, f64)| Some((transform(x, log_x)?, transform(y, log_y)?));
     let bars = s
@@ -792,6 +812,8 @@ const ROW: f64 = 16.0;
 const LEGEND_TEXT: f64 = 12.0;
 /// Clearance between the legend and any series, pixels at scale 1.
 const CLEAR: i32 = 8;
+/// The legend's distance from the edges of the plot area's corner it is in, pixels at scale 1.
+const INSET: i32 = 5;
 
 /// A panel's axes in plot units.
 struct Spans {
@@ -921,6 +943,7 @@ fn legend_font(scale: u32) -> TextStyle<'static> {
     TextStyle::from((markup::MAIN_FAMILY, size).into_font()).color(&TRANSPARENT)
 }
 
+/// The legend of the labelled `series` (none when none is).
 fn legend(series: &[Series], scale: u32) -> Option<Legend> {
     let rows: Vec<(String, ShapeStyle, Dash)> = series
         .iter()
@@ -952,7 +975,9 @@ fn legend(series: &[Series], scale: u32) -> Option<Legend> {
 }
 
 /// The first corner of the plot area (upper right, upper left, lower right, lower left) where
-/// the legend, with a clearance, crosses no series.
+/// the legend, with a clearance, crosses no series: its position for plotters' series labels,
+/// [`INSET`] from the corner's edges (plotters' own corners are 5 pixels in at any scale, under
+/// a pixel in the SVG).
 fn free_corner<DB: DrawingBackend>(
     chart: &Chart<DB>,
     p: &Panel,
@@ -960,24 +985,29 @@ fn free_corner<DB: DrawingBackend>(
     l: &Legend,
     scale: u32,
 ) -> Option<SeriesLabelPosition> {
-    use SeriesLabelPosition::{LowerLeft, LowerRight, UpperLeft, UpperRight};
     let (w, h) = chart.plotting_area().dim_in_pixel();
     let to_px = pixel_map(chart, p);
-    let clear = f64::from(CLEAR * scale as i32);
-    [UpperRight, UpperLeft, LowerRight, LowerLeft]
-        .into_iter()
-        .find(|corner| {
-            // plotters' placement: 5 pixels from the corner's edges
-            let left = matches!(corner, UpperLeft | LowerLeft);
-            let bottom = matches!(corner, LowerLeft | LowerRight);
-            let x = f64::from(if left { 5 } else { w as i32 - l.size.0 - 5 });
-            let y = f64::from(if bottom { h as i32 - l.size.1 - 5 } else { 5 });
-            let r = Rect {
-                x: (x - clear, x + f64::from(l.size.0) + clear),
-                y: (y - clear, y + f64::from(l.size.1) + clear),
-            };
-            !crosses(prepared, &to_px, r)
-        })
+    let (s, clear) = (scale as i32, f64::from(CLEAR * scale as i32));
+    let (right, bottom) = (
+        w as i32 - l.size.0 - INSET * s,
+        h as i32 - l.size.1 - INSET * s,
+    );
+    [
+        (right, INSET * s),
+        (INSET * s, INSET * s),
+        (right, bottom),
+        (INSET * s, bottom),
+    ]
+    .into_iter()
+    .find(|&(x, y)| {
+        let (x, y) = (f64::from(x), f64::from(y));
+        let r = Rect {
+            x: (x - clear, x + f64::from(l.size.0) + clear),
+            y: (y - clear, y + f64::from(l.size.1) + clear),
+        };
+        !crosses(prepared, &to_px, r)
+    })
+    .map(|(x, y)| SeriesLabelPosition::Coordinate(x, y))
 }
 
 /// Draw `series` on the secondary coordinates (the top axis's) where `top`, else the primary
@@ -992,6 +1022,8 @@ macro_rules! on_axes {
     };
 }
 
+/// Draw panel `p` on `area`: its axes spanning its series (raised where the legend needs
+/// room), the series, the legend.
 fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     p: &Panel,
@@ -1027,7 +1059,7 @@ fn draw_panel<DB: DrawingBackend>(
         // no free corner: raise the top of the y axis until the legend fits above the data
         // (when it takes less than half the height), else put it right of the plot area
         let (_, h) = chart.plotting_area().dim_in_pixel();
-        let f = f64::from(l.size.1 + 2 * (CLEAR + 5) * scale as i32) / f64::from(h);
+        let f = f64::from(l.size.1 + 2 * (CLEAR + INSET) * scale as i32) / f64::from(h);
         if f < 0.5 {
             spans.y.1 = spans.y.0 + (spans.y.1 - spans.y.0) / (1.0 - f);
             chart = build_chart(area, p, &spans, 0, scale)?;
@@ -1231,12 +1263,15 @@ mod tests {
         let points = wide.key_points(10);
         assert!(points.iter().all(|v| wide.label(*v).starts_with("10")));
         assert!(points.len() >= 4, "{points:?}");
-        // 1.5 … 45, less than two decades: linear steps, 10 read as 10
+        // 1.5 … 45, less than two decades: 2, 5, 10, 20, 10 read as 10
         let narrow = Axis::new((1.5_f64.log10(), 45_f64.log10()), true);
-        let points = narrow.key_points(10);
-        assert!(points.len() >= 3, "{points:?}");
-        assert!(points.iter().all(|v| (1.5..=45.0).contains(v)));
+        assert_eq!(narrow.key_points(10), vec![2.0, 5.0, 10.0, 20.0]);
         assert_eq!(narrow.label(10.0), "10");
+        // 1.1 … 2.5: linear steps
+        let short = Axis::new((1.1_f64.log10(), 2.5_f64.log10()), true);
+        let points = short.key_points(10);
+        assert!(points.len() >= 4, "{points:?}");
+        assert!(points.iter().all(|v| (1.1..=2.5).contains(v)));
     }
 
     const BOX: Rect = Rect {
