@@ -12,9 +12,11 @@
 //! its `viewBox`, so its coordinates have sub-pixel precision.
 //!
 //! Kept here, where plotters has nothing for it: clipping lines to the plot area (plotters
-//! draws a series wherever its points map, over the axes too), cutting them where they turn
-//! back sharply (the joins of plotters' thick lines overshoot there) and the compound dash
-//! patterns of the paper's figures (plotters dashes with one dash length and one gap).
+//! moves a point beyond it onto its edge, so that a line leaving it would run along the
+//! edge), cutting lines where they turn back sharply (the joins of plotters' thick lines
+//! overshoot there), the compound dash patterns of the paper's figures (plotters dashes with
+//! one dash length and one gap) and ticks for log axes shorter than two decades (plotters'
+//! log coordinates have a tick per decade only).
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -583,7 +585,7 @@ struct Rect {
     y: (f64, f64),
 }
 /// The part of segment a → b inside `r` (Liang–Barsky), as parameters 0 ≤ t0 ≤ t1 ≤ 1: lines
-/// are clipped here, plotters draws them wherever their points map.
+/// are clipped here (plotters moves points beyond its drawing area onto the area's edge).
 fn clip_segment(a: (f64, f64), b: (f64, f64), r: Rect) -> Option<(f64, f64)> {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
     let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
@@ -1066,15 +1068,9 @@ fn draw_panel<DB: DrawingBackend>(
             corner = free_corner(&chart, p, &prepared, l, scale);
         }
     }
-    let margin = MARGIN * scale as i32;
-    let position = match (&legend, corner) {
-        (Some(l), None) => {
-            chart = build_chart(area, p, &spans, l.size.0 + 3 * margin, scale)?;
-            let (w, _) = chart.plotting_area().dim_in_pixel();
-            Some(SeriesLabelPosition::Coordinate(w as i32 + 2 * margin, 0))
-        }
-        (_, corner) => corner,
-    };
+    if let (Some(l), None) = (&legend, &corner) {
+        chart = build_chart(area, p, &spans, l.size.0 + 3 * MARGIN * scale as i32, scale)?;
+    }
     draw_axes(area, &mut chart, p, &spans, scale)?;
     for q in &prepared {
         draw_series(
@@ -1085,10 +1081,24 @@ fn draw_panel<DB: DrawingBackend>(
             scale,
         )?;
     }
-    if let (Some(l), Some(at)) = (legend, position) {
-        draw_legend(&mut chart, l, at, scale)?;
+    match (legend, corner) {
+        (Some(l), Some(at)) => draw_legend(&mut chart, l, at, scale),
+        (Some(l), None) => {
+            // plotters keeps series labels inside their plot area: the legend gets a chart of
+            // its own right of the panel's
+            let (px, py) = chart.plotting_area().get_pixel_range();
+            let base = area.get_base_pixel();
+            let x = px.end - base.0 + 2 * MARGIN * scale as i32;
+            let strip = area.clone().shrink(
+                (x, py.start - base.1),
+                (l.size.0 as u32 + 1, l.size.1 as u32 + 1),
+            );
+            let mut beside = ChartBuilder::on(&strip)
+                .build_cartesian_2d(Axis::new((0.0, 1.0), false), Axis::new((0.0, 1.0), false))?;
+            draw_legend(&mut beside, l, SeriesLabelPosition::Coordinate(0, 0), scale)
+        }
+        (None, _) => Ok(()),
     }
-    Ok(())
 }
 
 /// The mesh, tick labels and axes (the top one too), the axis labels and the title.
@@ -1207,7 +1217,7 @@ fn draw_series<DB: DrawingBackend>(
 /// The legend at `at`, by plotters' series labels: one entry per row, its sample line and
 /// marked-up text drawn by [`LegendEntry`].
 fn draw_legend<'a, DB: DrawingBackend + 'a>(
-    chart: &mut Chart<'a, DB>,
+    chart: &mut ChartContext<'a, DB, Cartesian2d<Axis, Axis>>,
     l: Legend,
     at: SeriesLabelPosition,
     scale: u32,
