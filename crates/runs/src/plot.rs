@@ -272,19 +272,19 @@ fn draw_all<DB: DrawingBackend>(
 
 /// A marked-up label as a plotters element: its anchor `h` (left, centre or right end) and its
 /// vertical middle at its one point; `vertical`: reading upwards (a y-axis label).
-struct Markup<'t> {
-    text: &'t str,
+struct Markup {
+    text: String,
     size: f64,
     at: BackendCoord,
     h: HPos,
     vertical: bool,
 }
 
-impl<'t> Markup<'t> {
+impl Markup {
     /// `text` at `size`, reading to the right.
-    fn new(text: &'t str, size: f64, at: BackendCoord, h: HPos) -> Self {
+    fn new(text: &str, size: f64, at: BackendCoord, h: HPos) -> Self {
         Self {
-            text,
+            text: text.to_owned(),
             size,
             at,
             h,
@@ -299,13 +299,31 @@ impl<'t> Markup<'t> {
             ..self
         }
     }
+}
 
-    /// Draw the label's runs (and fraction bars) with its anchor at `at` (backend pixels).
-    fn draw_at<DB: DrawingBackend>(&self, at: BackendCoord, backend: &mut DB) -> ElementResult<DB> {
+impl<'b> PointCollection<'b, BackendCoord> for &'b Markup {
+    type Point = &'b BackendCoord;
+    type IntoIter = std::iter::Once<&'b BackendCoord>;
+    fn point_iter(self) -> Self::IntoIter {
+        std::iter::once(&self.at)
+    }
+}
+
+impl<DB: DrawingBackend> Drawable<DB> for Markup {
+    /// Draw the label's runs (and fraction bars) with its anchor at its point.
+    fn draw<I: Iterator<Item = BackendCoord>>(
+        &self,
+        mut points: I,
+        backend: &mut DB,
+        _: (u32, u32),
+    ) -> ElementResult<DB> {
+        let Some(at) = points.next() else {
+            return Ok(());
+        };
         /// The baseline lies this fraction of the size below the middle of the capitals.
         const MIDDLE_TO_BASELINE: f64 = 0.31;
         let (size, vertical) = (self.size, self.vertical);
-        let (runs, width) = markup::layout(self.text, size);
+        let (runs, width) = markup::layout(&self.text, size);
         let start = match self.h {
             HPos::Left => 0.0,
             HPos::Center => -width / 2.0,
@@ -336,25 +354,6 @@ impl<'t> Markup<'t> {
             backend.draw_text(&r.text, &style, px(start + r.x, v))?;
         }
         Ok(())
-    }
-}
-
-impl<'b> PointCollection<'b, BackendCoord> for &'b Markup<'_> {
-    type Point = &'b BackendCoord;
-    type IntoIter = std::iter::Once<&'b BackendCoord>;
-    fn point_iter(self) -> Self::IntoIter {
-        std::iter::once(&self.at)
-    }
-}
-
-impl<DB: DrawingBackend> Drawable<DB> for Markup<'_> {
-    fn draw<I: Iterator<Item = BackendCoord>>(
-        &self,
-        mut points: I,
-        backend: &mut DB,
-        _: (u32, u32),
-    ) -> ElementResult<DB> {
-        points.next().map_or(Ok(()), |at| self.draw_at(at, backend))
     }
 }
 
@@ -417,42 +416,6 @@ fn stroke<DB: DrawingBackend>(
         }
     }
     Ok(())
-}
-
-/// A legend entry as a plotters element, at the point plotters' series labels give it (the
-/// left end of the sample line): the sample, then the marked-up text `text_at` to its right.
-struct LegendEntry {
-    at: BackendCoord,
-    text: String,
-    size: f64,
-    line: Stroke<BackendCoord>,
-    text_at: i32,
-}
-
-impl<'b> PointCollection<'b, BackendCoord> for &'b LegendEntry {
-    type Point = &'b BackendCoord;
-    type IntoIter = std::iter::Once<&'b BackendCoord>;
-    fn point_iter(self) -> Self::IntoIter {
-        std::iter::once(&self.at)
-    }
-}
-
-impl<DB: DrawingBackend> Drawable<DB> for LegendEntry {
-    fn draw<I: Iterator<Item = BackendCoord>>(
-        &self,
-        mut points: I,
-        backend: &mut DB,
-        dim: (u32, u32),
-    ) -> ElementResult<DB> {
-        let Some(at) = points.next() else {
-            return Ok(());
-        };
-        let l = &self.line;
-        let sample = l.points.iter().map(|p| (at.0 + p.0, at.1 + p.1));
-        stroke(backend, sample, l.style, l.dash, l.scale, dim)?;
-        let text = Markup::new(&self.text, self.size, (0, 0), HPos::Left);
-        text.draw_at((at.0 + self.text_at, at.1), backend)
-    }
 }
 
 /// Plot units (log₁₀ of the value on a log axis), where lines are straight and clipped.
@@ -939,7 +902,7 @@ struct Legend {
 }
 
 /// The font plotters sizes the legend by: the labels' plain text, transparent, its line pitch
-/// the legend's row height (the marked-up text is drawn over it by [`LegendEntry`]).
+/// the legend's row height (the marked-up text is drawn over it by [`draw_legend`]'s entries).
 fn legend_font(scale: u32) -> TextStyle<'static> {
     let size = ROW * f64::from(scale) / 1.25;
     TextStyle::from((markup::MAIN_FAMILY, size).into_font()).color(&TRANSPARENT)
@@ -1215,7 +1178,7 @@ fn draw_series<DB: DrawingBackend>(
 }
 
 /// The legend at `at`, by plotters' series labels: one entry per row, its sample line and
-/// marked-up text drawn by [`LegendEntry`].
+/// marked-up text composed onto plotters' `EmptyElement`.
 fn draw_legend<'a, DB: DrawingBackend + 'a>(
     chart: &mut ChartContext<'a, DB, Cartesian2d<Axis, Axis>>,
     l: Legend,
@@ -1225,17 +1188,19 @@ fn draw_legend<'a, DB: DrawingBackend + 'a>(
     let s = scale as i32;
     for (text, style, dash) in l.rows {
         let plain = markup::plain(&text);
-        let entry = move |at: BackendCoord| LegendEntry {
-            at,
-            text: text.clone(),
-            size: LEGEND_TEXT * f64::from(scale),
-            line: Stroke {
-                points: vec![(0, -s), (SAMPLE * s, -s)],
+        let size = LEGEND_TEXT * f64::from(scale);
+        // at the point plotters gives an entry (the sample's left end, the row's middle): the
+        // sample line, then the marked-up text over the transparent plain one
+        let entry = move |at: BackendCoord| {
+            let points = vec![(0, -s), (SAMPLE * s, -s)];
+            let sample = Stroke {
+                points,
                 style,
                 dash,
                 scale,
-            },
-            text_at: (SAMPLE + PAD) * s,
+            };
+            let text_at = ((SAMPLE + PAD) * s, 0);
+            EmptyElement::at(at) + sample + Markup::new(&text, size, text_at, HPos::Left)
         };
         chart
             .draw_series(std::iter::empty::<Stroke<(f64, f64)>>())?
