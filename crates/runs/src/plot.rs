@@ -1129,7 +1129,8 @@ fn draw_axes<DB: DrawingBackend>(
 }
 
 /// One series clipped to `data` (plot units, log flags `logs`): its band, its line pieces and
-/// its error bars (plotters' `ErrorBar`, the ends that lie beyond the axes cut at them).
+/// its error bars (plotters' `ErrorBar`: caps at both ends and a ring at the point, the ends
+/// that lie beyond the axes cut at them).
 fn draw_series<DB: DrawingBackend>(
     chart: &mut Chart<DB>,
     q: &Prepared,
@@ -1170,8 +1171,11 @@ fn draw_series<DB: DrawingBackend>(
         .iter()
         .filter(|b| (data.x.0..=data.x.1).contains(&b.0) && b.1 <= y1 && b.3 >= y0)
         .map(|&(x, lo, y, hi)| {
+            // no caps (nor plotters' ring at the point) on a bar cut at an axis: a cap there
+            // would read as its end
+            let cap = if lo < y0 || hi > y1 { 0 } else { 6 * scale };
             let [lo, y, hi] = [lo, y, hi].map(|v| value(v.clamp(y0, y1), logs.1));
-            ErrorBar::new_vertical(value(x, logs.0), lo, y, hi, bar_style, 6 * scale)
+            ErrorBar::new_vertical(value(x, logs.0), lo, y, hi, bar_style, cap)
         });
     on_axes!(chart, top, bars);
     Ok(())
@@ -1396,9 +1400,10 @@ mod tests {
 
     #[test]
     fn error_bars_span_y_plus_minus_error() {
-        // y = 1 ± 0.5 on a 0 … 2 axis: the bar reaches a quarter of the height either side
-        let points = vec![(0.0, 1.0), (0.5, 1.0), (1.0, 1.0)];
-        let errors = Some(vec![None, Some(0.5), None]);
+        // y = 1 ± 0.5 on a 0 … 2 axis: the bar reaches a quarter of the height either side;
+        // 1 ± 1.5 is cut at both edges
+        let points = vec![(0.0, 1.0), (0.25, 1.0), (0.5, 1.0), (1.0, 1.0)];
+        let errors = Some(vec![None, Some(1.5), Some(0.5), None]);
         let buf = pixels(line_panel(points, Dash::Solid, errors));
         let columns = || of_color(&buf, PALETTE[0]).into_iter().map(|p| p.0);
         let (first, last) = (columns().min().unwrap(), columns().max().unwrap());
@@ -1409,6 +1414,9 @@ mod tests {
             up > 60 && up.abs_diff(down) <= 2,
             "{bar_top} {line_top} {bar_bottom}"
         );
+        let (cut_top, cut_bottom) = rows_at(&buf, first + (last - first) / 4);
+        let edges = (line_top - 2 * up, line_top + 2 * down);
+        assert!(cut_top.abs_diff(edges.0) <= 2 && cut_bottom.abs_diff(edges.1) <= 2);
         // no bar where a point has no error: the line's width only
         let (a, b) = rows_at(&buf, first + 20);
         assert!(b - a < 4, "{a} … {b}");
