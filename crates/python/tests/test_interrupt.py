@@ -37,7 +37,10 @@ def _wait_for_more_threads(p, than):
 @pytest.mark.skipif(not os.path.isdir("/proc/self/task"), reason="needs Linux's /proc")
 def test_sigint_raises_keyboard_interrupt_during_shell_runs():
     script = textwrap.dedent("""
-        import os, sys, time, deltac
+        import os, signal, sys, time, deltac
+        # Ctrl-C raises KeyboardInterrupt as in a terminal, even where the launcher ignores
+        # SIGINT (a job started in the background by a shell without job control)
+        signal.signal(signal.SIGINT, signal.default_int_handler)
         cosmo = deltac.Cosmology.wmap7()
         print("start", len(os.listdir("/proc/self/task")), flush=True)
         try:
