@@ -203,20 +203,19 @@ struct Start {
     sphere: f64,
 }
 
-/// Where a run of `count` shells with an inner sphere of `inner_fraction`·𝔛_c starts under
-/// `rule` (see the module documentation). Cheap: two orbits and a root, no shell states.
+/// Where a run of `config.count` shells with an inner sphere of `config.inner_radius`·𝔛_c
+/// starts under `config.start` (see the module documentation). Cheap: two orbits and a
+/// root, no shell states.
 fn start(
     cosmo: &Cosmology,
     profile: &dyn InitialProfile,
     seed: f64,
-    count: usize,
-    inner_fraction: f64,
-    rule: StartRule,
+    config: &ShellConfig,
 ) -> Result<Start, ShellError> {
     let outer = ShellOrbit::new(cosmo, seed)?;
     let t_ta = outer.turnaround_time();
-    let sphere = inner_fraction * collapse_radius(cosmo, profile, seed, &outer)?;
-    let x_first = shell_coordinate(0, count);
+    let sphere = config.inner_radius * collapse_radius(cosmo, profile, seed, &outer)?;
+    let x_first = shell_coordinate(0, config.count);
     let inner = shell_orbit(cosmo, profile, seed, x_first)?;
     let early = |t: f64| -> Result<(StartKind, f64, f64), ShellError> {
         if !(t > 0.0 && t < t_ta) {
@@ -229,7 +228,7 @@ fn start(
         let (x0, _) = orbit_radius(&outer, t)?;
         Ok((StartKind::Early, t, x0))
     };
-    let (kind, t0, x0) = match rule {
+    let (kind, t0, x0) = match config.start {
         StartRule::Paper => {
             let (t, x) = bounce_time(&inner, &outer, x_first, sphere)?;
             (StartKind::Bounce, t, x)
@@ -257,8 +256,8 @@ fn start(
 }
 
 /// How a run of `config` on `profile` starts: at the paper's t₀ ([`StartKind::Bounce`]) or
-/// early, as [`StartRule::Auto`] decides it (the early start costs far more steps: the cost
-/// estimate needs to know).
+/// early, as [`StartRule::Auto`] decides it (the early start adds the steps of its
+/// expansion: the cost estimate needs to know).
 ///
 /// # Errors
 /// As the run's start: no t₀ under [`StartRule::Paper`], an invalid start time.
@@ -268,26 +267,17 @@ pub fn start_kind(
     seed: f64,
     config: &ShellConfig,
 ) -> Result<StartKind, ShellError> {
-    start(
-        cosmo,
-        profile,
-        seed,
-        config.count,
-        config.inner_radius,
-        config.start,
-    )
-    .map(|s| s.kind)
+    start(cosmo, profile, seed, config).map(|s| s.kind)
 }
 
-/// Builds the initial state for `count` shells (see the module documentation).
+/// Builds the initial state for `config.count` shells (see the module documentation).
 pub(crate) fn initial_state(
     cosmo: &Cosmology,
     profile: &dyn InitialProfile,
     seed: f64,
-    count: usize,
-    inner_fraction: f64,
-    rule: StartRule,
+    config: &ShellConfig,
 ) -> Result<InitialState, ShellError> {
+    let count = config.count;
     let Start {
         kind,
         t0,
@@ -295,7 +285,7 @@ pub(crate) fn initial_state(
         t_ta,
         x_ta,
         sphere,
-    } = start(cosmo, profile, seed, count, inner_fraction, rule)?;
+    } = start(cosmo, profile, seed, config)?;
     let states: Vec<(f64, f64)> = (0..count)
         .into_par_iter()
         .map(|j| -> Result<(f64, f64), ShellError> {

@@ -33,14 +33,7 @@ impl ShellIntegrator {
         config: &ShellConfig,
     ) -> Result<ShellIntegrator, ShellError> {
         config.validate()?;
-        let init = initial_state(
-            cosmo,
-            profile,
-            seed,
-            config.count,
-            config.inner_radius,
-            config.start,
-        )?;
+        let init = initial_state(cosmo, profile, seed, config)?;
         let mut start = init.start;
         if let Some(stop) = config.stop_time {
             if stop <= start.time {
